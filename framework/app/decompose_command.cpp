@@ -1,0 +1,115 @@
+/// \file
+/// `bench decompose`: JSON Lines in, one JSON line out per problem (SPEC §6).
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "framework/app/cli.hpp"
+#include "framework/app/problem_json.hpp"
+#include "framework/catalog.hpp"
+#include "framework/core/error.hpp"
+
+namespace wb {
+namespace {
+
+struct DecomposeOptions {
+  std::string method;
+  std::vector<std::string> params;
+  std::string input = "-";
+  std::string output = "-";
+  int cost_s = 0;
+  double cost_w = 0.5;
+};
+
+int RunDecompose(const DecomposeOptions& opt) {
+  ParamValues values;
+  for (const auto& assignment : opt.params) {
+    const auto [key, text] = SplitAssignment(assignment);
+    SourcedValue v = ParseCommandLineValue(text);
+    v.file = "--param";
+    values[key] = v;
+  }
+  std::unique_ptr<Method> method = CreateMethod(BuiltinMethods(), opt.method, values, "--param ");
+
+  std::ifstream file_in;
+  std::istream* in = &std::cin;
+  if (opt.input != "-") {
+    file_in.open(opt.input);
+    if (!file_in) throw InputError("cannot open input file '" + opt.input + "'", "--input");
+    in = &file_in;
+  }
+  std::ofstream file_out;
+  std::ostream* out = &std::cout;
+  if (opt.output != "-") {
+    file_out.open(opt.output);
+    if (!file_out) throw InputError("cannot open output file '" + opt.output + "'", "--output");
+    out = &file_out;
+  }
+
+  MeasureSettings settings;
+  settings.cost.s = opt.cost_s;
+  settings.cost.w = opt.cost_w;
+  Decomposition d;
+  SampleMeasures m;
+  std::string line;
+  long long line_number = 0;
+  int failures = 0;
+  while (std::getline(*in, line)) {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line
+    ProblemLine parsed;
+    try {
+      parsed = ParseProblemLine(line);
+    } catch (const InputError& e) {
+      *out << FormatErrorLine(parsed.id_json.empty() ? "null" : parsed.id_json, line_number, e.what())
+           << '\n';
+      ++failures;
+      continue;
+    }
+    const Problem& p = parsed.problem;
+    d.Resize(p.n());
+    m.Resize(p.n());
+    const auto start = std::chrono::steady_clock::now();
+    method->Decompose(p, &d);
+    const auto stop = std::chrono::steady_clock::now();
+    if (d.status == Status::kOk) {
+      ComputeMeasures(p, d, settings, &m);
+    } else {
+      ++failures;
+    }
+    const long long ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
+    *out << FormatResultLine(parsed.id_json, method->info().id, p, d, m, ns) << '\n';
+  }
+  out->flush();
+  if (failures > 0) {
+    std::cerr << "bench decompose: " << failures << " of " << line_number
+              << " lines did not decompose (status error, failed or not_applicable)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddDecomposeCommand(CLI::App& app, CliState& state) {
+  auto opt = std::make_shared<DecomposeOptions>();
+  auto* cmd = app.add_subcommand("decompose", "Decompose problems given as JSON Lines");
+  cmd->add_option("--method,-m", opt->method, "method id (see 'bench list methods')")->required();
+  cmd->add_option("--param,-p", opt->params, "method parameter key=value (repeatable)");
+  cmd->add_option("--input,-i", opt->input, "JSON Lines input file, or - for stdin")
+      ->capture_default_str();
+  cmd->add_option("--output,-o", opt->output, "output file, or - for stdout")
+      ->capture_default_str();
+  cmd->add_option("--cost-s", opt->cost_s, "s of the cost J [Donner2018 eq. 17]")
+      ->check(CLI::IsMember({0, 1}))
+      ->capture_default_str();
+  cmd->add_option("--cost-w", opt->cost_w, "w of the cost J [Donner2018 eq. 17], in [0, 1)")
+      ->check(CLI::Range(0.0, 0.999999999))
+      ->capture_default_str();
+  cmd->callback([opt, &state] { state.exit_code = RunDecompose(*opt); });
+}
+
+}  // namespace wb

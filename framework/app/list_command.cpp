@@ -1,0 +1,44 @@
+/// \file
+/// `bench list methods|scenes [--verbose]`: the catalogues with references and parameters.
+
+#include <iostream>
+
+#include "framework/app/cli.hpp"
+#include "framework/catalog.hpp"
+
+namespace wb {
+
+void AddListCommand(CLI::App& app, CliState& state) {
+  auto* list = app.add_subcommand("list", "List the catalogued methods or scenes");
+  auto what = std::make_shared<std::string>();
+  auto verbose = std::make_shared<bool>(false);
+  list->add_option("what", *what, "methods or scenes")
+      ->required()
+      ->check(CLI::IsMember({"methods", "scenes"}));
+  list->add_flag("--verbose,-v", *verbose, "also list parameters with defaults and docs");
+  list->callback([what, verbose, &state] {
+    if (*what == "methods") {
+      for (const auto& m : BuiltinMethods()) {
+        std::cout << m.info.id << (m.available ? "" : " (unavailable)") << "  "
+                  << m.info.display_name << "  [" << m.info.citation << "]\n";
+        if (!*verbose) continue;
+        std::cout << "    " << m.info.summary << '\n';
+        if (!m.available) std::cout << "    unavailable: " << m.unavailable_reason << '\n';
+        if (!m.info.invariance_note.empty()) {
+          std::cout << "    invariance: " << m.info.invariance_note << '\n';
+        }
+        for (const auto& p : m.describe()) {
+          std::cout << "    --param " << p.name << "=" << p.default_value << "  (" << p.type;
+          if (!p.unit.empty()) std::cout << ", " << p.unit;
+          if (!p.range.empty()) std::cout << ", " << p.range;
+          std::cout << ")  " << p.doc << '\n';
+        }
+      }
+    } else {
+      std::cout << "(no scenes in this build)\n";
+    }
+    state.exit_code = 0;
+  });
+}
+
+}  // namespace wb

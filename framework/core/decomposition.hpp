@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// The result of one decomposition h = h_M + h_I [Donner2018 eq. 5] with its status.
+
+#include <string>
+
+#include "framework/core/types.hpp"
+
+namespace wb {
+
+/// Outcome of a decomposition (SPEC §2). Numerical trouble is a status, never an exception.
+enum class Status {
+  kOk,             ///< h_M, h_I valid
+  kNotApplicable,  ///< the method does not apply to this problem (message says why)
+  kFailed,         ///< the method applies but did not produce a certified answer
+};
+
+/// Text form used in JSON and the database: "ok", "not_applicable", "failed".
+const char* StatusName(Status status);
+
+/// Caller-owned output of `Method::Decompose`. Storage is sized once by `Method::Prepare`, so a
+/// decomposition that succeeds performs no heap allocation.
+struct Decomposition {
+  Wrenches h_M;  ///< manipulation wrench per effector, 6 × n [Donner2018 eq. 5]
+  Wrenches h_I;  ///< internal wrench per effector, 6 × n, G h_I = 0 [Donner2018 eq. 6]
+  Status status = Status::kOk;
+  std::string message;  ///< why, when status ≠ ok (written only on failure paths)
+
+  // Certificates of iterative methods; zero for closed-form ones.
+  int iterations = 0;            ///< solver iterations
+  double primal_residual = 0.0;  ///< ‖G h_M − G h‖∞ and cone infeasibility
+  double dual_residual = 0.0;    ///< KKT stationarity residual
+  double duality_gap = 0.0;      ///< relative duality gap
+
+  /// Method-specific extra outputs (e.g. virtual-linkage tensions); meaning in MethodInfo.
+  Eigen::VectorXd auxiliary;
+
+  /// Sizes h_M, h_I to 6 × n and reserves the message buffer. May allocate.
+  void Resize(Eigen::Index n) {
+    h_M.setZero(6, n);
+    h_I.setZero(6, n);
+    message.reserve(256);
+  }
+  /// Marks the result with a non-ok status and a reason.
+  void Fail(Status s, const std::string& why) {
+    status = s;
+    message = why;
+  }
+};
+
+}  // namespace wb

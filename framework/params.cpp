@@ -1,0 +1,290 @@
+#include "framework/params.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+namespace wb {
+namespace {
+
+std::string FormatReal(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  // Shortest round-trip representation would be nicer; %.17g is exact and stable.
+  std::string s = out.str();
+  std::ostringstream shorter;
+  shorter.precision(15);
+  shorter << v;
+  if (std::strtod(shorter.str().c_str(), nullptr) == v) s = shorter.str();
+  return s;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+bool ParseReal(const std::string& text, double* out) {
+  const std::string t = Trim(text);
+  if (t.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size()) return false;
+  *out = v;
+  return true;
+}
+
+const char* TypeName(const ParamValue& v) {
+  switch (v.index()) {
+    case 0:
+      return "bool";
+    case 1:
+      return "integer";
+    case 2:
+      return "real";
+    case 3:
+      return "string";
+    default:
+      return "list";
+  }
+}
+
+class Binder final : public ParamVisitor {
+ public:
+  Binder(const ParamValues& values, std::string prefix, IssueCollector* issues)
+      : values_(values), prefix_(std::move(prefix)), issues_(issues) {}
+
+  void Real(const char* name, double* value, const char*, const char*, double min,
+            double max) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    double x = 0.0;
+    if (const auto* d = std::get_if<double>(&v->value)) {
+      x = *d;
+    } else if (const auto* i = std::get_if<long long>(&v->value)) {
+      x = static_cast<double>(*i);
+    } else {
+      return Wrong(*v, name, "a real number");
+    }
+    if (!std::isfinite(x) || x < min || x > max) {
+      return Bad(*v, name,
+                 "value " + FormatReal(x) + " is outside [" + FormatReal(min) + ", " +
+                     FormatReal(max) + "]");
+    }
+    *value = x;
+  }
+
+  void Integer(const char* name, int* value, const char*, int min, int max) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    long long x = 0;
+    if (const auto* i = std::get_if<long long>(&v->value)) {
+      x = *i;
+    } else if (const auto* d = std::get_if<double>(&v->value);
+               d != nullptr && std::floor(*d) == *d && std::abs(*d) < 1e15) {
+      x = static_cast<long long>(*d);
+    } else {
+      return Wrong(*v, name, "an integer");
+    }
+    if (x < min || x > max) {
+      return Bad(*v, name,
+                 "value " + std::to_string(x) + " is outside [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
+    }
+    *value = static_cast<int>(x);
+  }
+
+  void Flag(const char* name, bool* value, const char*) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    if (const auto* b = std::get_if<bool>(&v->value)) {
+      *value = *b;
+    } else {
+      Wrong(*v, name, "true or false");
+    }
+  }
+
+  void Choice(const char* name, std::string* value, const char*, const char* choices) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    const auto* s = std::get_if<std::string>(&v->value);
+    if (s == nullptr) return Wrong(*v, name, std::string("one of ") + choices);
+    if (choices[0] != '\0') {
+      std::stringstream list(choices);
+      std::string item;
+      bool found = false;
+      while (std::getline(list, item, '|')) found = found || item == *s;
+      if (!found) return Bad(*v, name, "'" + *s + "' is not one of " + choices);
+    }
+    *value = *s;
+  }
+
+  void RealList(const char* name, std::vector<double>* value, const char*, const char*) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    if (const auto* list = std::get_if<std::vector<double>>(&v->value)) {
+      for (double x : *list) {
+        if (!std::isfinite(x)) return Bad(*v, name, "list holds a non-finite number");
+      }
+      *value = *list;
+    } else if (const auto* d = std::get_if<double>(&v->value)) {
+      *value = {*d};
+    } else if (const auto* i = std::get_if<long long>(&v->value)) {
+      *value = {static_cast<double>(*i)};
+    } else {
+      Wrong(*v, name, "a list of real numbers");
+    }
+  }
+
+  const std::set<std::string>& seen() const { return seen_; }
+
+ private:
+  const SourcedValue* Find(const char* name) {
+    seen_.insert(name);
+    const auto it = values_.find(name);
+    return it == values_.end() ? nullptr : &it->second;
+  }
+  void Wrong(const SourcedValue& v, const char* name, const std::string& expected) {
+    Bad(v, name, std::string("expected ") + expected + ", got " + TypeName(v.value) + " " +
+                     FormatParamValue(v.value));
+  }
+  void Bad(const SourcedValue& v, const char* name, const std::string& message) {
+    issues_->Add(InputIssue{v.file, v.line, v.column, prefix_ + name, message, {}});
+  }
+
+  const ParamValues& values_;
+  std::string prefix_;
+  IssueCollector* issues_;
+  std::set<std::string> seen_;
+};
+
+class Describer final : public ParamVisitor {
+ public:
+  void Real(const char* name, double* value, const char* doc, const char* unit, double min,
+            double max) override {
+    docs.push_back({name, "real", FormatReal(*value), doc, unit,
+                    "[" + FormatReal(min) + ", " + FormatReal(max) + "]"});
+  }
+  void Integer(const char* name, int* value, const char* doc, int min, int max) override {
+    docs.push_back({name, "integer", std::to_string(*value), doc, "",
+                    "[" + std::to_string(min) + ", " + std::to_string(max) + "]"});
+  }
+  void Flag(const char* name, bool* value, const char* doc) override {
+    docs.push_back({name, "bool", *value ? "true" : "false", doc, "", "true|false"});
+  }
+  void Choice(const char* name, std::string* value, const char* doc,
+              const char* choices) override {
+    docs.push_back({name, "choice", *value, doc, "", choices});
+  }
+  void RealList(const char* name, std::vector<double>* value, const char* doc,
+                const char* unit) override {
+    docs.push_back({name, "real list", FormatParamValue(*value), doc, unit, ""});
+  }
+  std::vector<ParamDoc> docs;
+};
+
+}  // namespace
+
+std::pair<std::string, std::string> SplitAssignment(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("'" + text + "' is not of the form key=value", {}, "e.g. --param w=0.5");
+  }
+  return {Trim(text.substr(0, eq)), Trim(text.substr(eq + 1))};
+}
+
+SourcedValue ParseCommandLineValue(const std::string& raw) {
+  const std::string text = Trim(raw);
+  SourcedValue out;
+  if (text == "true" || text == "false") {
+    out.value = text == "true";
+    return out;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const long long i = std::strtoll(text.c_str(), &end, 10);
+  if (!text.empty() && end == text.c_str() + text.size() && errno == 0) {
+    out.value = i;
+    return out;
+  }
+  double d = 0.0;
+  if (ParseReal(text, &d)) {
+    out.value = d;
+    return out;
+  }
+  std::string body = text;
+  const bool bracketed = body.size() >= 2 && body.front() == '[' && body.back() == ']';
+  if (bracketed) body = body.substr(1, body.size() - 2);
+  if (bracketed || body.find(',') != std::string::npos) {
+    std::vector<double> list;
+    std::stringstream items(body);
+    std::string item;
+    bool ok = true;
+    while (std::getline(items, item, ',')) {
+      double x = 0.0;
+      if (!ParseReal(item, &x)) {
+        ok = false;
+        break;
+      }
+      list.push_back(x);
+    }
+    if (ok) {
+      out.value = list;
+      return out;
+    }
+  }
+  out.value = text;
+  return out;
+}
+
+std::string FormatParamValue(const ParamValue& value) {
+  struct Formatter {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(long long i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return FormatReal(d); }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(const std::vector<double>& list) const {
+      std::string s = "[";
+      for (size_t k = 0; k < list.size(); ++k) {
+        if (k > 0) s += ", ";
+        s += FormatReal(list[k]);
+      }
+      return s + "]";
+    }
+  };
+  return std::visit(Formatter{}, value);
+}
+
+void ApplyParamValues(const ParamValues& values, const std::string& key_prefix,
+                      IssueCollector* issues, const std::function<void(ParamVisitor&)>& visit) {
+  Binder binder(values, key_prefix, issues);
+  visit(binder);
+  for (const auto& [key, v] : values) {
+    if (binder.seen().count(key) == 0) {
+      std::string known;
+      for (const auto& name : binder.seen()) known += (known.empty() ? "" : ", ") + name;
+      issues->Add(InputIssue{v.file, v.line, v.column, key_prefix + key, "unknown parameter",
+                             known.empty() ? "this takes no parameters" : "known: " + known});
+    }
+  }
+}
+
+std::vector<ParamDoc> DescribeParams(const std::function<void(ParamVisitor&)>& visit) {
+  Describer d;
+  visit(d);
+  return d.docs;
+}
+
+std::map<std::string, std::string> EffectiveParams(
+    const std::function<void(ParamVisitor&)>& visit) {
+  std::map<std::string, std::string> out;
+  for (const auto& doc : DescribeParams(visit)) out[doc.name] = doc.default_value;
+  return out;
+}
+
+}  // namespace wb

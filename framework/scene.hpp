@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// The scene plug-in interface (SPEC §5, ARCHITECTURE.md "Plug-ins"). A scene simulates (in
+/// Bullet, double precision, fixed step) or constructs a series of samples, each a Problem as a
+/// sensor would measure it plus the ground truth known by construction. The framework records
+/// the samples first and runs methods on them afterwards, so timings never include the physics.
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/core/problem.hpp"
+#include "framework/params.hpp"
+
+namespace wb {
+
+/// One recorded sample: what the methods see, and the truth they are judged against.
+struct Sample {
+  double time_s = 0.0;  ///< simulation time [s]
+  Problem problem;      ///< positions, measured wrenches, inertias, commanded accelerations, twist
+  double F_I_truth = std::numeric_limits<double>::quiet_NaN();  ///< true F_I [N], NaN if undefined
+  double T_I_truth = std::numeric_limits<double>::quiet_NaN();  ///< true T_I [N m], NaN if undefined
+  Wrenches h_I_truth;  ///< true internal wrench per effector (6 × n), empty where undefined
+};
+
+/// Receives samples in time order. Returning false stops the recording early (e.g. on Ctrl-C).
+using SampleSink = std::function<bool(const Sample&)>;
+
+/// Static description of a scene.
+struct SceneInfo {
+  std::string id;                      ///< catalogue id, e.g. "walker"
+  std::string display_name;            ///< e.g. "Mobility-assistance walker"
+  std::string citation;                ///< e.g. "Donner2018 Sec. V-A, Fig. 9-11"
+  std::string summary;                 ///< one sentence
+  std::string truth;                   ///< how the ground truth is known, in one sentence
+  std::vector<std::string> scenarios;  ///< e.g. {"turning", "obstacle"}; empty if none
+  bool time_series = true;  ///< consecutive samples are a trajectory (warm starts apply)
+};
+
+/// Base class of every scene.
+class Scene {
+ public:
+  /// Constructs with static info.
+  explicit Scene(SceneInfo info) : info_(std::move(info)) {}
+  virtual ~Scene() = default;
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  /// Static info.
+  const SceneInfo& info() const { return info_; }
+  /// The scenario this instance runs ("" when the scene has none).
+  virtual std::string scenario() const { return {}; }
+  /// Lists the scene's parameters (current values are the effective ones).
+  virtual void VisitParams(ParamVisitor& visitor) { (void)visitor; }
+  /// Effective parameters, formatted, keyed by name.
+  std::map<std::string, std::string> EffectiveParams() {
+    return wb::EffectiveParams([this](ParamVisitor& v) { VisitParams(v); });
+  }
+  /// Simulates and streams every sample to `sink`. Deterministic: the same parameters and seed
+  /// give bit-identical samples. Returns the number of samples delivered.
+  virtual std::int64_t Record(std::uint64_t seed, const SampleSink& sink) = 0;
+
+ private:
+  SceneInfo info_;
+};
+
+/// One scene catalogue row.
+struct SceneEntry {
+  SceneInfo info;
+  /// Parameters with defaults and docs.
+  std::function<std::vector<ParamDoc>()> describe;
+  /// Creates the scene with `values` bound onto its defaults; throws InputError.
+  std::function<std::unique_ptr<Scene>(const ParamValues& values, const std::string& key_prefix)>
+      create;
+};
+
+/// A list of scenes; the runner takes one as an argument so tests can inject fakes.
+using SceneCatalog = std::vector<SceneEntry>;
+
+/// Every built-in scene (defined in scenes/catalog.cpp).
+const SceneCatalog& BuiltinScenes();
+
+/// The entry with `id`, or nullptr.
+const SceneEntry* FindScene(const SceneCatalog& catalog, const std::string& id);
+
+/// Builds a row for a scene type S with `static SceneInfo StaticInfo()`, a `Params` struct with
+/// `void Visit(ParamVisitor&)`, and a constructor `S(const Params&)` (throws InputError).
+template <class S>
+SceneEntry MakeSceneEntry() {
+  SceneEntry e;
+  e.info = S::StaticInfo();
+  e.describe = [] {
+    typename S::Params p;
+    return DescribeParams([&p](ParamVisitor& v) { p.Visit(v); });
+  };
+  e.create = [](const ParamValues& values, const std::string& key_prefix) {
+    typename S::Params p;
+    IssueCollector issues;
+    ApplyParamValues(values, key_prefix, &issues, [&p](ParamVisitor& v) { p.Visit(v); });
+    issues.ThrowIfAny();
+    return std::unique_ptr<Scene>(std::make_unique<S>(p));
+  };
+  return e;
+}
+
+}  // namespace wb

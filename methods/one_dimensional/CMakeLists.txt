@@ -1,0 +1,2 @@
+add_library(wb_method_one_dimensional STATIC groten_1d.cpp )
+target_link_libraries(wb_method_one_dimensional PUBLIC wb_framework)

@@ -1,0 +1,2 @@
+add_library(wb_method_point_mass STATIC point_mass.cpp )
+target_link_libraries(wb_method_point_mass PUBLIC wb_framework)

@@ -1,0 +1,2 @@
+add_library(wb_test_support STATIC allocation_counter.cpp canonical_problems.cpp invariants.cpp)
+target_link_libraries(wb_test_support PUBLIC wb_framework GTest::gtest)
