@@ -8,7 +8,7 @@
 namespace wb {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 double Number(const json& v, const std::string& where) {
   if (!v.is_number()) throw InputError("expected a number", where);
@@ -66,7 +66,7 @@ json Real(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 ProblemLine ParseProblemLine(const std::string& text) {
   json doc;
   try {
-    doc = json::parse(text);
+    doc = nlohmann::ordered_json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(std::string("malformed JSON: ") + e.what());
   }

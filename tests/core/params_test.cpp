@@ -1,0 +1,75 @@
+#include "framework/params.hpp"
+
+#include <gtest/gtest.h>
+
+namespace wb {
+namespace {
+
+struct Example {
+  double w = 0.5;
+  int s = 0;
+  bool flag = false;
+  std::string backend = "ipm";
+  std::vector<double> list;
+  void Visit(ParamVisitor& v) {
+    v.Real("w", &w, "weight", "", 0.0, 0.999);
+    v.Integer("s", &s, "selector", 0, 1);
+    v.Flag("flag", &flag, "a flag");
+    v.Choice("backend", &backend, "solver", "ipm|ipopt");
+    v.RealList("list", &list, "values", "kg");
+  }
+};
+
+ParamValues FromCommandLine(std::initializer_list<std::string> items) {
+  ParamValues out;
+  for (const auto& item : items) {
+    const auto [k, v] = SplitAssignment(item);
+    out[k] = ParseCommandLineValue(v);
+  }
+  return out;
+}
+
+TEST(ParamsTest, BindsValues) {
+  Example e;
+  IssueCollector issues;
+  ApplyParamValues(FromCommandLine({"w=0.25", "s=1", "flag=true", "backend=ipopt", "list=[1,2.5]"}),
+                   "", &issues, [&](ParamVisitor& v) { e.Visit(v); });
+  EXPECT_TRUE(issues.empty());
+  EXPECT_DOUBLE_EQ(e.w, 0.25);
+  EXPECT_EQ(e.s, 1);
+  EXPECT_TRUE(e.flag);
+  EXPECT_EQ(e.backend, "ipopt");
+  EXPECT_EQ(e.list, (std::vector<double>{1, 2.5}));
+}
+
+TEST(ParamsTest, ReportsEveryProblemAtOnce) {
+  Example e;
+  IssueCollector issues;
+  ApplyParamValues(FromCommandLine({"w=2", "s=x", "backend=cvx", "typo=1"}), "methods[0].", &issues,
+                   [&](ParamVisitor& v) { e.Visit(v); });
+  ASSERT_EQ(issues.issues().size(), 4u);
+  std::string all;
+  for (const auto& i : issues.issues()) all += i.ToString() + "\n";
+  EXPECT_NE(all.find("methods[0].w: value 2 is outside [0, 0.999]"), std::string::npos) << all;
+  EXPECT_NE(all.find("methods[0].s: expected an integer"), std::string::npos) << all;
+  EXPECT_NE(all.find("'cvx' is not one of ipm|ipopt"), std::string::npos) << all;
+  EXPECT_NE(all.find("methods[0].typo: unknown parameter"), std::string::npos) << all;
+  EXPECT_DOUBLE_EQ(e.w, 0.5);  // untouched on error
+}
+
+TEST(ParamsTest, DescribesDefaults) {
+  Example e;
+  const auto docs = DescribeParams([&](ParamVisitor& v) { e.Visit(v); });
+  ASSERT_EQ(docs.size(), 5u);
+  EXPECT_EQ(docs[0].name, "w");
+  EXPECT_EQ(docs[0].default_value, "0.5");
+  EXPECT_EQ(docs[3].range, "ipm|ipopt");
+  EXPECT_EQ(docs[4].unit, "kg");
+}
+
+TEST(ParamsTest, RejectsAssignmentWithoutEquals) {
+  EXPECT_THROW(SplitAssignment("w0.5"), InputError);
+}
+
+}  // namespace
+}  // namespace wb

@@ -1,0 +1,148 @@
+/// \file
+/// The conformance suite: every available method of the catalogue on the canonical problems
+/// (ARCHITECTURE.md "Tests"). Checks G h_M = G h, G h_I = 0, h_M + h_I = h, determinism,
+/// effector permutation, rotation of {o} (where the method claims it), and no heap use in
+/// Decompose (where claimed). A method that does not apply must say so with a message.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "framework/catalog.hpp"
+#include "tests/support/allocation_counter.hpp"
+#include "tests/support/canonical_problems.hpp"
+#include "tests/support/invariants.hpp"
+
+namespace wb {
+namespace {
+
+constexpr std::uint64_t kSeed = 2018;
+
+std::vector<std::string> AvailableMethodIds() {
+  std::vector<std::string> ids;
+  for (const auto& entry : BuiltinMethods()) {
+    if (entry.available) ids.push_back(entry.info.id);
+  }
+  return ids;
+}
+
+class ConformanceTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<Method> Make() const { return CreateMethod(BuiltinMethods(), GetParam(), {}); }
+};
+
+TEST_P(ConformanceTest, InvariantsHoldOrStatusExplains) {
+  auto method = Make();
+  int ok = 0;
+  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+    Decomposition d;
+    const Status status = method->Decompose(p, &d);
+    if (status == Status::kOk) {
+      ++ok;
+      EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d)) << GetParam() << " on " << name;
+    } else {
+      EXPECT_FALSE(d.message.empty()) << GetParam() << " on " << name << ": status without reason";
+    }
+  }
+  // Every method applies to at least one canonical problem (the set spans 1-D, planar, 3-D,
+  // with and without dynamics).
+  EXPECT_GT(ok, 0) << GetParam();
+}
+
+TEST_P(ConformanceTest, Deterministic) {
+  auto a = Make();
+  auto b = Make();
+  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+    Decomposition da, db, da2;
+    a->Decompose(p, &da);
+    b->Decompose(p, &db);
+    a->Decompose(p, &da2);
+    EXPECT_EQ(da.status, db.status) << name;
+    if (da.status != Status::kOk) continue;
+    EXPECT_TRUE(da.h_M == db.h_M) << GetParam() << " on " << name << ": two instances differ";
+    EXPECT_TRUE(da.h_M == da2.h_M) << GetParam() << " on " << name << ": repeated call differs";
+  }
+}
+
+TEST_P(ConformanceTest, EffectorPermutation) {
+  auto method = Make();
+  if (!method->info().capabilities.permutation_invariant) {
+    GTEST_SKIP() << GetParam() << ": " << method->info().invariance_note;
+  }
+  std::mt19937_64 rng(kSeed);
+  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+    std::vector<int> perm(static_cast<size_t>(p.n()));
+    for (size_t k = 0; k < perm.size(); ++k) perm[k] = static_cast<int>(perm.size() - 1 - k);
+    const Problem q = testing::Permuted(p, perm);
+    Decomposition dp, dq;
+    method->Decompose(p, &dp);
+    method->Decompose(q, &dq);
+    ASSERT_EQ(dp.status, dq.status) << name;
+    if (dp.status != Status::kOk) continue;
+    Wrenches expected(6, p.n());
+    for (size_t k = 0; k < perm.size(); ++k) expected.col(static_cast<Eigen::Index>(k)) = dp.h_M.col(perm[k]);
+    // Sums are accumulated in another order: a few ulps of the wrench scale.
+    EXPECT_LT(testing::RelativeDifference(dq.h_M, expected, testing::WrenchScale(p)), 1e-9)
+        << GetParam() << " on " << name;
+  }
+}
+
+TEST_P(ConformanceTest, RotationOfObjectFrame) {
+  auto method = Make();
+  if (!method->info().capabilities.rotation_invariant) {
+    GTEST_SKIP() << GetParam() << ": " << method->info().invariance_note;
+  }
+  std::mt19937_64 rng(kSeed + 1);
+  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+    const Matrix3d R = testing::RandomRotation(rng);
+    const Problem q = testing::Rotated(p, R);
+    Decomposition dp, dq;
+    method->Decompose(p, &dp);
+    method->Decompose(q, &dq);
+    if (dp.status != Status::kOk || dq.status != Status::kOk) {
+      // Methods restricted to special geometry (e.g. planar) may only apply in one frame.
+      continue;
+    }
+    Wrenches expected(6, p.n());
+    expected.topRows<3>() = R * dp.h_M.topRows<3>();
+    expected.bottomRows<3>() = R * dp.h_M.bottomRows<3>();
+    // Iterative methods are compared to their own tolerance; closed-form ones to round-off.
+    const double tol = method->info().capabilities.iterative ? 1e-6 : 1e-9;
+    EXPECT_LT(testing::RelativeDifference(dq.h_M, expected, testing::WrenchScale(p)), tol)
+        << GetParam() << " on " << name;
+  }
+}
+
+TEST_P(ConformanceTest, NoHeapUseInDecompose) {
+  auto method = Make();
+  if (!method->info().capabilities.allocation_free) {
+    GTEST_SKIP() << GetParam() << " does not claim to be allocation-free";
+  }
+  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+    Decomposition d;
+    d.Resize(p.n());
+    method->Prepare(p.n());
+    if (method->Decompose(p, &d) != Status::kOk) continue;  // failure paths may allocate a message
+    Eigen::internal::set_is_malloc_allowed(false);
+    testing::AllocationScope scope;
+    method->Decompose(p, &d);
+    const std::size_t allocations = scope.count();
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(allocations, 0u) << GetParam() << " on " << name;
+  }
+}
+
+TEST_P(ConformanceTest, RejectsNonFiniteInput) {
+  auto method = Make();
+  Problem p = testing::DonnerFig2(2, 0);
+  p.h(0, 1) = std::numeric_limits<double>::quiet_NaN();
+  Decomposition d;
+  EXPECT_NE(method->Decompose(p, &d), Status::kOk);
+  EXPECT_FALSE(d.message.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, ConformanceTest, ::testing::ValuesIn(AvailableMethodIds()),
+                         [](const auto& test_info) { return test_info.param; });
+
+}  // namespace
+}  // namespace wb
