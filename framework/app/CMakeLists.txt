@@ -8,3 +8,5 @@ target_compile_definitions(wb_app PRIVATE WB_VERSION="${PROJECT_VERSION}"
                            WB_GIT_COMMIT="${WB_GIT_COMMIT}")
 add_executable(bench main.cpp)
 target_link_libraries(bench PRIVATE wb_app)
+# `build/<preset>/bench`, as the README says.
+set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -60,11 +60,11 @@ int RunDecompose(const DecomposeOptions& opt) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank line
     ProblemLine parsed;
+    parsed.id_json = "null";
     try {
-      parsed = ParseProblemLine(line);
+      ParseProblemLine(line, &parsed);
     } catch (const InputError& e) {
-      *out << FormatErrorLine(parsed.id_json.empty() ? "null" : parsed.id_json, line_number, e.what())
-           << '\n';
+      *out << FormatErrorLine(parsed.id_json, line_number, e.what()) << '\n';
       ++failures;
       continue;
     }

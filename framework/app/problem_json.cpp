@@ -63,15 +63,15 @@ json Real(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 }  // namespace
 
-ProblemLine ParseProblemLine(const std::string& text) {
+void ParseProblemLine(const std::string& text, ProblemLine* line) {
   json doc;
   try {
     doc = nlohmann::ordered_json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range on overflow
     throw InputError(std::string("malformed JSON: ") + e.what());
   }
   if (!doc.is_object()) throw InputError("expected a JSON object");
-  ProblemLine out;
+  ProblemLine& out = *line;
   out.id_json = doc.contains("id") ? doc["id"].dump() : "null";
   RejectUnknownKeys(doc, {"id", "effectors", "object"}, "");
   if (!doc.contains("effectors")) throw InputError("missing key", "effectors");
@@ -135,7 +135,6 @@ ProblemLine ParseProblemLine(const std::string& text) {
       p.has_twist = true;
     }
   }
-  return out;
 }
 
 std::string FormatResultLine(const std::string& id_json, const std::string& method_id,

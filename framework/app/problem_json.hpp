@@ -23,8 +23,9 @@ struct ProblemLine {
 ///   "object": {"linear_velocity": [3], "angular_velocity": [3]}}`.
 /// "torque" defaults to zero; the dynamic fields are optional but all-or-none across effectors.
 /// Throws InputError (message without the line number) on malformed JSON, unknown keys, wrong
-/// types or lengths, and non-finite numbers.
-ProblemLine ParseProblemLine(const std::string& text);
+/// types or lengths, and non-finite numbers; `line->id_json` is set as soon as the id is known,
+/// so error lines can echo it.
+void ParseProblemLine(const std::string& text, ProblemLine* line);
 
 /// Writes the result line of SPEC §6 (no trailing newline).
 std::string FormatResultLine(const std::string& id_json, const std::string& method_id,

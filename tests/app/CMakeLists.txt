@@ -1,0 +1,3 @@
+wb_add_gtest(decompose_cli_test SOURCES decompose_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(decompose_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE:bench>")
+add_dependencies(decompose_cli_test bench)
