@@ -3,12 +3,14 @@
 /// Donner2018's comparison followed by the others.
 
 #include "framework/catalog.hpp"
+#include "methods/erhart_hirche/erhart_hirche.hpp"
 #include "methods/one_dimensional/groten_1d.hpp"
 #include "methods/point_mass/point_mass.hpp"
 #include "methods/pseudoinverse/gm_plus.hpp"
 #include "methods/pseudoinverse/inertia_weighted.hpp"
 #include "methods/pseudoinverse/nonsqueezing.hpp"
 #include "methods/pseudoinverse/pinv.hpp"
+#include "methods/virtual_linkage/virtual_linkage.hpp"
 
 namespace wb {
 
@@ -18,8 +20,10 @@ const MethodCatalog& BuiltinMethods() {
     c.push_back(MakeMethodEntry<PointMassMethod>());
     c.push_back(MakeMethodEntry<PinvMethod>());
     c.push_back(MakeMethodEntry<NonsqueezingMethod>());
+    c.push_back(MakeMethodEntry<VirtualLinkageMethod>());
     c.push_back(MakeMethodEntry<GmPlusMethod>());
     c.push_back(MakeMethodEntry<InertiaWeightedMethod>());
+    c.push_back(MakeMethodEntry<ErhartHircheMethod>());
     c.push_back(MakeMethodEntry<Groten1dMethod>());
     return c;
   }();

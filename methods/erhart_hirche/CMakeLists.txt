@@ -1,0 +1,2 @@
+add_library(wb_method_erhart_hirche STATIC erhart_hirche.cpp)
+target_link_libraries(wb_method_erhart_hirche PUBLIC wb_framework)

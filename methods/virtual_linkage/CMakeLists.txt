@@ -1,0 +1,2 @@
+add_library(wb_method_virtual_linkage STATIC virtual_linkage.cpp)
+target_link_libraries(wb_method_virtual_linkage PUBLIC wb_framework)

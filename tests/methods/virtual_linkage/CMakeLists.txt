@@ -1,0 +1,1 @@
+wb_add_gtest(virtual_linkage_test SOURCES virtual_linkage_test.cpp LIBS wb_method_virtual_linkage)
