@@ -3,6 +3,7 @@
 /// Donner2018's comparison followed by the others.
 
 #include "framework/catalog.hpp"
+#include "methods/beam2d/beam2d.hpp"
 #include "methods/erhart_hirche/erhart_hirche.hpp"
 #include "methods/one_dimensional/groten_1d.hpp"
 #include "methods/point_mass/point_mass.hpp"
@@ -24,6 +25,7 @@ const MethodCatalog& BuiltinMethods() {
     c.push_back(MakeMethodEntry<GmPlusMethod>());
     c.push_back(MakeMethodEntry<InertiaWeightedMethod>());
     c.push_back(MakeMethodEntry<ErhartHircheMethod>());
+    c.push_back(MakeMethodEntry<Beam2dMethod>());
     c.push_back(MakeMethodEntry<Groten1dMethod>());
     return c;
   }();

@@ -1,0 +1,163 @@
+/// \file
+/// `beam2d` (pTtTC) against `opt` with s = 0, w = 0.999999 [Donner2018 Sec. III-C: "the solution
+/// for s = 0 and w → 1 can be found analytically"] on seeded random planar instances covering
+/// every case of the derivation in beam2d.hpp.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "framework/catalog.hpp"
+#include "framework/core/measures.hpp"
+#include "methods/beam2d/beam2d.hpp"
+#include "methods/optimization/opt_method.hpp"
+#include "tests/methods/beam2d/beam2d_instances.hpp"
+#include "tests/support/invariants.hpp"
+
+namespace wb {
+namespace {
+
+constexpr std::uint64_t kSeed = 20181017;
+constexpr int kInstances = 1200;
+
+double SumForceNorms(const Wrenches& h) { return h.topRows<3>().colwise().norm().sum(); }
+double SumTorqueNorms(const Wrenches& h) { return h.bottomRows<3>().colwise().norm().sum(); }
+
+TEST(Beam2dVersusOpt, EqualsOptNearWEqualOneOnEveryCase) {
+  ParamValues values;
+  values["s"] = ParseCommandLineValue("0");
+  values["w"] = ParseCommandLineValue("0.999999");
+  std::unique_ptr<Method> opt = CreateMethod(BuiltinMethods(), "opt", values);
+  // Reference when the default backend does not certify an instance (counted and printed).
+  // (Constructed directly: the catalogue's Choice parser splits on '|' while opt lists its
+  // backends comma-separated, so backend=ipopt is rejected through CreateMethod.)
+  OptMethod::Params ipopt_params;
+  ipopt_params.s = 0;
+  ipopt_params.w = 0.999999;
+  ipopt_params.backend = "ipopt";
+  auto opt_ipopt = std::make_unique<OptMethod>(ipopt_params);
+  int ipm_failures = 0, both_failed = 0;
+  Beam2dMethod beam{Beam2dMethod::Params{}};
+  std::array<int, 3> torque_cases{};
+  std::array<int, 3> force_cases{};
+  int eq24 = 0, no_torque_internal = 0, compared_full = 0, within = 0;
+  std::array<int, 3> outside_by_case{};
+  double worst = 0.0;
+  const std::vector<Problem> problems = testing::RandomPlanarProblems(kSeed, kInstances);
+  for (size_t k = 0; k < problems.size(); ++k) {
+    const Problem& p = problems[k];
+    SCOPED_TRACE("seed " + std::to_string(kSeed) + " instance " + std::to_string(k));
+    Decomposition d_beam, d_opt;
+    ASSERT_EQ(beam.Decompose(p, &d_beam), Status::kOk) << d_beam.message;
+    if (opt->Decompose(p, &d_opt) != Status::kOk) {
+      ++ipm_failures;
+      if (opt_ipopt->Decompose(p, &d_opt) != Status::kOk) {
+        ++both_failed;
+        continue;
+      }
+    }
+    const Beam2dCases c = beam.last_cases();
+    ++torque_cases[static_cast<size_t>(c.torque)];
+    ++force_cases[static_cast<size_t>(c.force)];
+    eq24 += c.donner_eq24 ? 1 : 0;
+    no_torque_internal += c.donner_no_torque_internal ? 1 : 0;
+    // Scale: the largest applied force or torque component (≥ 1).
+    const double scale = std::max(1.0, p.h.cwiseAbs().maxCoeff());
+    // Lexicographic objectives [Donner2018 eq. 17 as w → 1]: Σ|t_M,i| first, then Σ‖f_M,i‖.
+    const double t_beam = SumTorqueNorms(d_beam.h_M), t_opt = SumTorqueNorms(d_opt.h_M);
+    const double f_beam = SumForceNorms(d_beam.h_M), f_opt = SumForceNorms(d_opt.h_M);
+    // beam2d is never worse than opt at opt's own objective J(s = 0, w = 0.999999) (beam2d is the
+    // w → 1 limit, which differs from the w = 0.999999 optimum by O(1 − w) in J's units; 1e-9 of
+    // the scale covers that and opt's 1e-8 certificate slack on (18)–(21) times 1 − w).
+    const CostWeights weights{0, 0.999999};
+    const double j_beam = Cost(p.r, d_beam.h_M, weights);
+    const double j_opt = Cost(p.r, d_opt.h_M, weights);
+    EXPECT_LE(j_beam, j_opt + 1e-9 * scale);
+    // Torque objective to 1e-6 of the scale; force objective to 1e-4: in J it weighs 1 − w =
+    // 1e-6, so opt's relative gap tolerance leaves it loose by up to ~3e-5 N (measured).
+    EXPECT_NEAR(t_beam, t_opt, 1e-6 * scale);
+    EXPECT_NEAR(f_beam, f_opt, 1e-4 * scale);
+    // h_M itself: manipulation forces are unique in every case; torques unless shared (then
+    // only t_M,1 + t_M,2 is).
+    const double df = (d_beam.h_M.topRows<3>() - d_opt.h_M.topRows<3>()).cwiseAbs().maxCoeff();
+    double dt = 0.0;
+    if (c.torque == Beam2dTorqueCase::kSharedTorques) {
+      dt = std::abs(d_beam.h_M.row(5).sum() - d_opt.h_M.row(5).sum());
+    } else {
+      dt = (d_beam.h_M.bottomRows<3>() - d_opt.h_M.bottomRows<3>()).cwiseAbs().maxCoeff();
+      ++compared_full;
+    }
+    const double rel = std::max(df, dt) / scale;
+    worst = std::max(worst, rel);
+    within += rel <= 1e-6 ? 1 : 0;
+    if (rel > 1e-6) {
+      ++outside_by_case[static_cast<size_t>(c.force)];
+      // Outside 1e-6 only where opt's force objective is above beam2d's: the force term weighs
+      // 1 − w = 1e-6 in J, so opt's duality-gap tolerance leaves f_M loose along the flat
+      // direction of Σ‖f_M,i‖ on the line of optimal torque (see the report).
+      EXPECT_GE(j_opt, j_beam - 1e-12 * scale) << "h_M differs without opt being worse";
+    }
+    EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d_beam));
+  }
+  std::printf(
+      "beam2d vs opt(s=0, w=0.999999), seed %llu, %d instances: torque cases through-forces %d, "
+      "applied %d, shared %d; force cases along-resultant %d, reflected %d, boundary %d; "
+      "Donner eq. 24 %d, t_I = 0 sign case %d; full h_M compared %d; worst rel. diff %.3g; "
+      "ipm not ok (ipopt used) %d; h_M within 1e-6: %d (outside by force case %d/%d/%d)\n",
+      static_cast<unsigned long long>(kSeed), kInstances, torque_cases[0], torque_cases[1],
+      torque_cases[2], force_cases[0], force_cases[1], force_cases[2], eq24, no_torque_internal,
+      compared_full, worst, ipm_failures, within, outside_by_case[0], outside_by_case[1],
+      outside_by_case[2]);
+  std::printf("opt failed with both backends (skipped): %d\n", both_failed);
+  EXPECT_GE(kInstances - both_failed, 1000);
+  for (int count : torque_cases) EXPECT_GE(count, 20);
+  for (int count : force_cases) EXPECT_GE(count, 20);
+  EXPECT_GE(eq24, 20);
+  EXPECT_GE(no_torque_internal, 20);
+}
+
+}  // namespace
+}  // namespace wb
+namespace wb {
+namespace {
+// Diagnostic: WB_DEBUG_INSTANCE=k prints instance k with both opt backends and beam2d (costs,
+// plausibility, cases); WB_GAP, WB_ITER, WB_IPTOL tighten opt. Skipped otherwise.
+TEST(Beam2dVersusOpt, PrintInstance) {
+  const char* env = std::getenv("WB_DEBUG_INSTANCE");
+  if (env == nullptr) GTEST_SKIP();
+  const int k = std::atoi(env);
+  const std::vector<Problem> problems = testing::RandomPlanarProblems(kSeed, kInstances);
+  const Problem& p = problems[static_cast<size_t>(k)];
+  Beam2dMethod beam{Beam2dMethod::Params{}};
+  for (const char* be : {"ipm", "ipopt"}) {
+    OptMethod::Params op;
+    op.s = 0;
+    op.w = 0.999999;
+    op.backend = be;
+    if (std::getenv("WB_GAP")) op.gap_tolerance = op.feasibility_tolerance = std::atof(std::getenv("WB_GAP"));
+    if (std::getenv("WB_ITER")) op.max_iterations = std::atoi(std::getenv("WB_ITER"));
+    if (std::getenv("WB_IPTOL")) op.ipopt_tolerance = std::atof(std::getenv("WB_IPTOL"));
+    OptMethod opt(op);
+    Decomposition d_opt;
+    opt.Decompose(p, &d_opt);
+    std::printf("%s status %d %s\n", be, static_cast<int>(d_opt.status), d_opt.message.c_str());
+    std::cout << "opt h_M\n" << d_opt.h_M << "\n";
+    CostWeights cw{0, 0.999999};
+    std::printf("J opt %.12g  F %.12g T %.12g viol %.3g\n", Cost(p.r, d_opt.h_M, cw),
+                SumForceNorms(d_opt.h_M), SumTorqueNorms(d_opt.h_M),
+                PlausibilityViolation(p.r, p.h, d_opt.h_M));
+  }
+  Decomposition d_beam;
+  beam.Decompose(p, &d_beam);
+  std::cout << "r\n" << p.r << "\nh\n" << p.h << "\nbeam h_M\n" << d_beam.h_M << "\n";
+  CostWeights cw{0, 0.999999};
+  std::printf("J beam %.12g F %.12g T %.12g viol %.3g cases %d %d\n", Cost(p.r, d_beam.h_M, cw),
+              SumForceNorms(d_beam.h_M), SumTorqueNorms(d_beam.h_M),
+              PlausibilityViolation(p.r, p.h, d_beam.h_M), static_cast<int>(beam.last_cases().torque),
+              static_cast<int>(beam.last_cases().force));
+}
+}  // namespace
+}  // namespace wb
