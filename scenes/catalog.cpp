@@ -2,12 +2,14 @@
 /// The one explicit list of built-in scenes (ARCHITECTURE.md "Plug-ins").
 
 #include "framework/scene.hpp"
+#include "scenes/walker/walker_scene.hpp"
 
 namespace wb {
 
 const SceneCatalog& BuiltinScenes() {
   static const SceneCatalog catalog = [] {
     SceneCatalog c;
+    c.push_back(MakeSceneEntry<WalkerScene>());
     return c;
   }();
   return catalog;

@@ -1,0 +1,2 @@
+add_library(wb_scene_walker STATIC walker_scene.cpp)
+target_link_libraries(wb_scene_walker PUBLIC wb_framework PRIVATE wb_scene_bullet wb_scene_common)

@@ -1,0 +1,106 @@
+#pragma once
+/// \file
+/// `walker`: shared control of a mobility-assistance walker [Donner2018 Sec. V-A, Fig. 9–11].
+///
+/// Physics (Bullet, double precision, fixed step dt_s, gravity −9.81 m/s² along world z set
+/// explicitly; the walker moves in the floor plane, which carries its weight): a square walker
+/// of side `length_m` (l = 1 m), mass `mass_kg` (m_o = 25 kg) and yaw inertia `J_oz_kgm2`
+/// (4.17 kg m²) with viscous friction f_d = −d_p ṗ_o (`d_p_Ns_per_m`, 1 N s/m) and
+/// t_dz = −d_ω ω_oz (`d_omega_Nms`, 100 N m s) [Donner2018 Fig. 9]. It is nonholonomic: a
+/// wheel constraint at the CoM removes the lateral velocity (bullet::NonholonomicWheel), so
+/// the lateral speed in {o} stays at numerical zero.
+///
+/// Agents and sensors: agent 1 (human) holds a handle at r_1 = [−0.5 l 0 0] — an effector
+/// body of `human_mass_kg` joined by a constraint that locks the in-plane translation only, so
+/// it transmits a force and no torque (t_1 = 0 by construction). Agent 2 (the walker drive) acts
+/// at the CoM (r_2 = 0) through a drive body of `drive_mass_kg`, `drive_inertia_kgm2`; in
+/// `turning` its coupling locks the yaw only (a pure torque, f_2 = 0 by construction), in
+/// `obstacle` it also locks the in-plane translation (a force along x and a torque). The
+/// applied wrenches h_i are the couplings' btJointFeedback, transformed into {o}. Each effector
+/// feeds its own inertia forward, so h_i equals the commanded wrench up to m_i × (acceleration
+/// tracking error).
+///
+/// Control [Donner2018 Sec. V-A-1]: both agents run the same inverse dynamics + impedance
+/// controller on the desired trajectory (arc length s^d and heading θ^d):
+///   f_ox = m_o ṡ̇^d + d_p v_x + D (ṡ^d − v_x) + K (s^d − s),
+///   t_oz = J_oz θ̈^d + d_ω ω + D_θ (θ̇^d − ω) + K_θ (θ^d − θ),
+/// the lateral (centripetal) force being the wheel's. The wrench at the human point is the
+/// reduced Moore–Penrose inverse h_G†1 = G_1† h_o = G_1⁻¹ h_o, and all pure torque goes to the
+/// walker: f_1 = f_o, t_1 = 0, t_2 = t_o − r_1 × f_o. In `obstacle` the walker adds
+/// f_obs,2x = −k (1/C_obs − 1/C_max) C_obs⁻² ṗ_ox while C_obs < C_max and Ċ_obs < 0, with
+/// C_obs the distance from the walker's front (CoM + 0.5 l) to the obstacle at `obstacle_x_m`,
+/// C_max = `C_max_m` (2 m) and k = `obstacle_gain_Nm2s` (1 N m² s, the paper's implicit unit
+/// gain). Deviation: the paper does not print its desired trajectories or controller gains;
+/// ours are the parameters below.
+///
+/// Trajectories. `turning`: speed ramps to `speed_m_per_s` over `ramp_s`, the heading turns
+/// by `turn_angle_rad` between `turn_start_s` and `turn_start_s + turn_duration_s`, and the
+/// speed ramps down over the last `ramp_s`. `obstacle`: straight minimum-jerk move from x = 0
+/// to `goal_x_m` in `move_duration_s` (the human's plan p^d_o,1x), heading 0.
+///
+/// Ground truth. `turning`: h_I = 0, F_I = T_I = 0. Proof: f_2 = 0 and r_2 = 0 force
+/// f_M,2 = 0 and t_fM,2 = 0 by (19)–(20); t_1 = 0 forces t_M,1 = 0 by (21); G h_M = G h then
+/// fixes f_M,1 = f_1 and t_M,2 = t_o − r_1 × f_1 = t_2, so the plausible decomposition is
+/// unique and equals h [Donner2018 Def. 1, eq. 18–21]. `obstacle`: both forces lie on the
+/// x axis through both effectors (no torque, no lateral force: exact zeros, the motion stays
+/// on the x axis), a 1-D two-effector case whose unique plausible minimum-norm split is
+/// Donner2018 eq. 8 applied to the measured f_1x, f_2x; T_I = 0.
+///
+/// The scene has no randomness: the seed is ignored and every run is bit-identical.
+
+#include <string>
+
+#include "framework/scene.hpp"
+
+namespace wb {
+
+/// The walker scene (id "walker", scenarios "turning", "obstacle").
+class WalkerScene final : public Scene {
+ public:
+  /// Parameters (units in the names).
+  struct Params {
+    std::string scenario = "turning";  ///< "turning" or "obstacle"
+    double duration_s = 10.0;          ///< simulated time [s]
+    double dt_s = 0.001;               ///< physics step [s]
+    double sample_period_s = 0.01;     ///< time between recorded samples [s]
+    double length_m = 1.0;             ///< walker side l [m]
+    double mass_kg = 25.0;             ///< m_o [kg]
+    double J_oz_kgm2 = 4.17;           ///< yaw inertia [kg m²]
+    double d_p_Ns_per_m = 1.0;         ///< translational viscous friction [N s/m]
+    double d_omega_Nms = 100.0;        ///< rotational viscous friction [N m s]
+    double human_mass_kg = 2.0;        ///< apparent mass of the human's hand at the handle [kg]
+    double drive_mass_kg = 5.0;        ///< apparent mass of the drive [kg]
+    double drive_inertia_kgm2 = 0.5;   ///< apparent yaw inertia of the drive [kg m²]
+    double stiffness_N_per_m = 100.0;  ///< K, translational impedance stiffness [N/m]
+    double damping_Ns_per_m = 100.0;   ///< D, translational impedance damping [N s/m]
+    double rot_stiffness_Nm_per_rad = 100.0;     ///< K_θ [N m/rad]
+    double rot_damping_Nms_per_rad = 40.0;       ///< D_θ [N m s/rad]
+    double speed_m_per_s = 0.5;                  ///< turning: cruise speed [m/s]
+    double ramp_s = 2.0;                         ///< turning: speed ramp duration [s]
+    double turn_angle_rad = 1.5707963267948966;  ///< turning: heading change [rad]
+    double turn_start_s = 2.0;                   ///< turning: start of the turn [s]
+    double turn_duration_s = 5.0;                ///< turning: duration of the turn [s]
+    double goal_x_m = 3.0;                       ///< obstacle: the human's goal [m]
+    double move_duration_s = 4.0;                ///< obstacle: duration of the planned move [s]
+    double obstacle_x_m = 3.0;                   ///< obstacle: obstacle surface position [m]
+    double C_max_m = 2.0;                        ///< obstacle: activation distance [m]
+    double obstacle_gain_Nm2s = 1.0;             ///< obstacle: gain k of f_obs,2x [N m² s]
+
+    /// Lists the fields.
+    void Visit(ParamVisitor& v);
+  };
+
+  /// Static info for the catalogue.
+  static SceneInfo StaticInfo();
+  /// Validates the parameters (throws InputError).
+  explicit WalkerScene(const Params& params);
+
+  std::string scenario() const override { return params_.scenario; }
+  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
+  std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
+
+ private:
+  Params params_;
+};
+
+}  // namespace wb

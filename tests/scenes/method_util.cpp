@@ -1,0 +1,46 @@
+/// \file
+/// Method helpers for the scene tests (see method_util.hpp).
+
+#include "tests/scenes/method_util.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/scenes/scene_test_util.hpp"
+
+namespace wb::testing {
+
+std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sample>& samples,
+                                    const ParamValues& params) {
+  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), id, params);
+  std::vector<Disagreement> out;
+  out.reserve(samples.size());
+  Decomposition d;
+  for (const Sample& s : samples) {
+    d.status = Status::kOk;
+    const Status st = m->Decompose(s.problem, &d);
+    EXPECT_EQ(st, Status::kOk) << id << " at t = " << s.time_s << ": " << d.message;
+    out.push_back(ComputeDisagreement(s.problem.r, d.h_I));
+  }
+  return out;
+}
+
+bool MethodAvailable(const std::string& id) {
+  const MethodEntry* e = FindMethod(BuiltinMethods(), id);
+  return e != nullptr && e->available;
+}
+
+double MaxRelativeTruthError(const std::vector<Sample>& samples,
+                             const std::vector<Disagreement>& result) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const double scale = std::max(1.0, WrenchMagnitude(samples[k].problem));
+    worst = std::max(worst, std::abs(result[k].F_I - samples[k].F_I_truth) / scale);
+    worst = std::max(worst, std::abs(result[k].T_I - samples[k].T_I_truth) / scale);
+  }
+  return worst;
+}
+
+}  // namespace wb::testing
