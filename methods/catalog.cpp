@@ -11,6 +11,7 @@
 #include "methods/pseudoinverse/inertia_weighted.hpp"
 #include "methods/pseudoinverse/nonsqueezing.hpp"
 #include "methods/pseudoinverse/pinv.hpp"
+#include "methods/schmidts/schmidts.hpp"
 #include "methods/virtual_linkage/virtual_linkage.hpp"
 
 namespace wb {
@@ -26,6 +27,7 @@ const MethodCatalog& BuiltinMethods() {
     c.push_back(MakeMethodEntry<InertiaWeightedMethod>());
     c.push_back(MakeMethodEntry<ErhartHircheMethod>());
     c.push_back(MakeMethodEntry<Beam2dMethod>());
+    c.push_back(MakeMethodEntry<SchmidtsMethod>());
     c.push_back(MakeMethodEntry<Groten1dMethod>());
     return c;
   }();

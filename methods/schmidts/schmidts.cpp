@@ -1,0 +1,312 @@
+#include "methods/schmidts/schmidts.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "framework/core/grasp.hpp"
+#include "framework/core/skew.hpp"
+
+namespace wb {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+constexpr double kInfinity = 2e19;  // Ipopt's default nlp_upper_bound_inf is 1e19
+
+/// The NLP of schmidts.hpp: variables h_M (6n, effector-major), constraints 6 equalities then
+/// (19), (20), (21) per effector.
+class SchmidtsNlp final : public Ipopt::TNLP {
+ public:
+  SchmidtsNlp(const Problem& p, const std::vector<double>& start) : p_(p), start_(start) {
+    n_ = static_cast<Index>(p.n());
+    h_o_ = ObjectWrench(p.r, p.h);
+    for (Index i = 0; i < n_; ++i) s_.push_back(Skew(p.r.col(i)));
+  }
+
+  std::vector<double> x_best;  ///< final point
+  double objective = 0.0;      ///< h_Iᵀ h_I at the final point
+  Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = 6 * n_;
+    m = 6 + 3 * n_;
+    nnz_jac_g = 6 * 6 * n_ + 3 * n_ * 6;
+    nnz_h_lag = 21 * n_;  // lower triangle of each effector's 6 × 6 block
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index k = 0; k < n; ++k) {
+      x_l[k] = -kInfinity;
+      x_u[k] = kInfinity;
+    }
+    for (Index i = 0; i < n_; ++i) {
+      // A point ball (zero applied component) fixes the variables [SPEC §4].
+      if (p_.h.col(i).head<3>().squaredNorm() == 0.0) {
+        for (int k = 0; k < 3; ++k) x_l[6 * i + k] = x_u[6 * i + k] = 0.0;
+      }
+      if (p_.h.col(i).tail<3>().squaredNorm() == 0.0) {
+        for (int k = 3; k < 6; ++k) x_l[6 * i + k] = x_u[6 * i + k] = 0.0;
+      }
+    }
+    for (Index k = 0; k < 6; ++k) g_l[k] = g_u[k] = h_o_(k);  // [Donner2018 eq. 18]
+    for (Index k = 6; k < m; ++k) {
+      g_l[k] = -kInfinity;
+      g_u[k] = 0.0;
+    }
+    for (Index i = 0; i < n_; ++i) {
+      if (p_.r.col(i).squaredNorm() == 0.0) g_u[6 + 3 * i + 1] = kInfinity;  // (20) void
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
+    if (init_x) std::copy(start_.begin(), start_.begin() + n, x);
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    obj = 0.0;
+    for (Index k = 0; k < 6 * n_; ++k) {
+      const double e = p_.h(k % 6, k / 6) - x[k];
+      obj -= e * e;  // maximise h_Iᵀ h_I
+    }
+    return true;
+  }
+
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
+    for (Index k = 0; k < 6 * n_; ++k) grad[k] = 2.0 * (p_.h(k % 6, k / 6) - x[k]);
+    return true;
+  }
+
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    Vector6d sum = Vector6d::Zero();
+    for (Index i = 0; i < n_; ++i) {
+      const Eigen::Map<const Vector3d> f_m(x + 6 * i), t_m(x + 6 * i + 3);
+      const Vector3d f = p_.h.col(i).head<3>(), t = p_.h.col(i).tail<3>();
+      sum.head<3>() += f_m;
+      sum.tail<3>() += s_[static_cast<size_t>(i)] * f_m + t_m;
+      const Vector3d sf_m = s_[static_cast<size_t>(i)] * f_m;
+      const Vector3d sf = s_[static_cast<size_t>(i)] * f;
+      g[6 + 3 * i] = f_m.dot(f_m) - f.dot(f_m);      // [Donner2018 eq. 19]
+      g[6 + 3 * i + 1] = sf_m.dot(sf_m) - sf.dot(sf_m);  // [eq. 20]
+      g[6 + 3 * i + 2] = t_m.dot(t_m) - t.dot(t_m);  // [eq. 21]
+    }
+    for (Index k = 0; k < 6; ++k) g[k] = sum(k);
+    return true;
+  }
+
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* i_row, Index* j_col,
+                  Number* values) override {
+    Index e = 0;
+    if (values == nullptr) {
+      for (Index row = 0; row < 6; ++row) {
+        for (Index col = 0; col < 6 * n_; ++col, ++e) {
+          i_row[e] = row;
+          j_col[e] = col;
+        }
+      }
+      for (Index i = 0; i < n_; ++i) {
+        for (Index c = 0; c < 3; ++c) {
+          for (Index col = 0; col < 6; ++col, ++e) {
+            i_row[e] = 6 + 3 * i + c;
+            j_col[e] = 6 * i + col;
+          }
+        }
+      }
+      return true;
+    }
+    // Equalities: rows of G = [I 0; S(r_i) I] per effector block.
+    for (Index row = 0; row < 6; ++row) {
+      for (Index i = 0; i < n_; ++i) {
+        const Matrix6d gi = GraspBlock(p_.r.col(i));
+        for (Index col = 0; col < 6; ++col) values[row * 6 * n_ + 6 * i + col] = gi(row, col);
+      }
+    }
+    e = 36 * n_;
+    for (Index i = 0; i < n_; ++i) {
+      const Eigen::Map<const Vector3d> f_m(x + 6 * i), t_m(x + 6 * i + 3);
+      const Vector3d f = p_.h.col(i).head<3>(), t = p_.h.col(i).tail<3>();
+      const Matrix3d& s = s_[static_cast<size_t>(i)];
+      const Vector3d g19 = 2.0 * f_m - f;
+      const Vector3d g20 = s.transpose() * (2.0 * s * f_m - s * f);
+      const Vector3d g21 = 2.0 * t_m - t;
+      for (int k = 0; k < 3; ++k) values[e + k] = g19(k);
+      for (int k = 3; k < 6; ++k) values[e + k] = 0.0;
+      e += 6;
+      for (int k = 0; k < 3; ++k) values[e + k] = g20(k);
+      for (int k = 3; k < 6; ++k) values[e + k] = 0.0;
+      e += 6;
+      for (int k = 0; k < 3; ++k) values[e + k] = 0.0;
+      for (int k = 3; k < 6; ++k) values[e + k] = g21(k - 3);
+      e += 6;
+    }
+    return true;
+  }
+
+  bool eval_h(Index, const Number*, bool, Number obj_factor, Index, const Number* lambda, bool,
+              Index, Index* i_row, Index* j_col, Number* values) override {
+    Index e = 0;
+    for (Index i = 0; i < n_; ++i) {
+      Matrix6d hess = Matrix6d::Zero();
+      if (values != nullptr) {
+        const Matrix3d& s = s_[static_cast<size_t>(i)];
+        hess.diagonal().setConstant(2.0 * obj_factor);  // ∇²(−Σ e²) = 2 I
+        hess.topLeftCorner<3, 3>() += 2.0 * lambda[6 + 3 * i] * Matrix3d::Identity();
+        hess.topLeftCorner<3, 3>() += 2.0 * lambda[6 + 3 * i + 1] * (s.transpose() * s);
+        hess.bottomRightCorner<3, 3>() += 2.0 * lambda[6 + 3 * i + 2] * Matrix3d::Identity();
+      }
+      for (Index a = 0; a < 6; ++a) {
+        for (Index b = 0; b <= a; ++b, ++e) {
+          if (values == nullptr) {
+            i_row[e] = 6 * i + a;
+            j_col[e] = 6 * i + b;
+          } else {
+            values[e] = hess(a, b);
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn st, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    status = st;
+    x_best.assign(x, x + n);
+    objective = -obj_value;
+  }
+
+ private:
+  const Problem& p_;
+  std::vector<double> start_;
+  Index n_ = 0;
+  Vector6d h_o_;
+  std::vector<Matrix3d> s_;
+};
+
+/// Largest violation of (18)–(21) at h_M, in the units of the constraints' square roots.
+double Violation(const Problem& p, const Wrenches& h_m) {
+  double v = (ObjectWrench(p.r, h_m) - ObjectWrench(p.r, p.h)).cwiseAbs().maxCoeff();
+  for (Eigen::Index i = 0; i < p.n(); ++i) {
+    const Vector3d f = p.h.col(i).head<3>(), t = p.h.col(i).tail<3>();
+    const Vector3d f_m = h_m.col(i).head<3>(), t_m = h_m.col(i).tail<3>();
+    const Vector3d sf = p.r.col(i).cross(f), sf_m = p.r.col(i).cross(f_m);
+    v = std::max(v, (f_m - 0.5 * f).norm() - 0.5 * f.norm());
+    v = std::max(v, (sf_m - 0.5 * sf).norm() - 0.5 * sf.norm());
+    v = std::max(v, (t_m - 0.5 * t).norm() - 0.5 * t.norm());
+  }
+  return std::max(v, 0.0);
+}
+
+/// A point uniformly distributed in the ball ‖y − x/2‖ ≤ ‖x‖/2.
+Vector3d RandomInBall(const Vector3d& x, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Vector3d u(normal(rng), normal(rng), normal(rng));
+  if (u.norm() == 0.0) u = Vector3d::UnitX();
+  u.normalize();
+  return 0.5 * x + 0.5 * x.norm() * std::cbrt(uniform(rng)) * u;
+}
+
+}  // namespace
+
+void SchmidtsMethod::Params::Visit(ParamVisitor& v) {
+  v.Integer("starts", &starts, "number of Ipopt starts (start 0 is h_M = h/2)", 1, 1000);
+  v.Integer("seed", &seed, "seed of the random starts (std::mt19937_64)", 0, 2147483647);
+  v.Integer("max_iterations", &max_iterations, "Ipopt max_iter per start", 1, 100000);
+  v.Real("tolerance", &tolerance, "Ipopt tol per start", "", 1e-14, 1e-2);
+}
+
+MethodInfo SchmidtsMethod::StaticInfo() {
+  MethodInfo info;
+  info.id = "schmidts";
+  info.display_name = "Internal-force maximisation (Schmidts et al.)";
+  info.citation = "Schmidts et al. 2016; Donner2018 Sec. III, Fig. 5(c)";
+  info.summary =
+      "maximise h_I^T h_I subject to Donner2018 (18)-(21) with Ipopt from several seeded starts; "
+      "best local optimum";
+  info.capabilities.iterative = true;
+  info.capabilities.allocation_free = false;
+  info.capabilities.time_series = false;
+  info.capabilities.rotation_invariant = false;
+  info.capabilities.permutation_invariant = false;
+  info.invariance_note =
+      "non-convex: the returned local optimum depends on the seeded starts, so rotating {o} or "
+      "relabelling effectors can change which local maximum is found (the objective and "
+      "constraints themselves are invariant); h_I^T h_I adds N^2 and (N m)^2, so it depends on "
+      "units";
+  return info;
+}
+
+void SchmidtsMethod::DoDecompose(const Problem& p, Decomposition* out) {
+  const Eigen::Index n = p.n();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetNumericValue("tol", params_.tolerance);
+  app->Options()->SetIntegerValue("max_iter", params_.max_iterations);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    return out->Fail(Status::kFailed, "schmidts: Ipopt could not be initialised");
+  }
+  std::mt19937_64 rng(static_cast<std::uint64_t>(params_.seed));
+  const double scale = std::max(1.0, p.h.cwiseAbs().maxCoeff());
+  double best = -1.0;
+  bool best_converged = false;
+  int best_status = 0;
+  int total_iterations = 0;
+  Wrenches h_m(6, n);
+  for (int k = 0; k < params_.starts; ++k) {
+    std::vector<double> start(static_cast<size_t>(6 * n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Vector3d f = p.h.col(i).head<3>(), t = p.h.col(i).tail<3>();
+      const Vector3d f0 = k == 0 ? Vector3d(0.5 * f) : RandomInBall(f, rng);
+      const Vector3d t0 = k == 0 ? Vector3d(0.5 * t) : RandomInBall(t, rng);
+      for (int c = 0; c < 3; ++c) {
+        start[static_cast<size_t>(6 * i + c)] = f0(c);
+        start[static_cast<size_t>(6 * i + 3 + c)] = t0(c);
+      }
+    }
+    Ipopt::SmartPtr<SchmidtsNlp> nlp = new SchmidtsNlp(p, start);
+    const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+    if (Ipopt::IsValid(app->Statistics())) total_iterations += app->Statistics()->IterationCount();
+    if (nlp->x_best.size() != static_cast<size_t>(6 * n)) continue;
+    const Eigen::Map<const Wrenches> x(nlp->x_best.data(), 6, n);
+    const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+    const double violation = Violation(p, x);
+    if (violation > 1e-7 * scale) continue;  // not a feasible local optimum
+    const double objective = (p.h - x).squaredNorm();
+    if ((converged && !best_converged) || (converged == best_converged && objective > best)) {
+      best = objective;
+      best_converged = converged;
+      best_status = static_cast<int>(st);
+      h_m = x;
+      out->primal_residual = violation;
+    }
+  }
+  out->iterations = total_iterations;
+  if (best < 0.0) {
+    return out->Fail(Status::kFailed,
+                     "schmidts: no Ipopt start reached a feasible point of (18)-(21)");
+  }
+  if (!best_converged) {
+    return out->Fail(Status::kFailed, "schmidts: best feasible start did not converge (Ipopt "
+                                      "status " + std::to_string(best_status) + ")");
+  }
+  out->h_M = h_m;
+}
+
+}  // namespace wb

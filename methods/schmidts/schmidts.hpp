@@ -1,0 +1,67 @@
+#pragma once
+/// \file
+/// `schmidts`: the internal-force maximisation of Schmidts et al. (2016), as Donner2018 Sec. III
+/// and Fig. 5(c) extends it: maximise the internal wrench h_Iᵀ h_I = Σ ‖f_I,i‖² + ‖t_I,i‖²
+/// (h_I = h − h_M) subject to Donner2018 (18)–(21). Non-convex (a convex function is maximised),
+/// so it is solved by Ipopt from several seeded starts and the best local optimum is reported.
+/// It exists to show why Donner2018 minimises h_M instead: its manipulation forces are not
+/// parallel to f_o and both Σ‖f_I,i‖ and Σ‖f_M,i‖ come out larger than necessary (Fig. 5(c)).
+///
+/// Formulation (smooth, all constraints quadratic): variables h_M ∈ R^{6n};
+///   max Σ_i ‖f_i − f_M,i‖² + ‖t_i − t_M,i‖²
+///   s.t. G h_M = G h                                   [Donner2018 eq. 18]
+///        f_M,iᵀ f_M,i − f_iᵀ f_M,i ≤ 0                   [eq. 19]
+///        ‖S(r_i) f_M,i‖² − (S(r_i) f_i)ᵀ S(r_i) f_M,i ≤ 0  [eq. 20]
+///        t_M,iᵀ t_M,i − t_iᵀ t_M,i ≤ 0                   [eq. 21]
+/// A zero applied component (f_i = 0 or t_i = 0) makes its ball a point: the variables are fixed
+/// at 0 by bounds instead of a degenerate constraint (SPEC §4); (20) is dropped when r_i = 0.
+///
+/// Starts: start 0 is h_M = h/2 (the centres of the balls); start k ≥ 1 draws each x_M,i
+/// uniformly from its ball of (19)/(21) (std::mt19937_64 seeded with `seed`). Every start runs to
+/// Ipopt's tolerance; the feasible local optimum of largest h_Iᵀh_I is returned. Status ok when
+/// that start converged (Solve_Succeeded or Solved_To_Acceptable_Level), otherwise failed with
+/// Ipopt's status; `iterations` is the total over the starts, `primal_residual` the best start's
+/// largest constraint violation.
+///
+/// Deviation: Schmidts et al. maximise f_Iᵀ f_I with (19) only; the torque term t_Iᵀ t_I and
+/// (20)–(21) are Donner2018's extension ("maximization of internal wrench J = h_Iᵀ h_I ... subject
+/// to (18)–(21)"). Like Donner2018 (which used MATLAB fmincon, footnote 8) this is a local
+/// method: more starts give a better chance of the global maximum, never a guarantee.
+///
+/// References: A. M. Schmidts, M. Schneider, M. Kühne, A. Peer, "A new interaction force
+/// decomposition maximizing compensating forces under physical work constraints", Proc. IEEE ICRA
+/// 2016, pp. 4922–4929; Donner2018 Sec. III, Fig. 5(c).
+
+#include <cstdint>
+
+#include "framework/method.hpp"
+
+namespace wb {
+
+/// Multi-start Ipopt maximisation of h_Iᵀ h_I under (18)–(21). Slow: not for time series.
+class SchmidtsMethod final : public Method {
+ public:
+  /// Parameters of `schmidts`.
+  struct Params {
+    int starts = 8;           ///< number of Ipopt starts (start 0 is h_M = h/2)
+    int seed = 2016;          ///< seed of the random starts
+    int max_iterations = 500; ///< Ipopt max_iter per start
+    double tolerance = 1e-10; ///< Ipopt tol per start
+    /// Lists the fields.
+    void Visit(ParamVisitor& v);
+  };
+  /// Static info for the catalogue.
+  static MethodInfo StaticInfo();
+  /// Creates the method.
+  explicit SchmidtsMethod(const Params& params) : Method(StaticInfo()), params_(params) {}
+  /// Lists the parameters.
+  void VisitParams(ParamVisitor& v) override { params_.Visit(v); }
+
+ protected:
+  void DoDecompose(const Problem& p, Decomposition* out) override;
+
+ private:
+  Params params_;
+};
+
+}  // namespace wb
