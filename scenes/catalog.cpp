@@ -2,6 +2,7 @@
 /// The one explicit list of built-in scenes (ARCHITECTURE.md "Plug-ins").
 
 #include "framework/scene.hpp"
+#include "scenes/beam/beam_scene.hpp"
 #include "scenes/walker/walker_scene.hpp"
 
 namespace wb {
@@ -10,6 +11,7 @@ const SceneCatalog& BuiltinScenes() {
   static const SceneCatalog catalog = [] {
     SceneCatalog c;
     c.push_back(MakeSceneEntry<WalkerScene>());
+    c.push_back(MakeSceneEntry<BeamScene>());
     return c;
   }();
   return catalog;

@@ -1,0 +1,215 @@
+/// \file
+/// The beam scene [Donner2018 Sec. V-B] (see beam_scene.hpp).
+
+#include "scenes/beam/beam_scene.hpp"
+
+#include <cmath>
+
+#include "framework/core/skew.hpp"
+#include "scenes/bullet/bullet_world.hpp"
+#include "scenes/common/profiles.hpp"
+#include "scenes/common/truth.hpp"
+
+namespace wb {
+
+void BeamScene::Params::Visit(ParamVisitor& v) {
+  v.Real("duration_s", &duration_s, "simulated time T (phases scale with it)", "s", 0.1, 3600.0);
+  v.Real("dt_s", &dt_s, "physics step", "s", 1e-5, 0.01);
+  v.Real("sample_period_s", &sample_period_s, "time between samples (multiple of dt_s)", "s", 1e-5,
+         10.0);
+  v.Real("length_m", &length_m, "beam length l; effectors at [-l/2 0 0], [l/2 0 0]", "m", 0.1,
+         100.0);
+  v.Real("mass_kg", &mass_kg, "beam mass m_o", "kg", 1e-3, 1e4);
+  v.Real("J_oz_kgm2", &J_oz_kgm2, "beam yaw inertia J_oz", "kg m^2", 1e-4, 1e4);
+  v.Real("d_p_Ns_per_m", &d_p_Ns_per_m, "viscous translational friction d_p", "N s/m", 0.0, 1e4);
+  v.Real("d_omega_Nms", &d_omega_Nms, "viscous rotational friction d_omega", "N m s", 0.0, 1e4);
+  v.Real("effector_mass_kg", &effector_mass_kg, "apparent mass of each effector", "kg", 1e-3,
+         100.0);
+  v.Real("effector_inertia_kgm2", &effector_inertia_kgm2, "apparent yaw inertia of each effector",
+         "kg m^2", 1e-4, 100.0);
+  v.Real("stiffness_N_per_m", &stiffness_N_per_m, "impedance stiffness K", "N/m", 0.0, 1e5);
+  v.Real("damping_Ns_per_m", &damping_Ns_per_m, "impedance damping D", "N s/m", 0.0, 1e5);
+  v.Real("rot_stiffness_Nm_per_rad", &rot_stiffness_Nm_per_rad, "impedance stiffness K_theta",
+         "N m/rad", 0.0, 1e5);
+  v.Real("rot_damping_Nms_per_rad", &rot_damping_Nms_per_rad, "impedance damping D_theta",
+         "N m s/rad", 0.0, 1e5);
+  v.Real("rotation_rad", &rotation_rad, "heading change over [0, 0.6 T]", "rad", -3.0, 3.0);
+  v.Real("distance_m", &distance_m, "translation along world x over [0.3 T, 0.9 T]", "m", -100.0,
+         100.0);
+  v.Real("m_star_min_kg", &m_star_min_kg, "virtual mass m* of G_M^+ before 0.1 T", "kg", 1e-3, 1e3);
+  v.Real("m_star_max_kg", &m_star_max_kg, "virtual mass m* of G_M^+ after 0.2 T", "kg", 1e-3, 1e3);
+  v.Real("alpha_peak", &alpha_peak, "peak desired load share alpha^d_fx,1 (eq. 34)", "", 0.0, 1.0);
+  v.Real("squeeze_N", &squeeze_N, "injected squeeze along the beam axis (truth by eq. 8)", "N", 0.0,
+         1e4);
+  v.Real("opposing_torque_Nm", &opposing_torque_Nm,
+         "injected opposing pure torques +t/-t during [0.6 T, T]", "N m", 0.0, 1e4);
+}
+
+SceneInfo BeamScene::StaticInfo() {
+  SceneInfo info;
+  info.id = "beam";
+  info.display_name = "Two-agent beam transport";
+  info.citation = "Donner2018 Sec. V-B, Fig. 12-13";
+  info.summary =
+      "Planar beam rotated then translated by two agents distributing h_o with G_M^+ and a "
+      "null-space load share, simulated in Bullet";
+  info.truth =
+      "zero in the paper's setting (the plausible split is unique); injected squeeze and "
+      "opposing torques by Donner2018 eq. 8";
+  info.time_series = true;
+  return info;
+}
+
+BeamScene::BeamScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+  IssueCollector issues;
+  const double ratio = params_.sample_period_s / params_.dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
+    issues.Add("sample_period_s", "must be a positive multiple of dt_s");
+  }
+  if (params_.duration_s < params_.sample_period_s) {
+    issues.Add("duration_s", "must be at least sample_period_s");
+  }
+  issues.ThrowIfAny();
+}
+
+std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  (void)seed;  // no randomness
+  const Params& p = params_;
+  const double T = p.duration_s, dt = p.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(T / dt));
+  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
+
+  bullet::WorldSettings ws;
+  ws.dt_s = dt;
+  bullet::World world(ws);
+  bullet::BodySpec beam_spec;
+  beam_spec.mass_kg = p.mass_kg;
+  beam_spec.principal_inertia_kgm2 = Vector3d::Constant(p.J_oz_kgm2);
+  beam_spec.planar = true;
+  btRigidBody* beam = world.AddBody(beam_spec);
+
+  const Vector3d r[2] = {Vector3d(-0.5 * p.length_m, 0, 0), Vector3d(0.5 * p.length_m, 0, 0)};
+  btRigidBody* eff[2];
+  btTypedConstraint* sensor[2];
+  bullet::CouplingMask mask;
+  mask.linear[2] = false;
+  mask.angular[0] = mask.angular[1] = false;
+  for (int i = 0; i < 2; ++i) {
+    bullet::BodySpec s;
+    s.mass_kg = p.effector_mass_kg;
+    s.principal_inertia_kgm2 = Vector3d::Constant(p.effector_inertia_kgm2);
+    s.position_m = r[i];
+    s.planar = true;
+    eff[i] = world.AddBody(s);
+    sensor[i] = bullet::AttachEffector(&world, beam, eff[i], r[i], mask);
+  }
+
+  Sample sample;
+  Problem& prob = sample.problem;
+  prob.Resize(2);
+  prob.r.col(0) = r[0];
+  prob.r.col(1) = r[1];
+  prob.mass = Eigen::Vector2d::Constant(p.effector_mass_kg);
+  prob.rotational_inertia.resize(3, 6);
+  prob.rotational_inertia.leftCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
+  prob.rotational_inertia.rightCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
+  prob.commanded_acceleration.setZero(6, 2);
+  prob.has_twist = true;
+
+  std::int64_t delivered = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const bullet::BodyState st = bullet::ReadState(*beam);
+    const Matrix3d& R = st.rotation;
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    const Vector3d v_w = R * st.linear_velocity;
+    const double w = st.angular_velocity.z();
+
+    // Desired trajectory and inverse dynamics + impedance (world frame).
+    const Profile xd = SmoothStep(t, 0.3 * T, 0.6 * T, p.distance_m);
+    const Profile th = SmoothStep(t, 0.0, 0.6 * T, p.rotation_rad);
+    const Vector3d pd(xd.value, 0, 0), vd(xd.rate, 0, 0), ad(xd.accel, 0, 0);
+    const Vector3d f_w = p.mass_kg * ad + p.d_p_Ns_per_m * v_w + p.damping_Ns_per_m * (vd - v_w) +
+                         p.stiffness_N_per_m * (pd - st.position_m);
+    const double t_z =
+        p.J_oz_kgm2 * th.accel + p.d_omega_Nms * w + p.rot_damping_Nms_per_rad * (th.rate - w) +
+        p.rot_stiffness_Nm_per_rad * std::remainder(th.value - yaw, 2.0 * 3.141592653589793);
+    Vector6d h_o;
+    h_o << R.transpose() * f_w, 0, 0, t_z;
+
+    // G_M^+ [Donner2018 eq. 30–33; Erhart2015 eq. 11 with the force–torque block
+    // m_i* S(r_i)ᵀ (J_o*)⁻¹, SPEC's corrected order].
+    const double m_star = p.m_star_min_kg + (SmoothStep(t, 0.1 * T, 0.1 * T, 1.0).value) *
+                                                (p.m_star_max_kg - p.m_star_min_kg);
+    const double m_o_star = 2.0 * m_star;            // eq. 31
+    Matrix3d J_o_star = 2.0 * Matrix3d::Identity();  // eq. 32
+    for (const auto& ri : r) J_o_star += m_star * Skew(ri) * Skew(ri).transpose();
+    const Vector3d J_inv_t = J_o_star.ldlt().solve(Vector3d(h_o.tail<3>()));
+    Wrenches h(6, 2);
+    for (int i = 0; i < 2; ++i) {
+      h.col(i).head<3>() =
+          m_star / m_o_star * h_o.head<3>() + m_star * Skew(r[i]).transpose() * J_inv_t;
+      h.col(i).tail<3>() = J_inv_t;  // J_i* = I
+    }
+    // Load share along Ker(G) [Donner2018 eq. 34].
+    const double alpha = 0.5 + SmoothStep(t, 0.6 * T, 0.1 * T, p.alpha_peak - 0.5).value -
+                         SmoothStep(t, 0.75 * T, 0.1 * T, p.alpha_peak - 0.5).value;
+    const double shift = (2.0 * alpha - 1.0) * h(0, 0);
+    h(0, 0) += shift;
+    h(0, 1) -= shift;
+    // Injected disagreement.
+    h(0, 0) += p.squeeze_N;
+    h(0, 1) -= p.squeeze_N;
+    const bool torque_disagreement = t >= 0.6 * T && p.opposing_torque_Nm > 0.0;
+    if (torque_disagreement) {
+      h(5, 0) += p.opposing_torque_Nm;
+      h(5, 1) -= p.opposing_torque_Nm;
+    }
+
+    // Commanded accelerations (inertial, in {o}) and effector commands with inertia feedforward.
+    const Vector3d omega(0, 0, w);
+    const Vector3d a_o = (h_o.head<3>() - p.d_p_Ns_per_m * st.linear_velocity) / p.mass_kg;
+    const Vector3d alpha_v(0, 0, (t_z - p.d_omega_Nms * w) / p.J_oz_kgm2);
+    for (int i = 0; i < 2; ++i) {
+      const Vector3d a_i = a_o + alpha_v.cross(r[i]) + omega.cross(omega.cross(r[i]));
+      prob.commanded_acceleration.col(i) << a_i, alpha_v;
+      eff[i]->applyCentralForce(
+          bullet::ToBt(R * (Vector3d(h.col(i).head<3>()) + p.effector_mass_kg * a_i)));
+      eff[i]->applyTorque(
+          bullet::ToBt(R * (Vector3d(h.col(i).tail<3>()) + p.effector_inertia_kgm2 * alpha_v)));
+    }
+    beam->applyCentralForce(bullet::ToBt(-p.d_p_Ns_per_m * v_w));
+    beam->applyTorque(btVector3(0, 0, -p.d_omega_Nms * w));
+
+    world.Step();
+    if ((k + 1) % every != 0) continue;
+
+    const bullet::BodyState after = bullet::ReadState(*beam);
+    sample.time_s = static_cast<double>(k + 1) * dt;
+    for (int i = 0; i < 2; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r[i]);
+    prob.linear_velocity = after.linear_velocity;
+    prob.angular_velocity = after.angular_velocity;
+
+    // Truth (see header): eq. 8 along the beam axis; eq. 8 on z-torques while the opposing
+    // torques are injected; zero otherwise.
+    sample.h_I_truth.setZero(6, 2);
+    double fI1 = 0.0, fI2 = 0.0;
+    OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
+    sample.h_I_truth(0, 0) = fI1;
+    sample.h_I_truth(0, 1) = fI2;
+    if (torque_disagreement) {
+      const double to1 = prob.h(5, 0) + r[0].x() * prob.h(1, 0);
+      const double to2 = prob.h(5, 1) + r[1].x() * prob.h(1, 1);
+      double tI1 = 0.0, tI2 = 0.0;
+      OneDimensionalInternal(to1, to2, &tI1, &tI2);
+      sample.h_I_truth(5, 0) = tI1;
+      sample.h_I_truth(5, 1) = tI2;
+    }
+    SetTruthFromInternal(&sample);
+    ++delivered;
+    if (!sink(sample)) break;
+  }
+  return delivered;
+}
+
+}  // namespace wb

@@ -1,0 +1,90 @@
+#pragma once
+/// \file
+/// `beam`: two agents transport a beam in the plane [Donner2018 Sec. V-B, Fig. 12–13].
+///
+/// Physics (Bullet, double precision, fixed step dt_s, gravity −9.81 m/s² along world z set
+/// explicitly, the beam moving in the horizontal plane that carries its weight): a beam of
+/// length `length_m` (l = 2 m), mass `mass_kg` (1 kg), yaw inertia `J_oz_kgm2` (1 kg m²) with
+/// viscous friction f_d = −d_p ṗ_o (`d_p_Ns_per_m`, 1) and t_dz = −d_ω ω_oz (`d_omega_Nms`, 1)
+/// [Donner2018 Fig. 12]. The agents hold it rigidly at r_{1,2} = [∓l/2 0 0] through effector
+/// bodies of `effector_mass_kg`, `effector_inertia_kgm2` joined by constraints that lock the
+/// in-plane translation and the yaw; the applied wrenches are the constraints' btJointFeedback
+/// in {o}. Each effector feeds its own inertia forward, so h_i equals the commanded wrench up to
+/// m_i × (acceleration tracking error).
+///
+/// Trajectory (T = duration_s): heading θ^d turns by `rotation_rad` over [0, 0.6 T]; position
+/// x^d moves by `distance_m` along world x over [0.3 T, 0.9 T] (p_oy = 0, Fig. 13(a)); hence
+/// pure rotation [0, 0.3 T), rotation + translation [0.3 T, 0.6 T), pure translation
+/// [0.6 T, 0.9 T), rest [0.9 T, T]. Both agents run the same inverse dynamics + impedance
+/// controller for h_o and distribute it with G_M^+ [Donner2018 eq. 30–33, Erhart2015 eq. 11]
+/// with m_1* = m_2* = m*(t), J_i* = I: m* = `m_star_min_kg` (1 kg) on [0, 0.1 T), a smooth
+/// ramp to `m_star_max_kg` (4 kg) over [0.1 T, 0.2 T], then constant (Fig. 13(b)). The load
+/// share α^d_fx,1 moves h along Ker(G) by eq. 34: 0.5 until 0.6 T, a smooth ramp to
+/// `alpha_peak` (0.8) over [0.6 T, 0.7 T], back to 0.5 over [0.75 T, 0.85 T].
+/// Deviation: the paper does not print its schedules; these reproduce Fig. 13's phases.
+///
+/// Injected disagreement: `squeeze_N` adds +s to f_1x and −s to f_2x (pushing towards each
+/// other along the beam axis) throughout; `opposing_torque_Nm` adds +τ to t_1z and −τ to t_2z
+/// during [0.6 T, T], where no rotation is demanded.
+///
+/// Ground truth (on the measured h). With m_1* = m_2*, the torque demand is met by f_iy and t_iz
+/// whose torque contributions r_ix f_iy and t_iz all share the sign of t_oz, so by (20)–(21)
+/// each can only be fully manipulation (their maxima sum to t_oz): f_M,iy = f_iy, t_M,i = t_i.
+/// With f_iy fixed, (19) restricts f_M,ix to [0, f_ix], a 1-D problem on the beam axis with
+/// the unique minimum-norm answer of eq. 8 [Donner2018 eq. 8, Def. 1]: f_I,ix by eq. 8 on the
+/// measured f_1x, f_2x (zero without squeeze, since α ∈ [0, 1] keeps both shares on one side).
+/// While the opposing torque is applied the torques about z are, to the same argument, a 1-D
+/// problem: t_I,iz by eq. 8 on the measured t_o,iz = t_iz + r_ix f_iy. F_I, T_I by eq. 28.
+/// The effector-inertia residuals in the readings add deviations that are bounded in the
+/// tests. The scene has no randomness: the seed is ignored.
+
+#include <string>
+
+#include "framework/scene.hpp"
+
+namespace wb {
+
+/// The beam scene (id "beam").
+class BeamScene final : public Scene {
+ public:
+  /// Parameters (units in the names).
+  struct Params {
+    double duration_s = 10.0;                  ///< simulated time T [s]
+    double dt_s = 0.001;                       ///< physics step [s]
+    double sample_period_s = 0.01;             ///< time between samples [s]
+    double length_m = 2.0;                     ///< beam length l [m]
+    double mass_kg = 1.0;                      ///< m_o [kg]
+    double J_oz_kgm2 = 1.0;                    ///< yaw inertia [kg m²]
+    double d_p_Ns_per_m = 1.0;                 ///< translational viscous friction [N s/m]
+    double d_omega_Nms = 1.0;                  ///< rotational viscous friction [N m s]
+    double effector_mass_kg = 0.5;             ///< apparent mass of each effector [kg]
+    double effector_inertia_kgm2 = 0.05;       ///< apparent yaw inertia of each effector [kg m²]
+    double stiffness_N_per_m = 50.0;           ///< K [N/m]
+    double damping_Ns_per_m = 20.0;            ///< D [N s/m]
+    double rot_stiffness_Nm_per_rad = 50.0;    ///< K_θ [N m/rad]
+    double rot_damping_Nms_per_rad = 20.0;     ///< D_θ [N m s/rad]
+    double rotation_rad = 1.5707963267948966;  ///< heading change [rad]
+    double distance_m = 2.0;                   ///< translation along world x [m]
+    double m_star_min_kg = 1.0;                ///< virtual mass m* at the start [kg]
+    double m_star_max_kg = 4.0;                ///< virtual mass m* after the ramp [kg]
+    double alpha_peak = 0.8;                   ///< peak desired load share α^d_fx,1
+    double squeeze_N = 0.0;                    ///< injected squeeze along the beam axis [N]
+    double opposing_torque_Nm = 0.0;           ///< injected opposing pure torques [N m]
+
+    /// Lists the fields.
+    void Visit(ParamVisitor& v);
+  };
+
+  /// Static info for the catalogue.
+  static SceneInfo StaticInfo();
+  /// Validates the parameters (throws InputError).
+  explicit BeamScene(const Params& params);
+
+  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
+  std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
+
+ private:
+  Params params_;
+};
+
+}  // namespace wb
