@@ -1,0 +1,1 @@
+wb_add_gtest(recording_test SOURCES recording_test.cpp LIBS wb_recording)
