@@ -12,3 +12,12 @@ add_library(wb_framework STATIC
   method.cpp
   params.cpp)
 target_link_libraries(wb_framework PUBLIC wb_core)
+
+# Experiments, results database, runner and reports (issue 6): core ← methods, scenes ← runner ← app.
+add_subdirectory(experiment)
+add_subdirectory(results)
+add_subdirectory(runner)
+add_subdirectory(report)
+
+# Recorded sensor data for bench analyze.
+add_subdirectory(recording)

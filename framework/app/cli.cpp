@@ -20,6 +20,12 @@ int RunCli(int argc, char** argv) {
   CliState state;
   AddListCommand(app, state);
   AddDecomposeCommand(app, state);
+  AddRunCommand(app, state);
+  AddReportCommand(app, state);
+  AddQueryCommand(app, state);
+  AddMergeCommand(app, state);
+  AddTimingCommand(app, state);
+  AddAnalyzeCommand(app, state);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,5 +21,17 @@ struct CliState {
 void AddListCommand(CLI::App& app, CliState& state);
 /// `bench decompose --method ID [--param k=v]… [--input FILE|-] [--output FILE|-]`.
 void AddDecomposeCommand(CLI::App& app, CliState& state);
+/// `bench run FILE.toml [--set k=v]… [--db PATH] [--jobs N] [--force] [--shard i/N]`.
+void AddRunCommand(CLI::App& app, CliState& state);
+/// `bench report [--experiment NAME] [--format table|markdown|csv|html] [--plots DIR]`.
+void AddReportCommand(CLI::App& app, CliState& state);
+/// `bench query "SQL" [--db PATH]` (read-only).
+void AddQueryCommand(CLI::App& app, CliState& state);
+/// `bench merge OUT.db IN.db…`.
+void AddMergeCommand(CLI::App& app, CliState& state);
+/// `bench timing [--methods …] [--n …] [--db PATH] [--benchmark_*…]`.
+void AddTimingCommand(CLI::App& app, CliState& state);
+/// `bench analyze RECORDING.csv --grasp DESCRIPTION.toml …` (recorded sensor data).
+void AddAnalyzeCommand(CLI::App& app, CliState& state);
 
 }  // namespace wb

@@ -1,0 +1,103 @@
+/// \file
+/// `bench query "SQL"`: read-only SQL over the results database. The database is opened
+/// read-only and every statement is checked with sqlite3_stmt_readonly before it runs, so a
+/// write is refused with a message instead of being attempted.
+
+#include <iostream>
+#include <memory>
+
+#include "framework/app/cli.hpp"
+#include "framework/results/database.hpp"
+
+namespace wb {
+namespace {
+
+struct QueryOptions {
+  std::string sql;
+  std::string db = "results/results.db";
+  std::string format = "table";
+};
+
+std::string Csv(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+int RunQuery(const QueryOptions& opt) {
+  ResultsDb db(opt.db, ResultsDb::Mode::kReadOnly);
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  bool header_printed = false;
+  auto flush = [&] {
+    if (header.empty()) return;
+    if (opt.format == "csv" || opt.format == "tsv") {
+      const char sep = opt.format == "csv" ? ',' : '\t';
+      if (!header_printed) {
+        for (std::size_t k = 0; k < header.size(); ++k) {
+          std::cout << (k ? std::string(1, sep) : "") << (sep == ',' ? Csv(header[k]) : header[k]);
+        }
+        std::cout << '\n';
+      }
+      for (const auto& row : rows) {
+        for (std::size_t k = 0; k < row.size(); ++k) {
+          std::cout << (k ? std::string(1, sep) : "") << (sep == ',' ? Csv(row[k]) : row[k]);
+        }
+        std::cout << '\n';
+      }
+    } else {
+      std::vector<std::size_t> widths(header.size());
+      for (std::size_t k = 0; k < header.size(); ++k) widths[k] = header[k].size();
+      for (const auto& row : rows) {
+        for (std::size_t k = 0; k < row.size(); ++k) widths[k] = std::max(widths[k], row[k].size());
+      }
+      auto line = [&](const std::vector<std::string>& cells) {
+        for (std::size_t k = 0; k < cells.size(); ++k) {
+          std::cout << (k ? "  " : "") << cells[k]
+                    << std::string(k + 1 < cells.size() ? widths[k] - cells[k].size() : 0, ' ');
+        }
+        std::cout << '\n';
+      };
+      line(header);
+      std::size_t total = 0;
+      for (auto w : widths) total += w + 2;
+      std::cout << std::string(total > 2 ? total - 2 : 0, '-') << '\n';
+      for (const auto& row : rows) line(row);
+      std::cout << "(" << rows.size() << " row" << (rows.size() == 1 ? "" : "s") << ")\n";
+    }
+    header_printed = true;
+    rows.clear();
+  };
+  db.Query(opt.sql, [&](const std::vector<std::string>& columns, const std::vector<DbValue>& v) {
+    if (columns != header) {
+      flush();
+      header = columns;
+      header_printed = false;
+    }
+    std::vector<std::string> row;
+    for (const auto& value : v) row.push_back(FormatDbValue(value));
+    rows.push_back(std::move(row));
+    if (opt.format != "table" && rows.size() >= 1000) flush();  // stream large CSV output
+  });
+  flush();
+  return 0;
+}
+
+}  // namespace
+
+void AddQueryCommand(CLI::App& app, CliState& state) {
+  auto* query = app.add_subcommand("query", "Run read-only SQL on the results database");
+  auto opt = std::make_shared<QueryOptions>();
+  query->add_option("sql", opt->sql, "SQL (e.g. \"SELECT * FROM summary LIMIT 10\")")->required();
+  query->add_option("--db", opt->db, "results database")->capture_default_str();
+  query->add_option("--format", opt->format, "output format")
+      ->check(CLI::IsMember({"table", "csv", "tsv"}))
+      ->capture_default_str();
+  query->callback([opt, &state] { state.exit_code = RunQuery(*opt); });
+}
+
+}  // namespace wb

@@ -1,0 +1,82 @@
+/// \file
+/// `bench report`: comparison tables from the results database, and plots with gnuplot.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "framework/app/cli.hpp"
+#include "framework/report/report.hpp"
+#include "framework/results/database.hpp"
+
+namespace wb {
+namespace {
+
+struct ReportCommandOptions {
+  std::string db = "results/results.db";
+  std::string experiment;
+  std::string format = "table";
+  std::string metrics;
+  bool by_run = false;
+  std::string plots;
+  std::string plot_formats = "png,svg";
+  int plot_runs = 4;
+  std::string gnuplot = "gnuplot";
+};
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+int RunReport(const ReportCommandOptions& opt) {
+  ResultsDb db(opt.db, ResultsDb::Mode::kReadOnly);
+  if (!opt.plots.empty()) {
+    PlotOptions plot;
+    plot.experiment = opt.experiment;
+    plot.directory = opt.plots;
+    plot.formats = SplitList(opt.plot_formats);
+    plot.max_runs = opt.plot_runs;
+    plot.gnuplot = opt.gnuplot;
+    const auto files = WritePlots(db, plot);
+    for (const auto& f : files) std::cerr << "wrote " << f << '\n';
+    if (files.empty()) std::cerr << "nothing to plot\n";
+    return 0;
+  }
+  ReportOptions report;
+  report.experiment = opt.experiment;
+  report.format = opt.format;
+  report.metrics = SplitList(opt.metrics);
+  report.by_run = opt.by_run;
+  WriteReport(db, report, std::cout);
+  return 0;
+}
+
+}  // namespace
+
+void AddReportCommand(CLI::App& app, CliState& state) {
+  auto* report = app.add_subcommand("report", "Comparison tables and plots from the database");
+  auto opt = std::make_shared<ReportCommandOptions>();
+  report->add_option("--db", opt->db, "results database")->capture_default_str();
+  report->add_option("--experiment", opt->experiment, "experiment name (default: all)");
+  report->add_option("--format", opt->format, "table format")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "html"}))
+      ->capture_default_str();
+  report->add_option("--metrics", opt->metrics, "comma-separated metric columns");
+  report->add_flag("--by-run", opt->by_run, "one row per (method, run) instead of run means");
+  report->add_option("--plots", opt->plots, "render plots (PNG, SVG) into this directory");
+  report->add_option("--plot-format", opt->plot_formats, "comma-separated: png, svg")
+      ->capture_default_str();
+  report->add_option("--plot-runs", opt->plot_runs,
+                     "time-series plots for at most this many runs per scene/scenario")
+      ->capture_default_str();
+  report->add_option("--gnuplot", opt->gnuplot, "gnuplot executable")->capture_default_str();
+  report->callback([opt, &state] { state.exit_code = RunReport(*opt); });
+}
+
+}  // namespace wb

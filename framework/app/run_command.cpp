@@ -1,0 +1,199 @@
+/// \file
+/// `bench run FILE.toml`: the main job (SPEC §6). Validates the whole experiment first, then
+/// records each scene run once, runs the methods over it, writes the results database, and
+/// prints the comparison table. Ctrl-C stops cleanly: committed cells stay, the rest is redone
+/// by re-running the same command.
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <set>
+
+#include "framework/app/cli.hpp"
+#include "framework/catalog.hpp"
+#include "framework/core/error.hpp"
+#include "framework/experiment/experiment.hpp"
+#include "framework/report/report.hpp"
+#include "framework/runner/aggregate.hpp"
+#include "framework/runner/runner.hpp"
+#include "framework/scene.hpp"
+
+namespace wb {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void OnStopSignal(int) {
+  g_stop.store(true);
+  // A second Ctrl-C terminates at once.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct RunCommandOptions {
+  std::string file;
+  std::vector<std::string> sets;
+  std::string db;
+  int jobs = 0;
+  bool force = false;
+  std::string shard;
+  std::string progress = "auto";
+  std::string format;
+  std::string plots;
+  bool dry_run = false;
+  std::vector<std::string> argv;
+};
+
+int RunRun(const RunCommandOptions& opt) {
+  std::vector<std::string> overrides = opt.sets;
+  if (!opt.db.empty()) overrides.push_back("database=" + opt.db);
+  const ExperimentSpec spec = LoadExperiment(opt.file, overrides);
+
+  // Everything is validated before anything runs.
+  const BuildInfo build = CurrentBuildInfo();
+  IssueCollector issues;
+  ExperimentPlan plan;
+  try {
+    plan = PlanExperiment(spec, BuiltinMethods(), BuiltinScenes(), build.code_version());
+  } catch (const InputError& e) {
+    issues.Add(e);
+  }
+  const std::set<std::string> known(AggregateMetricNames().begin(), AggregateMetricNames().end());
+  for (const auto& m : spec.report.metrics) {
+    if (known.count(m) == 0) {
+      issues.Add(InputIssue{spec.file, 0, 0, "report.metrics", "unknown metric '" + m + "'",
+                            "see results/README.md for the metric names"});
+    }
+  }
+  ShardSpec shard;
+  try {
+    if (!opt.shard.empty()) {
+      shard = ParseShard(opt.shard);
+    } else if (auto env = ShardFromEnvironment()) {
+      shard = *env;
+    }
+  } catch (const InputError& e) {
+    issues.Add(e);
+  }
+  issues.ThrowIfAny();
+
+  std::cerr << "experiment '" << spec.name << "': " << plan.runs.size() << " scene run"
+            << (plan.runs.size() == 1 ? "" : "s") << " x " << plan.methods.size() << " method"
+            << (plan.methods.size() == 1 ? "" : "s") << " = " << plan.cell_count() << " cells -> "
+            << spec.database;
+  if (shard.count > 1) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
+  std::cerr << '\n';
+  if (opt.dry_run) {
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+      const auto& run = plan.runs[i];
+      std::cout << "run " << i << ": " << run.scene
+                << (run.scenario.empty() ? "" : " / " + run.scenario) << "  " << run.label
+                << "  (~" << static_cast<long long>(run.expected_samples) << " samples)\n";
+    }
+    for (const auto& m : plan.methods) {
+      std::cout << "method " << m.label << ": " << m.method;
+      for (const auto& [k, v] : m.effective) std::cout << ' ' << k << '=' << v;
+      std::cout << '\n';
+    }
+    return 0;
+  }
+
+  RunOptions options;
+  options.jobs = opt.jobs;
+  options.force = opt.force;
+  options.shard = shard;
+  options.progress = opt.progress == "bar"     ? ProgressStyle::kBar
+                     : opt.progress == "lines" ? ProgressStyle::kLines
+                     : opt.progress == "none"  ? ProgressStyle::kNone
+                                               : ProgressStyle::kAuto;
+  options.stop = &g_stop;
+  options.build = build;
+  for (const auto& a : opt.argv) {
+    options.command_line += (options.command_line.empty() ? "" : " ") + a;
+  }
+  g_stop = false;
+  auto previous_int = std::signal(SIGINT, OnStopSignal);
+  auto previous_term = std::signal(SIGTERM, OnStopSignal);
+  RunResult result;
+  try {
+    result = RunExperiment(plan, BuiltinMethods(), BuiltinScenes(), spec.database, options);
+  } catch (...) {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+    throw;
+  }
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+
+  const auto& o = result.outcome;
+  std::cerr << "computed " << o.cells_computed << " cell" << (o.cells_computed == 1 ? "" : "s")
+            << ", " << o.cells_skipped << " already stored";
+  if (o.cells_failed > 0) std::cerr << ", " << o.cells_failed << " with errors";
+  std::cerr << " in " << FormatDuration(result.wall_s) << '\n';
+  if (result.interrupted) {
+    std::cerr << "interrupted: " << o.cells_computed + o.cells_skipped << " of "
+              << o.cells_in_shard
+              << " cells are stored; run the same command again to finish the rest\n";
+    return 130;
+  }
+
+  const std::string format = !opt.format.empty() ? opt.format : spec.report.format;
+  ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
+  if (format != "none") {
+    ReportOptions report;
+    report.experiment = spec.name;
+    report.format = format;
+    report.metrics = spec.report.metrics;
+    report.by_run = spec.report.by_run;
+    WriteReport(db, report, std::cout);
+  }
+  const std::string plots = !opt.plots.empty() ? opt.plots : spec.report.plots_dir;
+  if (!plots.empty()) {
+    PlotOptions plot;
+    plot.experiment = spec.name;
+    plot.directory = plots;
+    const auto files = WritePlots(db, plot);
+    std::cerr << "wrote " << files.size() << " plot files to " << plots << '\n';
+  }
+  if (o.cells_failed > 0) {
+    std::cerr << "some cells failed: bench query \"SELECT * FROM failures WHERE status = "
+                 "'error'\" --db "
+              << spec.database << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, CliState& state) {
+  auto* run = app.add_subcommand("run", "Run an experiment file into the results database");
+  auto opt = std::make_shared<RunCommandOptions>();
+  run->add_option("file", opt->file, "experiment TOML file (see experiments/README.md)")
+      ->required();
+  run->add_option("--set", opt->sets,
+                  "override a key: key.path=value (TOML value; scenes[0].params.dt_s=0.002, "
+                  "methods.opt.params.w=0.3)")
+      ->take_all();
+  run->add_option("--db", opt->db, "results database (default: the file's `database`)");
+  run->add_option("--jobs,-j", opt->jobs, "worker threads (default: number of cores)")
+      ->check(CLI::Range(0, 1024));
+  run->add_flag("--force", opt->force, "recompute cells that are already stored");
+  run->add_option("--shard", opt->shard,
+                  "run shard i/N, every N-th cell (default: SLURM_ARRAY_TASK_ID/COUNT if set)");
+  run->add_option("--progress", opt->progress, "progress display")
+      ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
+  run->add_option("--format", opt->format, "final table format (default: report.format)")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "html", "none"}));
+  run->add_option("--plots", opt->plots, "render plots into this directory after the run");
+  run->add_flag("--dry-run", opt->dry_run, "validate and list the scene runs and methods only");
+  run->callback([opt, &state, &app] {
+    opt->argv = {"bench", "run", opt->file};
+    for (const auto& s : opt->sets) opt->argv.push_back("--set " + s);
+    (void)app;
+    state.exit_code = RunRun(*opt);
+  });
+}
+
+}  // namespace wb

@@ -1,0 +1,850 @@
+#include "framework/experiment/experiment.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "framework/experiment/hash.hpp"
+
+namespace wb {
+namespace {
+
+constexpr const char* kSetPrefix = "--set ";
+
+SourceLocation Where(const toml::source_region& source) {
+  SourceLocation loc;
+  if (source.path) loc.file = *source.path;
+  if (loc.file.rfind(kSetPrefix, 0) == 0) return loc;  // a --set value: no line in any file
+  loc.line = static_cast<int>(source.begin.line);
+  loc.column = static_cast<int>(source.begin.column);
+  return loc;
+}
+
+SourceLocation Where(const toml::node& node) { return Where(node.source()); }
+
+const char* TomlTypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "real";
+    case toml::node_type::boolean:
+      return "boolean";
+    default:
+      return "date/time";
+  }
+}
+
+std::string JoinStrings(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+/// Converts a TOML value into a parameter value; false (with `why`) for tables, mixed arrays…
+bool ToParamValue(const toml::node& node, ParamValue* out, std::string* why) {
+  if (const auto* b = node.as_boolean()) {
+    *out = b->get();
+  } else if (const auto* i = node.as_integer()) {
+    *out = static_cast<long long>(i->get());
+  } else if (const auto* d = node.as_floating_point()) {
+    *out = d->get();
+  } else if (const auto* s = node.as_string()) {
+    *out = s->get();
+  } else if (const auto* a = node.as_array()) {
+    std::vector<double> list;
+    for (const auto& element : *a) {
+      if (const auto* ei = element.as_integer()) {
+        list.push_back(static_cast<double>(ei->get()));
+      } else if (const auto* ed = element.as_floating_point()) {
+        list.push_back(ed->get());
+      } else {
+        *why = std::string("a parameter list holds numbers only, found a ") +
+               TomlTypeName(element);
+        return false;
+      }
+    }
+    *out = std::move(list);
+  } else {
+    *why = std::string("a parameter value is a number, boolean, string or list of numbers, "
+                       "found a ") +
+           TomlTypeName(node);
+    return false;
+  }
+  return true;
+}
+
+/// Reads the TOML tree strictly, collecting every issue.
+class SpecReader {
+ public:
+  explicit SpecReader(IssueCollector* issues) : issues_(issues) {}
+
+  void Issue(const SourceLocation& loc, const std::string& key_path, const std::string& message,
+             const std::string& hint = {}) {
+    issues_->Add(InputIssue{loc.file, loc.line, loc.column, key_path, message, hint});
+  }
+
+  /// Reports every key of `table` not in `allowed`.
+  void CheckKeys(const toml::table& table, const std::string& prefix,
+                 const std::vector<std::string>& allowed) {
+    for (const auto& [key, node] : table) {
+      (void)node;
+      bool known = false;
+      for (const auto& a : allowed) known = known || a == key.str();
+      if (!known) {
+        Issue(Where(key.source()), prefix + std::string(key.str()), "unknown key",
+              "known: " + JoinStrings(allowed));
+      }
+    }
+  }
+
+  std::optional<std::string> String(const toml::table& table, const std::string& key,
+                                    const std::string& path, bool required) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) {
+      if (required) Issue(Where(table), path + key, "missing required key");
+      return std::nullopt;
+    }
+    if (const auto* s = node->as_string()) return s->get();
+    Issue(Where(*node), path + key,
+          std::string("expected a string, got ") + TomlTypeName(*node));
+    return std::nullopt;
+  }
+
+  std::optional<long long> Integer(const toml::table& table, const std::string& key,
+                                   const std::string& path, long long min, long long max) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return std::nullopt;
+    const auto* i = node->as_integer();
+    if (i == nullptr) {
+      Issue(Where(*node), path + key,
+            std::string("expected an integer, got ") + TomlTypeName(*node));
+      return std::nullopt;
+    }
+    const long long v = i->get();
+    if (v < min || v > max) {
+      Issue(Where(*node), path + key,
+            "value " + std::to_string(v) + " is outside [" + std::to_string(min) + ", " +
+                std::to_string(max) + "]");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<double> Real(const toml::table& table, const std::string& key,
+                             const std::string& path, double min, double max, bool max_open) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return std::nullopt;
+    double v = 0.0;
+    if (const auto* i = node->as_integer()) {
+      v = static_cast<double>(i->get());
+    } else if (const auto* d = node->as_floating_point()) {
+      v = d->get();
+    } else {
+      Issue(Where(*node), path + key,
+            std::string("expected a real number, got ") + TomlTypeName(*node));
+      return std::nullopt;
+    }
+    if (!(v >= min && (max_open ? v < max : v <= max))) {
+      Issue(Where(*node), path + key,
+            "value " + FormatParamValue(v) + " is outside [" + FormatParamValue(min) + ", " +
+                FormatParamValue(max) + (max_open ? ")" : "]"));
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<bool> Bool(const toml::table& table, const std::string& key,
+                           const std::string& path) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (const auto* b = node->as_boolean()) return b->get();
+    Issue(Where(*node), path + key,
+          std::string("expected true or false, got ") + TomlTypeName(*node));
+    return std::nullopt;
+  }
+
+  /// A string or an array of strings.
+  std::optional<std::vector<std::string>> Strings(const toml::table& table, const std::string& key,
+                                                  const std::string& path) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (const auto* s = node->as_string()) return std::vector<std::string>{s->get()};
+    const auto* a = node->as_array();
+    if (a == nullptr) {
+      Issue(Where(*node), path + key,
+            std::string("expected a list of strings, got ") + TomlTypeName(*node));
+      return std::nullopt;
+    }
+    std::vector<std::string> out;
+    bool ok = true;
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::node& element = *a->get(k);
+      if (const auto* s = element.as_string()) {
+        out.push_back(s->get());
+      } else {
+        Issue(Where(element), path + key + "[" + std::to_string(k) + "]",
+              std::string("expected a string, got ") + TomlTypeName(element));
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+
+  /// A sub-table, or nullptr (with an issue when present but not a table).
+  const toml::table* Table(const toml::table& table, const std::string& key,
+                           const std::string& path) {
+    const toml::node* node = table.get(key);
+    if (node == nullptr) return nullptr;
+    if (const auto* t = node->as_table()) return t;
+    Issue(Where(*node), path + key, std::string("expected a table, got ") + TomlTypeName(*node));
+    return nullptr;
+  }
+
+  /// `params = { … }`: every value converted.
+  ParamValues Params(const toml::table& table, const std::string& path) {
+    ParamValues values;
+    for (const auto& [key, node] : table) {
+      SourcedValue v;
+      std::string why;
+      if (!ToParamValue(node, &v.value, &why)) {
+        Issue(Where(node), path + std::string(key.str()), why);
+        continue;
+      }
+      const SourceLocation loc = Where(node);
+      v.file = loc.file;
+      v.line = loc.line;
+      v.column = loc.column;
+      values[std::string(key.str())] = std::move(v);
+    }
+    return values;
+  }
+
+  /// `sweep = { key = [v…] }` or `paired = …`.
+  std::vector<SweepAxis> Axes(const toml::table& table, const std::string& path) {
+    std::vector<SweepAxis> axes;
+    for (const auto& [key, node] : table) {
+      const std::string key_path = path + std::string(key.str());
+      const auto* a = node.as_array();
+      if (a == nullptr || a->empty()) {
+        Issue(Where(node), key_path, "a swept key takes a non-empty list of values",
+              "e.g. " + std::string(key.str()) + " = [1, 2, 3]");
+        continue;
+      }
+      SweepAxis axis;
+      axis.key = std::string(key.str());
+      axis.location = Where(key.source());
+      for (std::size_t k = 0; k < a->size(); ++k) {
+        const toml::node& element = *a->get(k);
+        SourcedValue v;
+        std::string why;
+        if (!ToParamValue(element, &v.value, &why)) {
+          Issue(Where(element), key_path + "[" + std::to_string(k) + "]", why);
+          continue;
+        }
+        const SourceLocation loc = Where(element);
+        v.file = loc.file;
+        v.line = loc.line;
+        v.column = loc.column;
+        axis.values.push_back(std::move(v));
+      }
+      axes.push_back(std::move(axis));
+    }
+    return axes;
+  }
+
+  /// params, sweep and paired of an entry, with the consistency checks.
+  void ReadComponent(const toml::table& entry, const std::string& path, ParamValues* params,
+                     SweepSpec* sweep) {
+    if (const auto* p = Table(entry, "params", path)) *params = Params(*p, path + "params.");
+    if (const auto* s = Table(entry, "sweep", path)) sweep->grid = Axes(*s, path + "sweep.");
+    if (const auto* s = Table(entry, "paired", path)) sweep->paired = Axes(*s, path + "paired.");
+    std::set<std::string> swept;
+    for (const auto* axes : {&sweep->grid, &sweep->paired}) {
+      for (const auto& axis : *axes) {
+        if (params->count(axis.key) != 0) {
+          Issue(axis.location, path + "sweep." + axis.key,
+                "'" + axis.key + "' is both fixed in params and swept", "remove one of them");
+        }
+        if (!swept.insert(axis.key).second) {
+          Issue(axis.location, path + "paired." + axis.key,
+                "'" + axis.key + "' is swept twice");
+        }
+      }
+    }
+    for (const auto& axis : sweep->paired) {
+      if (axis.values.size() != sweep->paired.front().values.size()) {
+        Issue(axis.location, path + "paired." + axis.key,
+              "paired lists must have the same length: '" + axis.key + "' has " +
+                  std::to_string(axis.values.size()) + ", '" + sweep->paired.front().key +
+                  "' has " + std::to_string(sweep->paired.front().values.size()));
+      }
+    }
+  }
+
+ private:
+  IssueCollector* issues_;
+};
+
+// ---- --set overrides --------------------------------------------------------------------------
+
+std::vector<std::string> SplitKeyPath(const std::string& path) {
+  std::vector<std::string> segments;
+  std::string current;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const char c = path[k];
+    if (c == '.') {
+      segments.push_back(current);
+      current.clear();
+    } else if (c == '[') {
+      if (!current.empty()) segments.push_back(current);
+      current.clear();
+      const auto close = path.find(']', k);
+      if (close == std::string::npos) return {};
+      segments.push_back(path.substr(k + 1, close - k - 1));
+      k = close;
+      if (k + 1 < path.size() && path[k + 1] == '.') ++k;
+    } else {
+      current.push_back(c);
+    }
+  }
+  if (!current.empty()) segments.push_back(current);
+  for (const auto& s : segments) {
+    if (s.empty()) return {};
+  }
+  return segments;
+}
+
+bool IsIndex(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::string EscapeTomlString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out.push_back('\\');
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
+/// Element of an array of tables selected by index or by `label`/`id`.
+toml::node* SelectElement(toml::array& array, const std::string& segment) {
+  if (IsIndex(segment)) return array.get(std::strtoul(segment.c_str(), nullptr, 10));
+  for (const char* field : {"label", "id"}) {
+    for (auto& element : array) {
+      if (auto* t = element.as_table()) {
+        if (const auto* v = t->get_as<std::string>(field); v != nullptr && v->get() == segment) {
+          return &element;
+        }
+      }
+    }
+  }
+  return nullptr;
+}
+
+void ApplyOverride(toml::table& root, const std::string& assignment, IssueCollector* issues) {
+  const auto eq = assignment.find('=');
+  const std::string where = std::string(kSetPrefix) + assignment;
+  auto fail = [&](const std::string& message, const std::string& hint = {}) {
+    issues->Add(InputIssue{where, 0, 0, {}, message, hint});
+  };
+  if (eq == std::string::npos || eq == 0) {
+    return fail("expected key.path=value", "e.g. --set scenes[0].params.duration_s=2");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const std::vector<std::string> segments = SplitKeyPath(path);
+  if (segments.empty()) return fail("cannot read the key path '" + path + "'");
+
+  // The value in TOML syntax; anything that does not parse is a plain string.
+  toml::table snippet;
+  try {
+    snippet = toml::parse("v = " + text, where);
+  } catch (const toml::parse_error&) {
+    snippet = toml::parse("v = " + EscapeTomlString(text), where);
+  }
+  toml::node* value = snippet.get("v");
+
+  toml::node* current = &root;
+  for (std::size_t k = 0; k + 1 < segments.size(); ++k) {
+    const std::string& seg = segments[k];
+    toml::node* next = nullptr;
+    if (auto* table = current->as_table()) {
+      next = table->get(seg);
+      if (next == nullptr) {
+        table->insert_or_assign(seg, toml::table{});
+        next = table->get(seg);
+      }
+    } else if (auto* array = current->as_array()) {
+      next = SelectElement(*array, seg);
+      if (next == nullptr) {
+        return fail("no element '" + seg + "' in '" + path + "'",
+                    "select array elements by index (scenes[0]) or by id/label (methods.pinv)");
+      }
+    } else {
+      return fail("'" + seg + "' in '" + path + "' is not a table or array");
+    }
+    current = next;
+  }
+  const std::string& last = segments.back();
+  if (auto* table = current->as_table()) {
+    value->visit([&](auto&& v) { table->insert_or_assign(last, v); });
+  } else if (auto* array = current->as_array()) {
+    if (!IsIndex(last) || std::strtoul(last.c_str(), nullptr, 10) >= array->size()) {
+      return fail("no element '" + last + "' in '" + path + "'");
+    }
+    const auto index = static_cast<std::ptrdiff_t>(std::strtoul(last.c_str(), nullptr, 10));
+    value->visit([&](auto&& v) { array->replace(array->cbegin() + index, v); });
+  } else {
+    fail("the parent of '" + last + "' in '" + path + "' is not a table");
+  }
+}
+
+std::string FileStem(const std::string& path) {
+  auto slash = path.find_last_of('/');
+  std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = base.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? base : base.substr(0, dot);
+}
+
+// ---- planning ---------------------------------------------------------------------------------
+
+/// One point of a sweep: key → value, in axis order.
+using SweepPoint = std::vector<std::pair<std::string, SourcedValue>>;
+
+std::vector<SweepPoint> SweepPoints(const SweepSpec& sweep) {
+  std::vector<SweepPoint> points{SweepPoint{}};
+  for (const auto& axis : sweep.grid) {
+    std::vector<SweepPoint> next;
+    for (const auto& point : points) {
+      for (const auto& v : axis.values) {
+        SweepPoint p = point;
+        p.emplace_back(axis.key, v);
+        next.push_back(std::move(p));
+      }
+    }
+    points = std::move(next);
+  }
+  if (!sweep.paired.empty()) {
+    std::size_t length = sweep.paired.front().values.size();
+    for (const auto& axis : sweep.paired) length = std::min(length, axis.values.size());
+    std::vector<SweepPoint> next;
+    for (const auto& point : points) {
+      for (std::size_t k = 0; k < length; ++k) {
+        SweepPoint p = point;
+        for (const auto& axis : sweep.paired) p.emplace_back(axis.key, axis.values[k]);
+        next.push_back(std::move(p));
+      }
+    }
+    points = std::move(next);
+  }
+  return points;
+}
+
+bool Swept(const SweepSpec& sweep, const std::string& key) {
+  for (const auto* axes : {&sweep.grid, &sweep.paired}) {
+    for (const auto& axis : *axes) {
+      if (axis.key == key) return true;
+    }
+  }
+  return false;
+}
+
+std::string ParamsText(const std::map<std::string, std::string>& params) {
+  std::string text;
+  for (const auto& [k, v] : params) text += "param " + k + "=" + v + "\n";
+  return text;
+}
+
+double ParseNumber(const std::map<std::string, std::string>& params, const char* key) {
+  const auto it = params.find(key);
+  if (it == params.end()) return 0.0;
+  return std::strtod(it->second.c_str(), nullptr);
+}
+
+/// Adds the issues of `e`, skipping ones already recorded (a bad fixed value would otherwise be
+/// reported once per sweep point).
+void AddUnique(const InputError& e, std::set<std::string>* seen, IssueCollector* issues) {
+  for (const auto& issue : e.issues()) {
+    if (seen->insert(issue.ToString()).second) issues->Add(issue);
+  }
+}
+
+}  // namespace
+
+std::uint64_t RepetitionSeed(std::uint64_t seed, int repetition) {
+  if (repetition == 0) return seed;
+  // SplitMix64 (Steele, Lea, Flood 2014) of the seed advanced by the repetition.
+  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(repetition);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return (z ^ (z >> 31)) >> 1;  // 63 bits: fits an SQLite INTEGER
+}
+
+ExperimentSpec LoadExperiment(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) {
+    throw InputError(InputIssue{path, 0, 0, {}, "cannot open the experiment file", {}});
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseExperiment(text.str(), path, overrides);
+}
+
+ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
+                               const std::vector<std::string>& overrides) {
+  IssueCollector issues;
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    const SourceLocation loc = Where(e.source());
+    throw InputError(InputIssue{file, loc.line, loc.column, {},
+                                "TOML syntax: " + std::string(e.description()), {}});
+  }
+  for (const auto& assignment : overrides) ApplyOverride(root, assignment, &issues);
+  issues.ThrowIfAny();
+
+  ExperimentSpec spec;
+  spec.file = file;
+  {
+    std::ostringstream effective;
+    effective << root;
+    spec.effective_toml = effective.str() + "\n";
+    spec.config_hash = Sha256Hex(spec.effective_toml);
+  }
+
+  SpecReader r(&issues);
+  r.CheckKeys(root, "", {"name", "description", "database", "seeds", "repetitions", "measures",
+                         "series", "report", "scenes", "methods"});
+  spec.name = r.String(root, "name", "", false).value_or(FileStem(file));
+  if (spec.name.empty()) r.Issue(Where(root), "name", "the experiment name must not be empty");
+  spec.description = r.String(root, "description", "", false).value_or("");
+  spec.database = r.String(root, "database", "", false).value_or(spec.database);
+  if (spec.database.empty()) r.Issue(Where(root), "database", "the database path is empty");
+
+  if (const toml::node* seeds = root.get("seeds")) {
+    spec.seeds.clear();
+    if (const auto* single = seeds->as_integer()) {
+      if (single->get() < 0) r.Issue(Where(*seeds), "seeds", "seeds are non-negative integers");
+      spec.seeds.push_back(static_cast<std::uint64_t>(single->get()));
+    } else if (const auto* list = seeds->as_array(); list != nullptr && !list->empty()) {
+      for (std::size_t k = 0; k < list->size(); ++k) {
+        const toml::node& element = *list->get(k);
+        const auto* i = element.as_integer();
+        if (i == nullptr || i->get() < 0) {
+          r.Issue(Where(element), "seeds[" + std::to_string(k) + "]",
+                  std::string("expected a non-negative integer, got ") + TomlTypeName(element));
+          continue;
+        }
+        spec.seeds.push_back(static_cast<std::uint64_t>(i->get()));
+      }
+    } else {
+      r.Issue(Where(*seeds), "seeds", "expected a non-empty list of non-negative integers");
+    }
+  }
+  spec.repetitions =
+      static_cast<int>(r.Integer(root, "repetitions", "", 1, 1000000).value_or(1));
+
+  if (const auto* m = r.Table(root, "measures", "")) {
+    r.CheckKeys(*m, "measures.",
+                {"cost_s", "cost_w", "tolerance_abs_N", "tolerance_abs_Nm", "tolerance_rel"});
+    auto& ms = spec.measures;
+    ms.settings.cost.s = static_cast<int>(r.Integer(*m, "cost_s", "measures.", 0, 1).value_or(0));
+    ms.settings.cost.w = r.Real(*m, "cost_w", "measures.", 0.0, 1.0, true).value_or(0.5);
+    ms.tolerance_abs_N =
+        r.Real(*m, "tolerance_abs_N", "measures.", 0.0, 1e300, false).value_or(ms.tolerance_abs_N);
+    ms.tolerance_abs_Nm = r.Real(*m, "tolerance_abs_Nm", "measures.", 0.0, 1e300, false)
+                              .value_or(ms.tolerance_abs_Nm);
+    ms.tolerance_rel =
+        r.Real(*m, "tolerance_rel", "measures.", 0.0, 1.0, false).value_or(ms.tolerance_rel);
+  }
+  if (const auto* s = r.Table(root, "series", "")) {
+    r.CheckKeys(*s, "series.", {"every"});
+    spec.series.every =
+        static_cast<int>(r.Integer(*s, "every", "series.", 0, 1000000000).value_or(10));
+  }
+  if (const auto* rep = r.Table(root, "report", "")) {
+    r.CheckKeys(*rep, "report.", {"format", "metrics", "plots", "by_run"});
+    spec.report.format = r.String(*rep, "format", "report.", false).value_or("table");
+    const std::set<std::string> formats = {"table", "markdown", "csv", "html", "none"};
+    if (formats.count(spec.report.format) == 0) {
+      r.Issue(Where(*rep->get("format")), "report.format",
+              "'" + spec.report.format + "' is not a report format",
+              "one of table, markdown, csv, html, none");
+    }
+    spec.report.metrics = r.Strings(*rep, "metrics", "report.").value_or(std::vector<std::string>{});
+    spec.report.plots_dir = r.String(*rep, "plots", "report.", false).value_or("");
+    spec.report.by_run = r.Bool(*rep, "by_run", "report.").value_or(false);
+  }
+
+  // [[scenes]]
+  if (const toml::node* scenes = root.get("scenes")) {
+    const auto* array = scenes->as_array();
+    if (array == nullptr) {
+      r.Issue(Where(*scenes), "scenes", "expected an array of tables ([[scenes]])");
+    } else {
+      for (std::size_t k = 0; k < array->size(); ++k) {
+        const std::string path = "scenes[" + std::to_string(k) + "].";
+        const toml::node& element = *array->get(k);
+        const auto* entry = element.as_table();
+        if (entry == nullptr) {
+          r.Issue(Where(element), path.substr(0, path.size() - 1),
+                  std::string("expected a table with an 'id', got ") + TomlTypeName(element));
+          continue;
+        }
+        r.CheckKeys(*entry, path, {"id", "scenarios", "params", "sweep", "paired"});
+        SceneSpec scene;
+        scene.key_path = path.substr(0, path.size() - 1);
+        scene.id = r.String(*entry, "id", path, true).value_or("");
+        scene.location = entry->get("id") ? Where(*entry->get("id")) : Where(*entry);
+        if (const toml::node* sc = entry->get("scenarios")) {
+          scene.scenarios_location = Where(*sc);
+          scene.scenarios = r.Strings(*entry, "scenarios", path).value_or(std::vector<std::string>{});
+          if (scene.scenarios.empty()) {
+            r.Issue(Where(*sc), path + "scenarios", "the list of scenarios is empty",
+                    "leave the key out to run every scenario");
+          }
+        }
+        r.ReadComponent(*entry, path, &scene.params, &scene.sweep);
+        spec.scenes.push_back(std::move(scene));
+      }
+    }
+  }
+  if (spec.scenes.empty()) {
+    r.Issue(Where(root), "scenes", "the experiment names no scene",
+            "add a [[scenes]] table with an id (bench list scenes)");
+  }
+
+  // [[methods]] or methods = ["id", …]
+  if (const toml::node* methods = root.get("methods")) {
+    const auto* array = methods->as_array();
+    if (array == nullptr) {
+      r.Issue(Where(*methods), "methods", "expected a list of ids or an array of tables");
+    } else {
+      for (std::size_t k = 0; k < array->size(); ++k) {
+        const std::string path = "methods[" + std::to_string(k) + "].";
+        const toml::node& element = *array->get(k);
+        MethodSpec method;
+        method.key_path = path.substr(0, path.size() - 1);
+        method.location = Where(element);
+        if (const auto* id = element.as_string()) {
+          method.id = id->get();
+        } else if (const auto* entry = element.as_table()) {
+          r.CheckKeys(*entry, path, {"id", "label", "params", "sweep", "paired"});
+          method.id = r.String(*entry, "id", path, true).value_or("");
+          if (entry->get("id")) method.location = Where(*entry->get("id"));
+          method.label = r.String(*entry, "label", path, false).value_or("");
+          r.ReadComponent(*entry, path, &method.params, &method.sweep);
+        } else {
+          r.Issue(Where(element), method.key_path,
+                  std::string("expected a method id or a table, got ") + TomlTypeName(element));
+          continue;
+        }
+        if (method.label.empty()) method.label = method.id;
+        spec.methods.push_back(std::move(method));
+      }
+    }
+  }
+  if (spec.methods.empty()) {
+    r.Issue(Where(root), "methods", "the experiment names no method",
+            "add methods = [\"pm\", \"pinv\"] (bench list methods)");
+  }
+  issues.ThrowIfAny();
+  return spec;
+}
+
+ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& methods,
+                              const SceneCatalog& scenes, const std::string& code_version) {
+  IssueCollector issues;
+  std::set<std::string> seen;
+  ExperimentPlan plan;
+  plan.spec = spec;
+  plan.code_version = code_version;
+
+  std::set<std::string> labels;
+  for (std::size_t si = 0; si < spec.scenes.size(); ++si) {
+    const SceneSpec& s = spec.scenes[si];
+    const SceneEntry* entry = FindScene(scenes, s.id);
+    if (entry == nullptr) {
+      std::vector<std::string> known;
+      for (const auto& e : scenes) known.push_back(e.info.id);
+      issues.Add(InputIssue{s.location.file, s.location.line, s.location.column,
+                            s.key_path + ".id", "unknown scene '" + s.id + "'",
+                            known.empty() ? "this build has no scenes"
+                                          : "known: " + JoinStrings(known)});
+      continue;
+    }
+    std::vector<std::string> scenarios{""};
+    if (!s.scenarios.empty()) {
+      if (entry->info.scenarios.empty()) {
+        issues.Add(InputIssue{s.scenarios_location.file, s.scenarios_location.line,
+                              s.scenarios_location.column, s.key_path + ".scenarios",
+                              "scene '" + s.id + "' has no scenarios", {}});
+        continue;
+      }
+      if (s.params.count("scenario") != 0 || Swept(s.sweep, "scenario")) {
+        issues.Add(InputIssue{s.scenarios_location.file, s.scenarios_location.line,
+                              s.scenarios_location.column, s.key_path + ".scenarios",
+                              "'scenarios' and the parameter 'scenario' are both given",
+                              "keep one"});
+        continue;
+      }
+      bool ok = true;
+      for (const auto& name : s.scenarios) {
+        bool known = false;
+        for (const auto& k : entry->info.scenarios) known = known || k == name;
+        if (!known) {
+          issues.Add(InputIssue{s.scenarios_location.file, s.scenarios_location.line,
+                                s.scenarios_location.column, s.key_path + ".scenarios",
+                                "scene '" + s.id + "' has no scenario '" + name + "'",
+                                "known: " + JoinStrings(entry->info.scenarios)});
+          ok = false;
+        }
+      }
+      if (!ok) continue;
+      scenarios = s.scenarios;
+    } else if (!entry->info.scenarios.empty() && s.params.count("scenario") == 0 &&
+               !Swept(s.sweep, "scenario")) {
+      scenarios = entry->info.scenarios;
+    }
+
+    const std::vector<SweepPoint> points = SweepPoints(s.sweep);
+    for (const auto& scenario : scenarios) {
+      for (const auto& point : points) {
+        for (const std::uint64_t base_seed : spec.seeds) {
+          for (int rep = 0; rep < spec.repetitions; ++rep) {
+            SceneRunPlan run;
+            run.scene = s.id;
+            run.key_path = s.key_path;
+            run.values = s.params;
+            if (!scenario.empty()) {
+              const SourceLocation& at = s.scenarios.empty() ? s.location : s.scenarios_location;
+              run.values["scenario"] = SourcedValue{scenario, at.file, at.line, at.column};
+            }
+            for (const auto& [key, value] : point) {
+              run.values[key] = value;
+              run.swept[key] = FormatParamValue(value.value);
+            }
+            std::unique_ptr<Scene> scene;
+            try {
+              scene = entry->create(run.values, s.key_path + ".params.");
+            } catch (const InputError& e) {
+              AddUnique(e, &seen, &issues);
+              continue;
+            }
+            run.scenario = scene->scenario();
+            run.effective = scene->EffectiveParams();
+            run.time_series = entry->info.time_series;
+            run.base_seed = base_seed;
+            run.repetition = rep;
+            run.seed = RepetitionSeed(base_seed, rep);
+            const double duration = ParseNumber(run.effective, "duration_s");
+            // Scenes that record every k-th step name the recording period sample_period_s.
+            const double dt = std::max(ParseNumber(run.effective, "dt_s"),
+                                       ParseNumber(run.effective, "sample_period_s"));
+            run.expected_samples = dt > 0.0 && duration > 0.0 ? duration / dt + 1.0 : 1.0;
+
+            run.label = "seed=" + std::to_string(base_seed);
+            if (spec.repetitions > 1) run.label += ",rep=" + std::to_string(rep);
+            for (const auto& [key, value] : point) {
+              if (key == "scenario") continue;
+              run.label += "," + key + "=" + FormatParamValue(value.value);
+            }
+            if (!labels.insert(run.scene + "/" + run.scenario + "/" + run.label).second) {
+              run.label += ",entry=" + std::to_string(si);
+            }
+            run.run_key = Sha256Hex("scene=" + run.scene + "\n" + ParamsText(run.effective) +
+                                    "seed=" + std::to_string(run.seed) + "\ncode=" +
+                                    code_version + "\n");
+            plan.runs.push_back(std::move(run));
+          }
+        }
+      }
+    }
+  }
+
+  std::set<std::string> method_labels;
+  for (const MethodSpec& m : spec.methods) {
+    const MethodEntry* entry = FindMethod(methods, m.id);
+    if (entry == nullptr) {
+      std::vector<std::string> known;
+      for (const auto& e : methods) known.push_back(e.info.id);
+      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column,
+                            m.key_path + (m.key_path.empty() ? "" : ".id"),
+                            "unknown method '" + m.id + "'", "known: " + JoinStrings(known)});
+      continue;
+    }
+    if (!entry->available) {
+      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column,
+                            m.key_path + ".id",
+                            "method '" + m.id + "' is not available in this build",
+                            entry->unavailable_reason});
+      continue;
+    }
+    for (const auto& point : SweepPoints(m.sweep)) {
+      MethodPlan mp;
+      mp.method = m.id;
+      mp.key_path = m.key_path;
+      mp.values = m.params;
+      mp.label = m.label;
+      std::string suffix;
+      for (const auto& [key, value] : point) {
+        mp.values[key] = value;
+        suffix += (suffix.empty() ? "" : ",") + key + "=" + FormatParamValue(value.value);
+      }
+      if (!suffix.empty()) mp.label += "[" + suffix + "]";
+      std::unique_ptr<Method> method;
+      try {
+        method = entry->create(mp.values, m.key_path + ".params.");
+      } catch (const InputError& e) {
+        AddUnique(e, &seen, &issues);
+        continue;
+      }
+      mp.effective = method->EffectiveParams();
+      mp.citation = entry->info.citation;
+      mp.iterative = entry->info.capabilities.iterative;
+      mp.config_key = Sha256Hex("method=" + mp.method + "\n" + ParamsText(mp.effective));
+      if (!method_labels.insert(mp.label).second) {
+        issues.Add(InputIssue{m.location.file, m.location.line, m.location.column, m.key_path,
+                              "two method entries are labelled '" + mp.label + "'",
+                              "give one of them a distinct 'label'"});
+        continue;
+      }
+      plan.methods.push_back(std::move(mp));
+    }
+  }
+  issues.ThrowIfAny();
+
+  const MeasureSpec& ms = spec.measures;
+  const std::string measures_text =
+      "cost_s=" + std::to_string(ms.settings.cost.s) + "\ncost_w=" +
+      FormatParamValue(ms.settings.cost.w) + "\ntol_N=" + FormatParamValue(ms.tolerance_abs_N) +
+      "\ntol_Nm=" + FormatParamValue(ms.tolerance_abs_Nm) + "\ntol_rel=" +
+      FormatParamValue(ms.tolerance_rel) + "\nseries_every=" + std::to_string(spec.series.every) +
+      "\n";
+  plan.cell_keys.reserve(plan.cell_count());
+  for (const auto& run : plan.runs) {
+    for (const auto& method : plan.methods) {
+      plan.cell_keys.push_back(Sha256Hex("cell\nrun=" + run.run_key + "\nmethod=" +
+                                         method.config_key + "\n" + measures_text +
+                                         "code=" + code_version + "\n"));
+    }
+  }
+  return plan;
+}
+
+}  // namespace wb

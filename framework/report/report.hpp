@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// Reports from the results database (SPEC §6 `bench report`): comparison tables (methods ×
+/// metrics for each experiment, scene and scenario, with the ground truth beside them) as an
+/// aligned text table, Markdown, CSV or HTML; and plots of the paper's figure kinds rendered
+/// with gnuplot to PNG and SVG.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "framework/results/database.hpp"
+
+namespace wb {
+
+/// The columns of the comparison table when none are chosen.
+const std::vector<std::string>& DefaultReportMetrics();
+
+/// What to tabulate.
+struct ReportOptions {
+  std::string experiment;            ///< experiment name; empty = every experiment
+  std::string format = "table";      ///< table | markdown | csv | html
+  std::vector<std::string> metrics;  ///< columns; empty = DefaultReportMetrics()
+  bool by_run = false;               ///< one row per (method, run) instead of the mean over runs
+};
+
+/// Writes the comparison tables. Throws InputError for an unknown format, metric or experiment.
+void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out);
+
+/// What to plot.
+struct PlotOptions {
+  std::string experiment;  ///< empty = every experiment
+  std::string directory;   ///< output directory (created)
+  std::vector<std::string> formats{"png", "svg"};  ///< image formats
+  int max_runs = 4;        ///< time-series plots for at most this many runs per scene/scenario
+  std::string gnuplot = "gnuplot";  ///< gnuplot executable
+};
+
+/// Renders the plots: F_I(t) and T_I(t) per method with the truth, load and energy shares over
+/// time, error vs each swept numeric parameter, solve time vs n (log-log, from the runs and from
+/// the `timings` table). Writes `NAME.dat` and `NAME.gp` beside each image so plots can be
+/// re-styled. Returns the image files written; throws InputError when gnuplot fails.
+std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options);
+
+}  // namespace wb

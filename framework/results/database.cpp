@@ -1,0 +1,856 @@
+#include "framework/results/database.hpp"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+
+#include "framework/core/error.hpp"
+
+namespace wb {
+namespace {
+
+// Schema version 1. Every change to a table or the view bumps kSchemaVersion and is documented
+// in results/README.md.
+constexpr const char* kSchemaSql = R"sql(
+CREATE TABLE IF NOT EXISTS schema_info (
+  key TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS experiments (
+  experiment_id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  description TEXT,
+  file TEXT,
+  config_toml TEXT NOT NULL,
+  config_hash TEXT NOT NULL,
+  git_commit TEXT,
+  git_dirty INTEGER,
+  code_version TEXT,
+  compiler TEXT,
+  build_type TEXT,
+  host TEXT,
+  command_line TEXT,
+  shard_index INTEGER,
+  shard_count INTEGER,
+  jobs INTEGER,
+  started_at TEXT NOT NULL,
+  finished_at TEXT,
+  status TEXT NOT NULL,
+  cells_total INTEGER,
+  cells_in_shard INTEGER,
+  cells_computed INTEGER,
+  cells_skipped INTEGER,
+  cells_failed INTEGER,
+  UNIQUE (name, started_at, host, shard_index, config_hash)
+);
+CREATE TABLE IF NOT EXISTS scene_runs (
+  scene_run_id INTEGER PRIMARY KEY,
+  run_key TEXT NOT NULL UNIQUE,
+  scene TEXT NOT NULL,
+  scenario TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  base_seed INTEGER NOT NULL,
+  repetition INTEGER NOT NULL,
+  time_series INTEGER NOT NULL,
+  samples INTEGER NOT NULL,
+  effectors INTEGER NOT NULL,
+  code_version TEXT NOT NULL,
+  params_json TEXT NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS scene_run_params (
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY (scene_run_id, name)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS run_series (
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs ON DELETE CASCADE,
+  sample_index INTEGER NOT NULL,
+  time_s REAL,
+  F_I_truth REAL,
+  T_I_truth REAL,
+  energy_flow_internal REAL,
+  PRIMARY KEY (scene_run_id, sample_index)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS run_series_effectors (
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs ON DELETE CASCADE,
+  sample_index INTEGER NOT NULL,
+  effector INTEGER NOT NULL,
+  alpha_f REAL,
+  alpha_t REAL,
+  beta REAL,
+  beta_lin REAL,
+  beta_rot REAL,
+  PRIMARY KEY (scene_run_id, sample_index, effector)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS method_configs (
+  method_config_id INTEGER PRIMARY KEY,
+  config_key TEXT NOT NULL UNIQUE,
+  method TEXT NOT NULL,
+  citation TEXT,
+  params_json TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS method_config_params (
+  method_config_id INTEGER NOT NULL REFERENCES method_configs ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  value TEXT NOT NULL,
+  PRIMARY KEY (method_config_id, name)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS cells (
+  cell_id INTEGER PRIMARY KEY,
+  cell_key TEXT NOT NULL UNIQUE,
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs,
+  method_config_id INTEGER NOT NULL REFERENCES method_configs,
+  experiment_id INTEGER REFERENCES experiments ON DELETE SET NULL,
+  code_version TEXT NOT NULL,
+  cost_s INTEGER NOT NULL,
+  cost_w REAL NOT NULL,
+  tolerance_abs_N REAL,
+  tolerance_abs_Nm REAL,
+  tolerance_rel REAL,
+  series_every INTEGER NOT NULL,
+  status TEXT NOT NULL,
+  samples INTEGER NOT NULL,
+  wall_ns INTEGER NOT NULL,
+  created_at TEXT NOT NULL
+);
+CREATE INDEX IF NOT EXISTS cells_by_run ON cells (scene_run_id);
+CREATE TABLE IF NOT EXISTS experiment_cells (
+  experiment TEXT NOT NULL,
+  cell_key TEXT NOT NULL,
+  run_label TEXT NOT NULL,
+  method_label TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  PRIMARY KEY (experiment, cell_key)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS aggregates (
+  cell_id INTEGER NOT NULL REFERENCES cells ON DELETE CASCADE,
+  metric TEXT NOT NULL,
+  value REAL,
+  PRIMARY KEY (cell_id, metric)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS series (
+  cell_id INTEGER NOT NULL REFERENCES cells ON DELETE CASCADE,
+  sample_index INTEGER NOT NULL,
+  time_s REAL,
+  status TEXT NOT NULL,
+  F_I REAL,
+  T_I REAL,
+  gamma REAL,
+  cost REAL,
+  plausibility_violation REAL,
+  iterations INTEGER,
+  solve_ns INTEGER,
+  PRIMARY KEY (cell_id, sample_index)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS failures (
+  failure_id INTEGER PRIMARY KEY,
+  cell_id INTEGER NOT NULL REFERENCES cells ON DELETE CASCADE,
+  first_sample INTEGER,
+  status TEXT NOT NULL,
+  message TEXT,
+  count INTEGER NOT NULL
+);
+CREATE INDEX IF NOT EXISTS failures_by_cell ON failures (cell_id);
+CREATE TABLE IF NOT EXISTS timings (
+  timing_id INTEGER PRIMARY KEY,
+  recorded_at TEXT NOT NULL,
+  benchmark TEXT NOT NULL,
+  method TEXT NOT NULL,
+  n INTEGER NOT NULL,
+  aggregate TEXT NOT NULL,
+  iterations INTEGER,
+  real_time_ns REAL,
+  cpu_time_ns REAL,
+  git_commit TEXT,
+  code_version TEXT,
+  build_type TEXT,
+  compiler TEXT,
+  host TEXT,
+  UNIQUE (recorded_at, host, benchmark, aggregate)
+);
+CREATE VIEW IF NOT EXISTS summary AS
+  SELECT ec.experiment AS experiment, ec.run_label AS run, sr.scene AS scene,
+         sr.scenario AS scenario, ec.method_label AS method, a.metric AS metric, a.value AS value
+  FROM experiment_cells ec
+  JOIN cells c ON c.cell_key = ec.cell_key
+  JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id
+  JOIN aggregates a ON a.cell_id = c.cell_id;
+)sql";
+
+constexpr const char* kTempSql = R"sql(
+CREATE TEMP TABLE IF NOT EXISTS stage_series (
+  stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, time_s REAL, status TEXT NOT NULL,
+  F_I REAL, T_I REAL, gamma REAL, cost REAL, plausibility_violation REAL, iterations INTEGER,
+  solve_ns INTEGER, PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
+CREATE TEMP TABLE IF NOT EXISTS stage_run_series (
+  stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, time_s REAL, F_I_truth REAL,
+  T_I_truth REAL, energy_flow_internal REAL, PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
+CREATE TEMP TABLE IF NOT EXISTS stage_run_effectors (
+  stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, effector INTEGER NOT NULL,
+  alpha_f REAL, alpha_t REAL, beta REAL, beta_lin REAL, beta_rot REAL,
+  PRIMARY KEY (stage_id, sample_index, effector)) WITHOUT ROWID;
+)sql";
+
+std::string JsonEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out;
+}
+
+/// {"k": "v", …} with values as strings (exactly the formatted effective parameters).
+std::string ParamsJson(const std::map<std::string, std::string>& params) {
+  std::string out = "{";
+  for (const auto& [k, v] : params) {
+    if (out.size() > 1) out += ", ";
+    out += "\"" + JsonEscape(k) + "\": \"" + JsonEscape(v) + "\"";
+  }
+  return out + "}";
+}
+
+/// A prepared statement, finalised on destruction.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
+      const std::string message = sqlite3_errmsg(db);
+      sqlite3_finalize(stmt_);
+      stmt_ = nullptr;
+      throw InputError("SQLite cannot prepare a statement: " + message, {}, sql);
+    }
+    db_ = db;
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& Bind(int index, std::int64_t v) {
+    sqlite3_bind_int64(stmt_, index, static_cast<sqlite3_int64>(v));
+    return *this;
+  }
+  Statement& Bind(int index, int v) { return Bind(index, static_cast<std::int64_t>(v)); }
+  /// NaN and ±Inf are stored as NULL.
+  Statement& Bind(int index, double v) {
+    if (std::isfinite(v)) {
+      sqlite3_bind_double(stmt_, index, v);
+    } else {
+      sqlite3_bind_null(stmt_, index);
+    }
+    return *this;
+  }
+  Statement& Bind(int index, const std::string& v) {
+    sqlite3_bind_text(stmt_, index, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& Bind(int index, const char* v) {
+    sqlite3_bind_text(stmt_, index, v, -1, SQLITE_STATIC);
+    return *this;
+  }
+  Statement& BindNull(int index) {
+    sqlite3_bind_null(stmt_, index);
+    return *this;
+  }
+  /// Steps once; true when a row is available.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw InputError(std::string("SQLite: ") + sqlite3_errmsg(db_), {}, sqlite3_sql(stmt_));
+  }
+  /// Steps to completion and resets for reuse.
+  void Run() {
+    while (Step()) {
+    }
+    Reset();
+  }
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::string Text(int column) const {
+    const auto* p = sqlite3_column_text(stmt_, column);
+    return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
+  }
+  sqlite3_stmt* get() const { return stmt_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+}  // namespace
+
+std::string FormatDbValue(const DbValue& value, const std::string& null_text) {
+  if (std::holds_alternative<std::monostate>(value)) return null_text;
+  if (const auto* i = std::get_if<long long>(&value)) return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", *d);
+    return buf;
+  }
+  return std::get<std::string>(value);
+}
+
+std::string UtcNow() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char out[48];
+  std::snprintf(out, sizeof out, "%s.%03dZ", buf, static_cast<int>(ms));
+  return out;
+}
+
+struct ResultsDb::Impl {
+  sqlite3* db = nullptr;
+  std::string path;
+  bool read_only = false;
+  bool temp_ready = false;
+  std::int64_t next_stage = 1;
+
+  ~Impl() {
+    if (db != nullptr) sqlite3_close_v2(db);
+  }
+
+  void Exec(const char* sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string message = error != nullptr ? error : sqlite3_errmsg(db);
+      sqlite3_free(error);
+      throw InputError("SQLite (" + path + "): " + message, {}, {});
+    }
+  }
+
+  void EnsureTemp() {
+    if (temp_ready) return;
+    Exec(kTempSql);
+    temp_ready = true;
+  }
+
+  /// Runs `body` in a transaction (BEGIN IMMEDIATE when `write_main`), rolling back on throw.
+  template <class F>
+  void Transaction(bool write_main, F&& body) {
+    Exec(write_main ? "BEGIN IMMEDIATE" : "BEGIN");
+    try {
+      body();
+      Exec("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+  }
+
+  std::int64_t InsertSceneRun(const SceneRunRecord& run, bool* inserted) {
+    Statement insert(db,
+                     "INSERT OR IGNORE INTO scene_runs (run_key, scene, scenario, seed, base_seed, "
+                     "repetition, time_series, samples, effectors, code_version, params_json, "
+                     "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+    insert.Bind(1, run.run_key).Bind(2, run.scene).Bind(3, run.scenario).Bind(4, run.seed);
+    insert.Bind(5, run.base_seed).Bind(6, run.repetition).Bind(7, run.time_series ? 1 : 0);
+    insert.Bind(8, run.samples).Bind(9, run.effectors).Bind(10, run.code_version);
+    insert.Bind(11, ParamsJson(run.params)).Bind(12, UtcNow());
+    insert.Run();
+    *inserted = sqlite3_changes(db) > 0;
+    Statement find(db, "SELECT scene_run_id FROM scene_runs WHERE run_key = ?1");
+    find.Bind(1, run.run_key);
+    find.Step();
+    const std::int64_t id = find.Int(0);
+    if (*inserted) {
+      Statement param(db, "INSERT INTO scene_run_params (scene_run_id, name, value) VALUES (?1, "
+                          "?2, ?3)");
+      for (const auto& [k, v] : run.params) {
+        param.Bind(1, id).Bind(2, k).Bind(3, v);
+        param.Run();
+      }
+    }
+    return id;
+  }
+
+  std::int64_t InsertMethodConfig(const MethodConfigRecord& method) {
+    Statement insert(db,
+                     "INSERT OR IGNORE INTO method_configs (config_key, method, citation, "
+                     "params_json) VALUES (?1, ?2, ?3, ?4)");
+    insert.Bind(1, method.config_key).Bind(2, method.method).Bind(3, method.citation);
+    insert.Bind(4, ParamsJson(method.params));
+    insert.Run();
+    const bool inserted = sqlite3_changes(db) > 0;
+    Statement find(db, "SELECT method_config_id FROM method_configs WHERE config_key = ?1");
+    find.Bind(1, method.config_key);
+    find.Step();
+    const std::int64_t id = find.Int(0);
+    if (inserted) {
+      Statement param(db, "INSERT INTO method_config_params (method_config_id, name, value) "
+                          "VALUES (?1, ?2, ?3)");
+      for (const auto& [k, v] : method.params) {
+        param.Bind(1, id).Bind(2, k).Bind(3, v);
+        param.Run();
+      }
+    }
+    return id;
+  }
+};
+
+ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->read_only = mode == Mode::kReadOnly;
+  const int flags = impl_->read_only ? SQLITE_OPEN_READONLY
+                                     : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (sqlite3_open_v2(path.c_str(), &impl_->db, flags | SQLITE_OPEN_NOMUTEX, nullptr) !=
+      SQLITE_OK) {
+    const std::string message =
+        impl_->db != nullptr ? sqlite3_errmsg(impl_->db) : "out of memory";
+    throw InputError("cannot open the results database '" + path + "': " + message, {},
+                     impl_->read_only ? "run `bench run FILE.toml` first, or pass --db PATH"
+                                      : "check that the directory exists and is writable");
+  }
+  sqlite3_busy_timeout(impl_->db, 60000);
+  impl_->Exec("PRAGMA foreign_keys = ON");
+  if (impl_->read_only) {
+    impl_->Exec("PRAGMA query_only = ON");
+  } else {
+    impl_->Exec("PRAGMA journal_mode = WAL");
+    impl_->Exec("PRAGMA synchronous = NORMAL");
+    impl_->Exec("PRAGMA temp_store = FILE");
+  }
+  const int version = SchemaVersion();
+  if (version == 0 && !impl_->read_only) {
+    impl_->Transaction(true, [&] {
+      impl_->Exec(kSchemaSql);
+      Statement info(impl_->db,
+                     "INSERT OR REPLACE INTO schema_info (key, value) VALUES ('schema_version', ?1)");
+      info.Bind(1, std::to_string(kSchemaVersion));
+      info.Run();
+      impl_->Exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+    });
+  } else if (version != kSchemaVersion) {
+    throw InputError("the results database '" + path + "' has schema version " +
+                         std::to_string(version) + ", this build reads version " +
+                         std::to_string(kSchemaVersion),
+                     {}, version == 0 ? "it is empty or not a WrenchBench database"
+                                      : "use a new database file (see results/README.md)");
+  }
+}
+
+ResultsDb::~ResultsDb() = default;
+ResultsDb::ResultsDb(ResultsDb&&) noexcept = default;
+ResultsDb& ResultsDb::operator=(ResultsDb&&) noexcept = default;
+
+int ResultsDb::SchemaVersion() {
+  Statement s(impl_->db, "PRAGMA user_version");
+  s.Step();
+  return static_cast<int>(s.Int(0));
+}
+
+std::int64_t ResultsDb::BeginExperiment(const ExperimentRecord& r) {
+  std::int64_t id = 0;
+  impl_->Transaction(true, [&] {
+    Statement s(impl_->db,
+                "INSERT INTO experiments (name, description, file, config_toml, config_hash, "
+                "git_commit, git_dirty, code_version, compiler, build_type, host, command_line, "
+                "shard_index, shard_count, jobs, started_at, status) VALUES (?1, ?2, ?3, ?4, ?5, "
+                "?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, 'running')");
+    s.Bind(1, r.name).Bind(2, r.description).Bind(3, r.file).Bind(4, r.config_toml);
+    s.Bind(5, r.config_hash).Bind(6, r.git_commit).Bind(7, r.git_dirty ? 1 : 0);
+    s.Bind(8, r.code_version).Bind(9, r.compiler).Bind(10, r.build_type).Bind(11, r.host);
+    s.Bind(12, r.command_line).Bind(13, r.shard_index).Bind(14, r.shard_count).Bind(15, r.jobs);
+    s.Bind(16, UtcNow());
+    s.Run();
+    id = sqlite3_last_insert_rowid(impl_->db);
+  });
+  return id;
+}
+
+void ResultsDb::FinishExperiment(std::int64_t experiment_id, const ExperimentOutcome& o) {
+  impl_->Transaction(true, [&] {
+    Statement s(impl_->db,
+                "UPDATE experiments SET finished_at = ?1, status = ?2, cells_total = ?3, "
+                "cells_in_shard = ?4, cells_computed = ?5, cells_skipped = ?6, cells_failed = ?7 "
+                "WHERE experiment_id = ?8");
+    s.Bind(1, UtcNow()).Bind(2, o.status).Bind(3, o.cells_total).Bind(4, o.cells_in_shard);
+    s.Bind(5, o.cells_computed).Bind(6, o.cells_skipped).Bind(7, o.cells_failed);
+    s.Bind(8, experiment_id);
+    s.Run();
+  });
+}
+
+void ResultsDb::SetMembership(const std::string& name, const std::vector<MembershipRow>& rows) {
+  impl_->EnsureTemp();
+  impl_->Transaction(true, [&] {
+    impl_->Exec("CREATE TEMP TABLE IF NOT EXISTS current_cells (cell_key TEXT PRIMARY KEY)");
+    impl_->Exec("DELETE FROM temp.current_cells");
+    Statement key(impl_->db, "INSERT OR IGNORE INTO temp.current_cells (cell_key) VALUES (?1)");
+    Statement upsert(impl_->db,
+                     "INSERT OR REPLACE INTO experiment_cells (experiment, cell_key, run_label, "
+                     "method_label, position) VALUES (?1, ?2, ?3, ?4, ?5)");
+    for (const auto& row : rows) {
+      key.Bind(1, row.cell_key);
+      key.Run();
+      upsert.Bind(1, name).Bind(2, row.cell_key).Bind(3, row.run_label);
+      upsert.Bind(4, row.method_label).Bind(5, row.position);
+      upsert.Run();
+    }
+    Statement stale(impl_->db,
+                    "DELETE FROM experiment_cells WHERE experiment = ?1 AND cell_key NOT IN "
+                    "(SELECT cell_key FROM temp.current_cells)");
+    stale.Bind(1, name);
+    stale.Run();
+  });
+}
+
+std::set<std::string> ResultsDb::CompletedCells(const std::vector<std::string>& keys) {
+  std::set<std::string> done;
+  Statement s(impl_->db, "SELECT 1 FROM cells WHERE cell_key = ?1 AND status = 'ok'");
+  for (const auto& key : keys) {
+    s.Bind(1, key);
+    if (s.Step()) done.insert(key);
+    s.Reset();
+  }
+  return done;
+}
+
+bool ResultsDb::HasSceneRun(const std::string& run_key) {
+  Statement s(impl_->db, "SELECT 1 FROM scene_runs WHERE run_key = ?1");
+  s.Bind(1, run_key);
+  return s.Step();
+}
+
+std::int64_t ResultsDb::NewStage() {
+  impl_->EnsureTemp();
+  return impl_->next_stage++;
+}
+
+void ResultsDb::StageSeries(std::int64_t stage, const std::vector<SeriesRow>& rows) {
+  if (rows.empty()) return;
+  impl_->EnsureTemp();
+  impl_->Transaction(false, [&] {
+    Statement s(impl_->db,
+                "INSERT INTO temp.stage_series (stage_id, sample_index, time_s, status, F_I, T_I, "
+                "gamma, cost, plausibility_violation, iterations, solve_ns) VALUES (?1, ?2, ?3, "
+                "?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+    for (const auto& r : rows) {
+      s.Bind(1, stage).Bind(2, r.sample_index).Bind(3, r.time_s).Bind(4, r.status);
+      s.Bind(5, r.F_I).Bind(6, r.T_I).Bind(7, r.gamma).Bind(8, r.cost);
+      s.Bind(9, r.plausibility_violation).Bind(10, r.iterations).Bind(11, r.solve_ns);
+      s.Run();
+    }
+  });
+}
+
+void ResultsDb::StageRunSeries(std::int64_t stage, const std::vector<RunSeriesRow>& rows) {
+  if (rows.empty()) return;
+  impl_->EnsureTemp();
+  impl_->Transaction(false, [&] {
+    Statement s(impl_->db,
+                "INSERT INTO temp.stage_run_series (stage_id, sample_index, time_s, F_I_truth, "
+                "T_I_truth, energy_flow_internal) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    Statement e(impl_->db,
+                "INSERT INTO temp.stage_run_effectors (stage_id, sample_index, effector, alpha_f, "
+                "alpha_t, beta, beta_lin, beta_rot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    for (const auto& r : rows) {
+      s.Bind(1, stage).Bind(2, r.sample_index).Bind(3, r.time_s).Bind(4, r.F_I_truth);
+      s.Bind(5, r.T_I_truth).Bind(6, r.energy_flow_internal);
+      s.Run();
+      for (std::size_t i = 0; i < r.alpha_f.size(); ++i) {
+        e.Bind(1, stage).Bind(2, r.sample_index).Bind(3, static_cast<std::int64_t>(i));
+        e.Bind(4, r.alpha_f[i]).Bind(5, r.alpha_t[i]).Bind(6, r.beta[i]);
+        e.Bind(7, r.beta_lin[i]).Bind(8, r.beta_rot[i]);
+        e.Run();
+      }
+    }
+  });
+}
+
+void ResultsDb::DropStage(std::int64_t stage) {
+  if (stage < 0 || !impl_->temp_ready) return;
+  impl_->Transaction(false, [&] {
+    for (const char* sql : {"DELETE FROM temp.stage_series WHERE stage_id = ?1",
+                            "DELETE FROM temp.stage_run_series WHERE stage_id = ?1",
+                            "DELETE FROM temp.stage_run_effectors WHERE stage_id = ?1"}) {
+      Statement s(impl_->db, sql);
+      s.Bind(1, stage);
+      s.Run();
+    }
+  });
+}
+
+void ResultsDb::CommitCell(const CellRecord& c, std::int64_t series_stage,
+                           std::int64_t run_stage) {
+  impl_->EnsureTemp();
+  impl_->Transaction(true, [&] {
+    bool run_inserted = false;
+    const std::int64_t run_id = impl_->InsertSceneRun(c.run, &run_inserted);
+    if (run_inserted && run_stage >= 0) {
+      Statement rs(impl_->db,
+                   "INSERT INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, "
+                   "T_I_truth, energy_flow_internal) SELECT ?1, sample_index, time_s, F_I_truth, "
+                   "T_I_truth, energy_flow_internal FROM temp.stage_run_series WHERE stage_id = "
+                   "?2 ORDER BY sample_index");
+      rs.Bind(1, run_id).Bind(2, run_stage);
+      rs.Run();
+      Statement re(impl_->db,
+                   "INSERT INTO run_series_effectors (scene_run_id, sample_index, effector, "
+                   "alpha_f, alpha_t, beta, beta_lin, beta_rot) SELECT ?1, sample_index, "
+                   "effector, alpha_f, alpha_t, beta, beta_lin, beta_rot FROM "
+                   "temp.stage_run_effectors WHERE stage_id = ?2 ORDER BY sample_index, effector");
+      re.Bind(1, run_id).Bind(2, run_stage);
+      re.Run();
+    }
+    const std::int64_t method_id = impl_->InsertMethodConfig(c.method);
+    Statement drop(impl_->db, "DELETE FROM cells WHERE cell_key = ?1");
+    drop.Bind(1, c.cell_key);
+    drop.Run();
+    Statement cell(impl_->db,
+                   "INSERT INTO cells (cell_key, scene_run_id, method_config_id, experiment_id, "
+                   "code_version, cost_s, cost_w, tolerance_abs_N, tolerance_abs_Nm, "
+                   "tolerance_rel, series_every, status, samples, wall_ns, created_at) VALUES "
+                   "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
+    cell.Bind(1, c.cell_key).Bind(2, run_id).Bind(3, method_id);
+    if (c.experiment_id > 0) {
+      cell.Bind(4, c.experiment_id);
+    } else {
+      cell.BindNull(4);
+    }
+    cell.Bind(5, c.code_version).Bind(6, c.cost_s).Bind(7, c.cost_w);
+    cell.Bind(8, c.tolerance_abs_N).Bind(9, c.tolerance_abs_Nm).Bind(10, c.tolerance_rel);
+    cell.Bind(11, c.series_every).Bind(12, c.status).Bind(13, c.samples).Bind(14, c.wall_ns);
+    cell.Bind(15, UtcNow());
+    cell.Run();
+    const std::int64_t cell_id = sqlite3_last_insert_rowid(impl_->db);
+    Statement agg(impl_->db, "INSERT INTO aggregates (cell_id, metric, value) VALUES (?1, ?2, ?3)");
+    for (const auto& [metric, value] : c.aggregates) {
+      agg.Bind(1, cell_id).Bind(2, metric).Bind(3, value);
+      agg.Run();
+    }
+    if (series_stage >= 0) {
+      Statement series(impl_->db,
+                       "INSERT INTO series (cell_id, sample_index, time_s, status, F_I, T_I, "
+                       "gamma, cost, plausibility_violation, iterations, solve_ns) SELECT ?1, "
+                       "sample_index, time_s, status, F_I, T_I, gamma, cost, "
+                       "plausibility_violation, iterations, solve_ns FROM temp.stage_series "
+                       "WHERE stage_id = ?2 ORDER BY sample_index");
+      series.Bind(1, cell_id).Bind(2, series_stage);
+      series.Run();
+    }
+    Statement failure(impl_->db,
+                      "INSERT INTO failures (cell_id, first_sample, status, message, count) "
+                      "VALUES (?1, ?2, ?3, ?4, ?5)");
+    for (const auto& f : c.failures) {
+      failure.Bind(1, cell_id);
+      if (f.first_sample >= 0) {
+        failure.Bind(2, f.first_sample);
+      } else {
+        failure.BindNull(2);
+      }
+      failure.Bind(3, f.status).Bind(4, f.message).Bind(5, f.count);
+      failure.Run();
+    }
+  });
+  DropStage(series_stage);
+  DropStage(run_stage);
+}
+
+void ResultsDb::WriteTimings(const std::vector<TimingRecord>& rows) {
+  impl_->Transaction(true, [&] {
+    Statement s(impl_->db,
+                "INSERT OR REPLACE INTO timings (recorded_at, benchmark, method, n, aggregate, "
+                "iterations, real_time_ns, cpu_time_ns, git_commit, code_version, build_type, "
+                "compiler, host) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+    for (const auto& r : rows) {
+      s.Bind(1, r.recorded_at).Bind(2, r.benchmark).Bind(3, r.method).Bind(4, r.n);
+      s.Bind(5, r.aggregate).Bind(6, r.iterations).Bind(7, r.real_time_ns);
+      s.Bind(8, r.cpu_time_ns).Bind(9, r.git_commit).Bind(10, r.code_version);
+      s.Bind(11, r.build_type).Bind(12, r.compiler).Bind(13, r.host);
+      s.Run();
+    }
+  });
+}
+
+void ResultsDb::Query(const std::string& sql,
+                      const std::function<void(const std::vector<std::string>&,
+                                               const std::vector<DbValue>&)>& row,
+                      bool read_only) {
+  const char* tail = sql.c_str();
+  const char* end = sql.c_str() + sql.size();
+  while (tail < end) {
+    sqlite3_stmt* raw = nullptr;
+    const char* next = nullptr;
+    if (sqlite3_prepare_v2(impl_->db, tail, static_cast<int>(end - tail), &raw, &next) !=
+        SQLITE_OK) {
+      throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {},
+                       "the schema is in results/README.md");
+    }
+    const std::string text(tail, static_cast<std::size_t>(next - tail));
+    tail = next;
+    if (raw == nullptr) continue;  // whitespace or a comment
+    std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> stmt(raw, sqlite3_finalize);
+    if ((read_only || impl_->read_only) && sqlite3_stmt_readonly(raw) == 0) {
+      throw InputError("refusing to run a statement that would modify the database: " +
+                           std::string(sqlite3_sql(raw)),
+                       {}, "bench query is read-only; results are written by bench run/merge");
+    }
+    const int columns = sqlite3_column_count(raw);
+    std::vector<std::string> names;
+    for (int k = 0; k < columns; ++k) names.emplace_back(sqlite3_column_name(raw, k));
+    std::vector<DbValue> values(static_cast<std::size_t>(columns));
+    int rc = 0;
+    while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
+      for (int k = 0; k < columns; ++k) {
+        auto& v = values[static_cast<std::size_t>(k)];
+        switch (sqlite3_column_type(raw, k)) {
+          case SQLITE_INTEGER:
+            v = static_cast<long long>(sqlite3_column_int64(raw, k));
+            break;
+          case SQLITE_FLOAT:
+            v = sqlite3_column_double(raw, k);
+            break;
+          case SQLITE_NULL:
+            v = std::monostate{};
+            break;
+          default: {
+            const auto* p = sqlite3_column_text(raw, k);
+            v = std::string(p == nullptr ? "" : reinterpret_cast<const char*>(p));
+          }
+        }
+      }
+      row(names, values);
+    }
+    if (rc != SQLITE_DONE) {
+      throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {}, text);
+    }
+  }
+}
+
+std::int64_t ResultsDb::MergeFrom(const std::string& path) {
+  {
+    ResultsDb source(path, Mode::kReadOnly);  // checks existence and schema version
+  }
+  Statement attach(impl_->db, "ATTACH DATABASE ?1 AS src");
+  attach.Bind(1, path);
+  attach.Run();
+  std::int64_t added = 0;
+  try {
+    impl_->Transaction(true, [&] {
+      impl_->Exec(R"sql(
+INSERT OR IGNORE INTO experiments (name, description, file, config_toml, config_hash, git_commit,
+  git_dirty, code_version, compiler, build_type, host, command_line, shard_index, shard_count, jobs,
+  started_at, finished_at, status, cells_total, cells_in_shard, cells_computed, cells_skipped,
+  cells_failed)
+SELECT name, description, file, config_toml, config_hash, git_commit, git_dirty, code_version,
+  compiler, build_type, host, command_line, shard_index, shard_count, jobs, started_at,
+  finished_at, status, cells_total, cells_in_shard, cells_computed, cells_skipped, cells_failed
+FROM src.experiments;
+INSERT OR IGNORE INTO scene_runs (run_key, scene, scenario, seed, base_seed, repetition,
+  time_series, samples, effectors, code_version, params_json, created_at)
+SELECT run_key, scene, scenario, seed, base_seed, repetition, time_series, samples, effectors,
+  code_version, params_json, created_at FROM src.scene_runs;
+INSERT OR IGNORE INTO scene_run_params (scene_run_id, name, value)
+SELECT m.scene_run_id, p.name, p.value FROM src.scene_run_params p
+  JOIN src.scene_runs s ON s.scene_run_id = p.scene_run_id
+  JOIN main.scene_runs m ON m.run_key = s.run_key;
+INSERT OR IGNORE INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, T_I_truth,
+  energy_flow_internal)
+SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal
+FROM src.run_series r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
+  JOIN main.scene_runs m ON m.run_key = s.run_key;
+INSERT OR IGNORE INTO run_series_effectors (scene_run_id, sample_index, effector, alpha_f, alpha_t,
+  beta, beta_lin, beta_rot)
+SELECT m.scene_run_id, r.sample_index, r.effector, r.alpha_f, r.alpha_t, r.beta, r.beta_lin,
+  r.beta_rot
+FROM src.run_series_effectors r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
+  JOIN main.scene_runs m ON m.run_key = s.run_key;
+INSERT OR IGNORE INTO method_configs (config_key, method, citation, params_json)
+SELECT config_key, method, citation, params_json FROM src.method_configs;
+INSERT OR IGNORE INTO method_config_params (method_config_id, name, value)
+SELECT m.method_config_id, p.name, p.value FROM src.method_config_params p
+  JOIN src.method_configs s ON s.method_config_id = p.method_config_id
+  JOIN main.method_configs m ON m.config_key = s.config_key;
+CREATE TEMP TABLE IF NOT EXISTS merge_new (cell_key TEXT PRIMARY KEY);
+DELETE FROM temp.merge_new;
+INSERT INTO temp.merge_new (cell_key)
+SELECT s.cell_key FROM src.cells s
+WHERE NOT EXISTS (SELECT 1 FROM main.cells m WHERE m.cell_key = s.cell_key AND
+                  (m.status = 'ok' OR s.status <> 'ok'));
+DELETE FROM main.cells WHERE cell_key IN (SELECT cell_key FROM temp.merge_new);
+INSERT INTO cells (cell_key, scene_run_id, method_config_id, experiment_id, code_version, cost_s,
+  cost_w, tolerance_abs_N, tolerance_abs_Nm, tolerance_rel, series_every, status, samples, wall_ns,
+  created_at)
+SELECT c.cell_key, mr.scene_run_id, mm.method_config_id,
+  (SELECT me.experiment_id FROM main.experiments me WHERE me.name = se.name AND
+     me.started_at = se.started_at AND me.host IS se.host AND me.shard_index IS se.shard_index AND
+     me.config_hash = se.config_hash),
+  c.code_version, c.cost_s, c.cost_w, c.tolerance_abs_N, c.tolerance_abs_Nm, c.tolerance_rel,
+  c.series_every, c.status, c.samples, c.wall_ns, c.created_at
+FROM src.cells c
+  JOIN temp.merge_new n ON n.cell_key = c.cell_key
+  JOIN src.scene_runs sr ON sr.scene_run_id = c.scene_run_id
+  JOIN main.scene_runs mr ON mr.run_key = sr.run_key
+  JOIN src.method_configs sm ON sm.method_config_id = c.method_config_id
+  JOIN main.method_configs mm ON mm.config_key = sm.config_key
+  LEFT JOIN src.experiments se ON se.experiment_id = c.experiment_id;
+INSERT INTO aggregates (cell_id, metric, value)
+SELECT m.cell_id, a.metric, a.value FROM src.aggregates a
+  JOIN src.cells s ON s.cell_id = a.cell_id
+  JOIN temp.merge_new n ON n.cell_key = s.cell_key
+  JOIN main.cells m ON m.cell_key = s.cell_key;
+INSERT INTO series (cell_id, sample_index, time_s, status, F_I, T_I, gamma, cost,
+  plausibility_violation, iterations, solve_ns)
+SELECT m.cell_id, r.sample_index, r.time_s, r.status, r.F_I, r.T_I, r.gamma, r.cost,
+  r.plausibility_violation, r.iterations, r.solve_ns FROM src.series r
+  JOIN src.cells s ON s.cell_id = r.cell_id
+  JOIN temp.merge_new n ON n.cell_key = s.cell_key
+  JOIN main.cells m ON m.cell_key = s.cell_key;
+INSERT INTO failures (cell_id, first_sample, status, message, count)
+SELECT m.cell_id, f.first_sample, f.status, f.message, f.count FROM src.failures f
+  JOIN src.cells s ON s.cell_id = f.cell_id
+  JOIN temp.merge_new n ON n.cell_key = s.cell_key
+  JOIN main.cells m ON m.cell_key = s.cell_key;
+INSERT OR IGNORE INTO experiment_cells (experiment, cell_key, run_label, method_label, position)
+SELECT experiment, cell_key, run_label, method_label, position FROM src.experiment_cells;
+INSERT OR IGNORE INTO timings (recorded_at, benchmark, method, n, aggregate, iterations,
+  real_time_ns, cpu_time_ns, git_commit, code_version, build_type, compiler, host)
+SELECT recorded_at, benchmark, method, n, aggregate, iterations, real_time_ns, cpu_time_ns,
+  git_commit, code_version, build_type, compiler, host FROM src.timings;
+)sql");
+      Statement count(impl_->db, "SELECT COUNT(*) FROM temp.merge_new");
+      count.Step();
+      added = count.Int(0);
+    });
+  } catch (...) {
+    sqlite3_exec(impl_->db, "DETACH DATABASE src", nullptr, nullptr, nullptr);
+    throw;
+  }
+  impl_->Exec("DETACH DATABASE src");
+  return added;
+}
+
+}  // namespace wb

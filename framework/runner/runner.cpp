@@ -1,0 +1,495 @@
+#include "framework/runner/runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "framework/core/error.hpp"
+#include "framework/runner/aggregate.hpp"
+
+namespace wb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Cells of one scene run that one worker computes from one recording.
+struct Job {
+  std::size_t run = 0;
+  std::vector<std::size_t> methods;  ///< indices into plan.methods
+  double work = 0.0;                 ///< expected decompositions
+};
+
+/// At most this many distinct failure messages are kept per cell; the rest are pooled.
+constexpr std::size_t kMaxFailureGroups = 50;
+/// Staged series rows are flushed to the connection's TEMP tables in groups of this size.
+constexpr std::size_t kStageFlushRows = 8192;
+
+/// One method's state along a recording.
+struct MethodState {
+  std::size_t index = 0;
+  std::unique_ptr<Method> method;
+  Decomposition d;
+  SampleMeasures m;
+  CellAccumulator acc;
+  std::vector<SeriesRow> pending;
+  std::int64_t stage = -1;
+  bool error = false;
+  std::string error_message;
+  std::int64_t wall_ns = 0;
+  std::map<std::string, FailureRecord> failures;  ///< by status + message
+
+  explicit MethodState(const MeasureSpec& spec) : acc(spec) {}
+
+  void AddFailure(std::int64_t sample, const char* status, const std::string& message) {
+    std::string key = std::string(status) + "\n" + message;
+    auto it = failures.find(key);
+    if (it == failures.end()) {
+      if (failures.size() >= kMaxFailureGroups) {
+        key = std::string(status) + "\n(other messages)";
+        it = failures.find(key);
+        if (it == failures.end()) {
+          it = failures.emplace(key, FailureRecord{sample, status, "(other messages)", 0}).first;
+        }
+      } else {
+        it = failures.emplace(key, FailureRecord{sample, status, message, 0}).first;
+      }
+    }
+    ++it->second.count;
+  }
+};
+
+class Worker {
+ public:
+  Worker(const ExperimentPlan& plan, const MethodCatalog& methods, const SceneCatalog& scenes,
+         const std::string& path, const RunOptions& options, std::int64_t experiment_id,
+         Progress* progress, std::atomic<std::int64_t>* committed,
+         std::atomic<std::int64_t>* failed_cells)
+      : plan_(plan),
+        methods_(methods),
+        scenes_(scenes),
+        db_(path, ResultsDb::Mode::kReadWrite),
+        options_(options),
+        experiment_id_(experiment_id),
+        progress_(progress),
+        committed_(committed),
+        failed_cells_(failed_cells) {}
+
+  bool Stopped() const {
+    return options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed);
+  }
+
+  void RunJob(const Job& job) {
+    const SceneRunPlan& run = plan_.runs[job.run];
+    const MeasureSpec& ms = plan_.spec.measures;
+    const int every = plan_.spec.series.every;
+
+    std::vector<std::unique_ptr<MethodState>> states;
+    for (std::size_t j : job.methods) {
+      auto st = std::make_unique<MethodState>(ms);
+      st->index = j;
+      const MethodPlan& mp = plan_.methods[j];
+      try {  // the per-(scene, method) guard
+        st->method = CreateMethod(methods_, mp.method, mp.values, mp.key_path + ".params.");
+        st->method->SetWarmStart(run.time_series);
+      } catch (const std::exception& e) {
+        st->error = true;
+        st->error_message = std::string("cannot create the method: ") + e.what();
+      }
+      if (every > 0) st->stage = db_.NewStage();
+      states.push_back(std::move(st));
+    }
+    const std::int64_t run_stage =
+        every > 0 && !db_.HasSceneRun(run.run_key) ? db_.NewStage() : -1;
+
+    std::vector<Sample> batch;
+    std::size_t filled = 0;
+    std::int64_t next_index = 0;
+    int effectors = 0;
+    std::vector<RunSeriesRow> run_rows;
+    Decomposition applied;  // h_M = h: the method-independent shares of the applied wrench
+    SampleMeasures shares;
+
+    auto process = [&] {
+      const std::int64_t first = next_index;
+      if (run_stage >= 0) {
+        for (std::size_t k = 0; k < filled; ++k) {
+          const std::int64_t index = first + static_cast<std::int64_t>(k);
+          if (index % every != 0) continue;
+          const Sample& s = batch[k];
+          const Eigen::Index n = s.problem.n();
+          applied.Resize(n);
+          applied.h_M = s.problem.h;
+          applied.h_I.setZero();
+          shares.Resize(n);
+          ComputeMeasures(s.problem, applied, ms.settings, &shares);
+          RunSeriesRow row;
+          row.sample_index = index;
+          row.time_s = s.time_s;
+          row.F_I_truth = s.F_I_truth;
+          row.T_I_truth = s.T_I_truth;
+          row.energy_flow_internal = shares.energy_flow_internal;
+          auto copy = [](const Eigen::VectorXd& v) {
+            return std::vector<double>(v.data(), v.data() + v.size());
+          };
+          row.alpha_f = copy(shares.alpha_f);
+          row.alpha_t = copy(shares.alpha_t);
+          row.beta = copy(shares.beta);
+          row.beta_lin = copy(shares.beta_lin);
+          row.beta_rot = copy(shares.beta_rot);
+          run_rows.push_back(std::move(row));
+        }
+        if (run_rows.size() >= kStageFlushRows) {
+          db_.StageRunSeries(run_stage, run_rows);
+          run_rows.clear();
+        }
+      }
+      for (auto& st : states) {
+        if (st->error) continue;
+        const auto start = Clock::now();
+        try {  // the per-(scene, method) guard
+          for (std::size_t k = 0; k < filled; ++k) {
+            const Sample& s = batch[k];
+            const std::int64_t index = first + static_cast<std::int64_t>(k);
+            const auto t0 = Clock::now();
+            st->method->Decompose(s.problem, &st->d);
+            const auto t1 = Clock::now();
+            const std::int64_t ns =
+                std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+            const bool ok = st->d.status == Status::kOk;
+            if (ok) {
+              if (st->m.alpha_f.size() != s.problem.n()) st->m.Resize(s.problem.n());
+              ComputeMeasures(s.problem, st->d, ms.settings, &st->m);
+            } else {
+              st->AddFailure(index, StatusName(st->d.status), st->d.message);
+            }
+            st->acc.Add(s, st->d, st->m, ns);
+            if (every > 0 && index % every == 0) {
+              SeriesRow row;
+              row.sample_index = index;
+              row.time_s = s.time_s;
+              row.status = StatusName(st->d.status);
+              constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+              row.F_I = ok ? st->m.F_I : kNaN;
+              row.T_I = ok ? st->m.T_I : kNaN;
+              row.gamma = ok ? st->m.gamma : kNaN;
+              row.cost = ok ? st->m.cost_manipulation : kNaN;
+              row.plausibility_violation = ok ? st->m.plausibility_violation : kNaN;
+              row.iterations = st->d.iterations;
+              row.solve_ns = ns;
+              st->pending.push_back(row);
+            }
+          }
+        } catch (const std::exception& e) {
+          st->error = true;
+          st->error_message = std::string("method threw: ") + e.what();
+        }
+        st->wall_ns +=
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+        if (st->pending.size() >= kStageFlushRows) {
+          db_.StageSeries(st->stage, st->pending);
+          st->pending.clear();
+        }
+      }
+      progress_->AddWork(static_cast<double>(filled * states.size()));
+      next_index += static_cast<std::int64_t>(filled);
+      filled = 0;
+    };
+
+    const std::size_t batch_size = std::max<std::size_t>(1, options_.batch_samples);
+    std::string scene_error;
+    try {  // the per-(scene, method) guard, for the scene's part
+      const SceneEntry* entry = FindScene(scenes_, run.scene);
+      if (entry == nullptr) throw InputError("scene '" + run.scene + "' is not in the catalogue");
+      std::unique_ptr<Scene> scene = entry->create(run.values, run.key_path + ".params.");
+      scene->Record(run.seed, [&](const Sample& s) {
+        if (Stopped()) return false;
+        if (next_index == 0 && filled == 0) effectors = static_cast<int>(s.problem.n());
+        if (filled == batch.size()) {
+          batch.push_back(s);
+        } else {
+          batch[filled] = s;
+        }
+        ++filled;
+        if (filled == batch_size) process();
+        return !Stopped();
+      });
+      if (filled > 0 && !Stopped()) process();
+    } catch (const std::exception& e) {
+      scene_error = std::string("scene '") + run.scene + "' failed: " + e.what();
+    }
+
+    if (Stopped()) {  // interrupted: nothing of this recording is committed
+      for (auto& st : states) db_.DropStage(st->stage);
+      db_.DropStage(run_stage);
+      return;
+    }
+    if (run_stage >= 0 && !run_rows.empty()) db_.StageRunSeries(run_stage, run_rows);
+
+    SceneRunRecord run_record;
+    run_record.run_key = run.run_key;
+    run_record.scene = run.scene;
+    run_record.scenario = run.scenario;
+    run_record.seed = static_cast<std::int64_t>(run.seed);
+    run_record.base_seed = static_cast<std::int64_t>(run.base_seed);
+    run_record.repetition = run.repetition;
+    run_record.time_series = run.time_series;
+    run_record.samples = next_index;
+    run_record.effectors = effectors;
+    run_record.code_version = plan_.code_version;
+    run_record.params = run.effective;
+
+    bool run_series_moved = false;
+    for (auto& st : states) {
+      const MethodPlan& mp = plan_.methods[st->index];
+      if (!scene_error.empty() && !st->error) {
+        st->error = true;
+        st->error_message = scene_error;
+      }
+      if (st->stage >= 0 && !st->pending.empty()) db_.StageSeries(st->stage, st->pending);
+      st->pending.clear();
+      CellRecord cell;
+      cell.cell_key = plan_.cell_key(job.run, st->index);
+      cell.run = run_record;
+      cell.method.config_key = mp.config_key;
+      cell.method.method = mp.method;
+      cell.method.citation = mp.citation;
+      cell.method.params = mp.effective;
+      cell.experiment_id = experiment_id_;
+      cell.code_version = plan_.code_version;
+      cell.cost_s = ms.settings.cost.s;
+      cell.cost_w = ms.settings.cost.w;
+      cell.tolerance_abs_N = ms.tolerance_abs_N;
+      cell.tolerance_abs_Nm = ms.tolerance_abs_Nm;
+      cell.tolerance_rel = ms.tolerance_rel;
+      cell.series_every = every;
+      cell.status = st->error ? "error" : "ok";
+      cell.samples = st->acc.samples();
+      cell.wall_ns = st->wall_ns;
+      cell.aggregates = st->acc.Finish();
+      for (auto& [key, failure] : st->failures) cell.failures.push_back(failure);
+      if (st->error) {
+        cell.failures.push_back(FailureRecord{-1, "error", st->error_message, 1});
+        // An errored cell counts as a failure in the summary.
+        for (auto& [metric, value] : cell.aggregates) {
+          if (metric == "failures") value += 1.0;
+        }
+      }
+      // Scene-run rows are moved by the first cell that inserts the run, and only when the
+      // recording completed.
+      const std::int64_t rs = !run_series_moved && scene_error.empty() ? run_stage : -1;
+      db_.CommitCell(cell, st->stage, rs);
+      run_series_moved = true;
+      if (st->error) failed_cells_->fetch_add(1);
+      progress_->CellDone();
+      const std::int64_t count = committed_->fetch_add(1) + 1;
+      if (options_.on_cell_committed) options_.on_cell_committed(count);
+    }
+    if (!scene_error.empty()) db_.DropStage(run_stage);
+  }
+
+ private:
+  const ExperimentPlan& plan_;
+  const MethodCatalog& methods_;
+  const SceneCatalog& scenes_;
+  ResultsDb db_;
+  const RunOptions& options_;
+  std::int64_t experiment_id_;
+  Progress* progress_;
+  std::atomic<std::int64_t>* committed_;
+  std::atomic<std::int64_t>* failed_cells_;
+};
+
+}  // namespace
+
+ShardSpec ParseShard(const std::string& text, const std::string& option) {
+  const auto slash = text.find('/');
+  char* end = nullptr;
+  ShardSpec s;
+  bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size();
+  if (ok) {
+    const long i = std::strtol(text.c_str(), &end, 10);
+    ok = end == text.c_str() + slash;
+    const long n = std::strtol(text.c_str() + slash + 1, &end, 10);
+    ok = ok && *end == '\0' && n >= 1 && i >= 0 && i < n && n < 1000000;
+    s.index = static_cast<int>(i);
+    s.count = static_cast<int>(n);
+  }
+  if (!ok) {
+    throw InputError("'" + text + "' is not a shard i/N with 0 <= i < N", option,
+                     "e.g. --shard 0/4 … --shard 3/4");
+  }
+  return s;
+}
+
+std::optional<ShardSpec> ShardFromEnvironment() {
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (id == nullptr || count == nullptr) return std::nullopt;
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const long base = min != nullptr ? std::strtol(min, nullptr, 10) : 0;
+  const long index = std::strtol(id, nullptr, 10) - base;
+  return ParseShard(std::to_string(index) + "/" + count,
+                    "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
+}
+
+RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods,
+                        const SceneCatalog& scenes, const std::string& database_path,
+                        const RunOptions& options) {
+  const auto start = Clock::now();
+  RunResult result;
+  const std::filesystem::path parent = std::filesystem::path(database_path).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+  }
+  ResultsDb db(database_path, ResultsDb::Mode::kReadWrite);
+
+  ExperimentRecord record;
+  record.name = plan.spec.name;
+  record.description = plan.spec.description;
+  record.file = plan.spec.file;
+  record.config_toml = plan.spec.effective_toml;
+  record.config_hash = plan.spec.config_hash;
+  record.git_commit = options.build.git_commit;
+  record.git_dirty = options.build.git_dirty;
+  record.code_version = plan.code_version;
+  record.compiler = options.build.compiler;
+  record.build_type = options.build.build_type;
+  record.host = options.build.host;
+  record.command_line = options.command_line;
+  record.shard_index = options.shard.index;
+  record.shard_count = options.shard.count;
+  int workers = options.jobs > 0 ? options.jobs
+                                 : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  record.jobs = workers;
+  result.experiment_id = db.BeginExperiment(record);
+
+  std::vector<MembershipRow> membership;
+  membership.reserve(plan.cell_count());
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    for (std::size_t j = 0; j < plan.methods.size(); ++j) {
+      membership.push_back(MembershipRow{plan.cell_key(i, j), plan.runs[i].label,
+                                         plan.methods[j].label,
+                                         static_cast<std::int64_t>(membership.size())});
+    }
+  }
+  db.SetMembership(plan.spec.name, membership);
+
+  // This shard's cells, minus the stored ones.
+  std::vector<std::size_t> shard_cells;
+  std::vector<std::string> shard_keys;
+  for (std::size_t k = 0; k < plan.cell_count(); ++k) {
+    if (static_cast<int>(k % static_cast<std::size_t>(options.shard.count)) ==
+        options.shard.index) {
+      shard_cells.push_back(k);
+      shard_keys.push_back(plan.cell_keys[k]);
+    }
+  }
+  const std::set<std::string> done =
+      options.force ? std::set<std::string>{} : db.CompletedCells(shard_keys);
+  std::map<std::size_t, Job> by_run;
+  std::int64_t to_compute = 0;
+  for (std::size_t k : shard_cells) {
+    if (done.count(plan.cell_keys[k]) != 0) continue;
+    const std::size_t run = k / plan.methods.size();
+    Job& job = by_run[run];
+    job.run = run;
+    job.methods.push_back(k % plan.methods.size());
+    ++to_compute;
+  }
+  std::vector<Job> jobs;
+  for (auto& [run, job] : by_run) jobs.push_back(std::move(job));
+  // Fewer recordings than workers: split method lists (the scene is recorded once per part,
+  // deterministically, so every part sees the same samples).
+  while (static_cast<int>(jobs.size()) < workers) {
+    auto largest = std::max_element(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
+      return a.methods.size() < b.methods.size();
+    });
+    if (largest == jobs.end() || largest->methods.size() < 2) break;
+    Job second;
+    second.run = largest->run;
+    const auto half = largest->methods.begin() + static_cast<std::ptrdiff_t>(largest->methods.size() / 2);
+    second.methods.assign(half, largest->methods.end());
+    largest->methods.erase(half, largest->methods.end());
+    jobs.push_back(std::move(second));
+  }
+  double total_work = 0.0;
+  for (auto& job : jobs) {
+    job.work = plan.runs[job.run].expected_samples * static_cast<double>(job.methods.size());
+    total_work += job.work;
+  }
+  std::stable_sort(jobs.begin(), jobs.end(),
+                   [](const Job& a, const Job& b) { return a.work > b.work; });
+  workers = std::max(1, std::min(workers, static_cast<int>(jobs.size())));
+
+  std::ostream& out = options.progress_out != nullptr ? *options.progress_out : std::cerr;
+  Progress progress(out, jobs.empty() ? ProgressStyle::kNone : options.progress, total_work,
+                    to_compute);
+  std::atomic<std::int64_t> committed{0};
+  std::atomic<std::int64_t> failed_cells{0};
+  std::atomic<std::size_t> next_job{0};
+  std::atomic<int> running{0};
+  std::mutex mutex;
+  std::condition_variable finished;
+  std::exception_ptr first_error;
+
+  auto stopped = [&] {
+    return options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
+  };
+  std::vector<std::thread> threads;
+  if (!jobs.empty()) {
+    running = workers;
+    for (int w = 0; w < workers; ++w) {
+      threads.emplace_back([&] {
+        try {
+          Worker worker(plan, methods, scenes, database_path, options, result.experiment_id,
+                        &progress, &committed, &failed_cells);
+          while (!stopped()) {
+            const std::size_t k = next_job.fetch_add(1);
+            if (k >= jobs.size()) break;
+            worker.RunJob(jobs[k]);
+          }
+        } catch (...) {
+          // Database trouble (disk full, locked for longer than the busy timeout): stop all.
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!first_error) first_error = std::current_exception();
+          next_job = jobs.size();
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        --running;
+        finished.notify_all();
+      });
+    }
+    std::unique_lock<std::mutex> lock(mutex);
+    while (running > 0) {
+      finished.wait_for(lock, std::chrono::duration<double>(progress.interval_s()));
+      lock.unlock();
+      progress.Print();
+      lock.lock();
+    }
+  }
+  for (auto& t : threads) t.join();
+  if (!jobs.empty()) progress.Print(true, !stopped() && !first_error);
+
+  result.interrupted = committed.load() < to_compute;
+  result.outcome.status = first_error ? "failed" : result.interrupted ? "interrupted" : "finished";
+  result.outcome.cells_total = static_cast<std::int64_t>(plan.cell_count());
+  result.outcome.cells_in_shard = static_cast<std::int64_t>(shard_cells.size());
+  result.outcome.cells_computed = committed.load();
+  result.outcome.cells_skipped = static_cast<std::int64_t>(shard_cells.size()) - to_compute;
+  result.outcome.cells_failed = failed_cells.load();
+  db.FinishExperiment(result.experiment_id, result.outcome);
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  if (first_error) std::rethrow_exception(first_error);
+  return result;
+}
+
+}  // namespace wb

@@ -1,0 +1,194 @@
+#include "framework/runner/timing.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+
+#include "framework/core/error.hpp"
+
+namespace wb {
+namespace {
+
+/// A random grasp with everything every method may need (SPEC §2): positions in a 1 m cube,
+/// forces ~ N(0, 10 N), torques ~ N(0, 1 N m), masses 1–5 kg, diagonal rotational inertias,
+/// commanded accelerations and an object twist.
+Problem RandomTimingProblem(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> position(-0.5, 0.5);
+  std::normal_distribution<double> force(0.0, 10.0);
+  std::normal_distribution<double> torque(0.0, 1.0);
+  std::uniform_real_distribution<double> mass(1.0, 5.0);
+  Problem p;
+  p.Resize(n);
+  p.mass.resize(n);
+  p.rotational_inertia.setZero(3, 3 * n);
+  p.commanded_acceleration.setZero(6, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      p.r(k, i) = position(rng);
+      p.h(k, i) = force(rng);
+      p.h(k + 3, i) = torque(rng);
+      p.commanded_acceleration(k, i) = torque(rng);
+      p.commanded_acceleration(k + 3, i) = torque(rng);
+      p.rotational_inertia(k, 3 * i + k) = 0.1 * mass(rng);
+    }
+    p.mass(i) = mass(rng);
+  }
+  p.has_twist = true;
+  for (int k = 0; k < 3; ++k) {
+    p.linear_velocity(k) = torque(rng);
+    p.angular_velocity(k) = torque(rng);
+  }
+  return p;
+}
+
+/// Forwards to Google Benchmark's own reporter and keeps the runs.
+class RecordingReporter final : public benchmark::BenchmarkReporter {
+ public:
+  explicit RecordingReporter(std::unique_ptr<benchmark::BenchmarkReporter> inner)
+      : inner_(std::move(inner)) {}
+  bool ReportContext(const Context& context) override { return inner_->ReportContext(context); }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) runs_.push_back(r);
+    inner_->ReportRuns(runs);
+  }
+  void Finalize() override { inner_->Finalize(); }
+  const std::vector<Run>& runs() const { return runs_; }
+
+ private:
+  std::unique_ptr<benchmark::BenchmarkReporter> inner_;
+  std::vector<Run> runs_;
+};
+
+}  // namespace
+
+std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
+                                              const TimingOptions& options) {
+  IssueCollector issues;
+  std::vector<const MethodEntry*> entries;
+  if (options.methods.empty()) {
+    for (const auto& e : catalog) {
+      if (e.available) entries.push_back(&e);
+    }
+  } else {
+    for (const auto& id : options.methods) {
+      const MethodEntry* e = FindMethod(catalog, id);
+      if (e == nullptr) {
+        std::string known;
+        for (const auto& k : catalog) known += (known.empty() ? "" : ", ") + k.info.id;
+        issues.Add("--methods", "unknown method '" + id + "'", "known: " + known);
+      } else if (!e->available) {
+        issues.Add("--methods", "method '" + id + "' is not available", e->unavailable_reason);
+      } else {
+        entries.push_back(e);
+      }
+    }
+  }
+  for (int n : options.n) {
+    if (n < 1) issues.Add("--n", "effector counts are >= 1, got " + std::to_string(n));
+  }
+
+  // Google Benchmark parses its own flags; anything else is an error.
+  std::vector<std::string> args = {"bench timing"};
+  std::string format = "console";
+  for (const auto& a : options.benchmark_args) {
+    args.push_back(a);
+    if (a.rfind("--benchmark_format=", 0) == 0) format = a.substr(19);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int argc = static_cast<int>(args.size());
+  benchmark::Initialize(&argc, argv.data());
+  for (int k = 1; k < argc; ++k) {
+    issues.Add("bench timing", std::string("unrecognised argument '") + argv[k] + "'",
+               "bench timing takes --methods, --n, --seed, --db and --benchmark_* flags");
+  }
+  if (format != "console" && format != "json" && format != "csv") {
+    issues.Add("--benchmark_format", "unknown format '" + format + "'", "console, json or csv");
+  }
+  issues.ThrowIfAny();
+
+  std::map<std::string, std::pair<std::string, int>> names;  // benchmark → (method, n)
+  for (const MethodEntry* e : entries) {
+    for (int n : options.n) {
+      // The same seeded problems for every method.
+      std::mt19937_64 rng(options.seed + static_cast<std::uint64_t>(n));
+      auto problems = std::make_shared<std::vector<Problem>>();
+      for (int k = 0; k < std::max(1, options.problems); ++k) {
+        problems->push_back(RandomTimingProblem(rng, n));
+      }
+      const std::string name = e->info.id + "/n:" + std::to_string(n);
+      names[name] = {e->info.id, n};
+      benchmark::RegisterBenchmark(name.c_str(), [e, n, problems](benchmark::State& state) {
+        const Capabilities& caps = e->info.capabilities;
+        if (n < caps.min_effectors || n > caps.max_effectors) {
+          state.SkipWithError("n outside the method's effector range");
+          return;
+        }
+        std::unique_ptr<Method> method = e->create({}, "");
+        method->SetWarmStart(false);
+        Decomposition d;
+        d.Resize(n);
+        method->Prepare(n);
+        if (method->Decompose(problems->front(), &d) != Status::kOk) {
+          state.SkipWithError(("not ok: " + d.message).c_str());
+          return;
+        }
+        std::size_t k = 0;
+        for (auto _ : state) {
+          method->Decompose((*problems)[k], &d);
+          benchmark::DoNotOptimize(d.h_M.data());
+          benchmark::ClobberMemory();
+          k = k + 1 == problems->size() ? 0 : k + 1;
+        }
+        state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+      });
+    }
+  }
+
+  std::unique_ptr<benchmark::BenchmarkReporter> inner;
+  if (format == "json") {
+    inner = std::make_unique<benchmark::JSONReporter>();
+  } else if (format == "csv") {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"  // still Google Benchmark's csv format
+    inner = std::make_unique<benchmark::CSVReporter>();
+#pragma GCC diagnostic pop
+  } else {
+    inner = std::make_unique<benchmark::ConsoleReporter>();
+  }
+  RecordingReporter reporter(std::move(inner));
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  std::vector<TimingRecord> records;
+  const std::string now = UtcNow();
+  for (const auto& run : reporter.runs()) {
+    if (run.error_occurred) continue;
+    const auto it = names.find(run.run_name.function_name);
+    if (it == names.end()) continue;
+    TimingRecord r;
+    r.benchmark = run.benchmark_name();
+    r.method = it->second.first;
+    r.n = it->second.second;
+    r.aggregate = run.run_type == benchmark::BenchmarkReporter::Run::RT_Aggregate
+                      ? run.aggregate_name
+                      : "";
+    r.iterations = static_cast<std::int64_t>(run.iterations);
+    const double to_ns = 1e9 / benchmark::GetTimeUnitMultiplier(run.time_unit);
+    r.real_time_ns = run.GetAdjustedRealTime() * to_ns;
+    r.cpu_time_ns = run.GetAdjustedCPUTime() * to_ns;
+    r.git_commit = options.build.git_commit;
+    r.code_version = options.build.code_version();
+    r.build_type = options.build.build_type;
+    r.compiler = options.build.compiler;
+    r.host = options.build.host;
+    r.recorded_at = now;
+    records.push_back(std::move(r));
+  }
+  return records;
+}
+
+}  // namespace wb
