@@ -3,6 +3,8 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -306,6 +308,12 @@ void SchmidtsMethod::DoDecompose(const Problem& p, Decomposition* out) {
     return out->Fail(Status::kFailed, "schmidts: best feasible start did not converge (Ipopt "
                                       "status " + std::to_string(best_status) + ")");
   }
+  // Polish (18) to round-off: Ipopt meets it to its tolerance only. Minimum-norm correction
+  // δ = Gᵀ (G Gᵀ)⁻¹ (G h − G h_M) [Donner2018 eq. 7 metric]; it moves h_M by ~1e-9 of the scale,
+  // far inside the 1e-7 accepted for (19)–(21) above.
+  const Vector6d lambda =
+      GraspGram(p.r).ldlt().solve(Vector6d(ObjectWrench(p.r, p.h) - ObjectWrench(p.r, h_m)));
+  for (Eigen::Index i = 0; i < n; ++i) h_m.col(i) += GraspBlockTransposeTimes(p.r.col(i), lambda);
   out->h_M = h_m;
 }
 
