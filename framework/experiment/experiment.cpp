@@ -25,7 +25,33 @@ SourceLocation Where(const toml::source_region& source) {
   return loc;
 }
 
-SourceLocation Where(const toml::node& node) { return Where(node.source()); }
+/// Nodes written by --set (copies lose their source) → the assignment, while a file is read.
+thread_local std::map<const toml::node*, std::string>* g_overridden = nullptr;
+
+SourceLocation Where(const toml::node& node) {
+  if (g_overridden != nullptr) {
+    const auto it = g_overridden->find(&node);
+    if (it != g_overridden->end()) return SourceLocation{it->second, 0, 0};
+  }
+  return Where(node.source());
+}
+
+/// Where a key is: its own position, or the --set that wrote its value.
+SourceLocation WhereKey(const toml::key& key, const toml::node& value) {
+  if (g_overridden != nullptr && g_overridden->count(&value) != 0) return Where(value);
+  return Where(key.source());
+}
+
+/// Marks `node` and everything inside it as written by `where`.
+void MarkOverridden(toml::node& node, const std::string& where) {
+  if (g_overridden == nullptr) return;
+  (*g_overridden)[&node] = where;
+  if (auto* t = node.as_table()) {
+    for (auto&& [k, v] : *t) MarkOverridden(v, where);
+  } else if (auto* a = node.as_array()) {
+    for (auto& v : *a) MarkOverridden(v, where);
+  }
+}
 
 const char* TomlTypeName(const toml::node& node) {
   switch (node.type()) {
@@ -99,11 +125,10 @@ class SpecReader {
   void CheckKeys(const toml::table& table, const std::string& prefix,
                  const std::vector<std::string>& allowed) {
     for (const auto& [key, node] : table) {
-      (void)node;
       bool known = false;
       for (const auto& a : allowed) known = known || a == key.str();
       if (!known) {
-        Issue(Where(key.source()), prefix + std::string(key.str()), "unknown key",
+        Issue(WhereKey(key, node), prefix + std::string(key.str()), "unknown key",
               "known: " + JoinStrings(allowed));
       }
     }
@@ -245,7 +270,7 @@ class SpecReader {
       }
       SweepAxis axis;
       axis.key = std::string(key.str());
-      axis.location = Where(key.source());
+      axis.location = WhereKey(key, node);
       for (std::size_t k = 0; k < a->size(); ++k) {
         const toml::node& element = *a->get(k);
         SourcedValue v;
@@ -387,6 +412,7 @@ void ApplyOverride(toml::table& root, const std::string& assignment, IssueCollec
       if (next == nullptr) {
         table->insert_or_assign(seg, toml::table{});
         next = table->get(seg);
+        MarkOverridden(*next, where);
       }
     } else if (auto* array = current->as_array()) {
       next = SelectElement(*array, seg);
@@ -402,12 +428,14 @@ void ApplyOverride(toml::table& root, const std::string& assignment, IssueCollec
   const std::string& last = segments.back();
   if (auto* table = current->as_table()) {
     value->visit([&](auto&& v) { table->insert_or_assign(last, v); });
+    MarkOverridden(*table->get(last), where);
   } else if (auto* array = current->as_array()) {
     if (!IsIndex(last) || std::strtoul(last.c_str(), nullptr, 10) >= array->size()) {
       return fail("no element '" + last + "' in '" + path + "'");
     }
     const auto index = static_cast<std::ptrdiff_t>(std::strtoul(last.c_str(), nullptr, 10));
     value->visit([&](auto&& v) { array->replace(array->cbegin() + index, v); });
+    MarkOverridden(*array->get(static_cast<std::size_t>(index)), where);
   } else {
     fail("the parent of '" + last + "' in '" + path + "' is not a table");
   }
@@ -463,9 +491,16 @@ bool Swept(const SweepSpec& sweep, const std::string& key) {
   return false;
 }
 
-std::string ParamsText(const std::map<std::string, std::string>& params) {
+/// Canonical text of the effective parameters, plus any given value the plug-in does not list
+/// as effective (a plug-in whose VisitParams misses a field must not make two configurations
+/// share a key).
+std::string ParamsText(const std::map<std::string, std::string>& effective,
+                       const ParamValues& given) {
   std::string text;
-  for (const auto& [k, v] : params) text += "param " + k + "=" + v + "\n";
+  for (const auto& [k, v] : effective) text += "param " + k + "=" + v + "\n";
+  for (const auto& [k, v] : given) {
+    if (effective.count(k) == 0) text += "given " + k + "=" + FormatParamValue(v.value) + "\n";
+  }
   return text;
 }
 
@@ -515,6 +550,11 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
     throw InputError(InputIssue{file, loc.line, loc.column, {},
                                 "TOML syntax: " + std::string(e.description()), {}});
   }
+  std::map<const toml::node*, std::string> overridden;
+  g_overridden = &overridden;
+  struct Reset {
+    ~Reset() { g_overridden = nullptr; }
+  } reset;
   for (const auto& assignment : overrides) ApplyOverride(root, assignment, &issues);
   issues.ThrowIfAny();
 
@@ -767,7 +807,7 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
             if (!labels.insert(run.scene + "/" + run.scenario + "/" + run.label).second) {
               run.label += ",entry=" + std::to_string(si);
             }
-            run.run_key = Sha256Hex("scene=" + run.scene + "\n" + ParamsText(run.effective) +
+            run.run_key = Sha256Hex("scene=" + run.scene + "\n" + ParamsText(run.effective, run.values) +
                                     "seed=" + std::to_string(run.seed) + "\ncode=" +
                                     code_version + "\n");
             plan.runs.push_back(std::move(run));
@@ -817,7 +857,7 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       mp.effective = method->EffectiveParams();
       mp.citation = entry->info.citation;
       mp.iterative = entry->info.capabilities.iterative;
-      mp.config_key = Sha256Hex("method=" + mp.method + "\n" + ParamsText(mp.effective));
+      mp.config_key = Sha256Hex("method=" + mp.method + "\n" + ParamsText(mp.effective, mp.values));
       if (!method_labels.insert(mp.label).second) {
         issues.Add(InputIssue{m.location.file, m.location.line, m.location.column, m.key_path,
                               "two method entries are labelled '" + mp.label + "'",

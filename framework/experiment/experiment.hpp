@@ -29,7 +29,7 @@ struct SourceLocation {
   int column = 0;
 };
 
-/// One swept key with its values, in file order.
+/// One swept key with its values (axes are in key order, as TOML tables are unordered).
 struct SweepAxis {
   std::string key;                    ///< parameter name
   std::vector<SourcedValue> values;   ///< one per point
@@ -147,7 +147,7 @@ struct ExperimentPlan {
   ExperimentSpec spec;
   std::string code_version;          ///< part of every key
   std::vector<SceneRunPlan> runs;    ///< in expansion order
-  std::vector<MethodPlan> methods;   ///< in file order
+  std::vector<MethodPlan> methods;   ///< in file order, sweep points in key order
   std::vector<std::string> cell_keys;  ///< runs.size() × methods.size(), row-major
 
   /// Number of cells.

@@ -1,0 +1,1 @@
+wb_add_gtest(experiment_test SOURCES experiment_test.cpp LIBS wb_experiment wb_runner_test_fakes)

@@ -1,0 +1,306 @@
+/// \file
+/// Experiment files: strict validation with every issue reported at once (file:line:col and
+/// key path), --set overrides, sweep expansion, labels and content keys.
+
+#include "framework/experiment/experiment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <set>
+
+#include "framework/experiment/hash.hpp"
+#include "tests/runner/fake_plugins.hpp"
+
+namespace wb {
+namespace {
+
+using testing::FakeMethods;
+using testing::FakeScenes;
+
+std::vector<InputIssue> IssuesOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.issues();
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return {};
+}
+
+const InputIssue* Find(const std::vector<InputIssue>& issues, const std::string& key_path) {
+  for (const auto& i : issues) {
+    if (i.key_path == key_path) return &i;
+  }
+  return nullptr;
+}
+
+ExperimentPlan Plan(const std::string& toml, const std::vector<std::string>& sets = {}) {
+  return PlanExperiment(ParseExperiment(toml, "x.toml", sets), FakeMethods(), FakeScenes(), "v1");
+}
+
+TEST(Sha256, KnownVectors) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(ParseExperiment, ReadsEverySection) {
+  const ExperimentSpec spec = ParseExperiment(R"toml(
+name = "study"
+methods = ["split", "iterative"]
+description = "d"
+database = "out/x.db"
+seeds = [3, 4]
+repetitions = 2
+[measures]
+cost_s = 1
+cost_w = 0.25
+tolerance_abs_N = 0.01
+[series]
+every = 5
+[report]
+format = "markdown"
+metrics = ["F_I_mean", "T_I_mean"]
+plots = "plots"
+by_run = true
+[[scenes]]
+id = "fake"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 1.5
+)toml",
+                                              "x.toml", {});
+  EXPECT_EQ(spec.name, "study");
+  EXPECT_EQ(spec.database, "out/x.db");
+  EXPECT_EQ(spec.seeds, (std::vector<std::uint64_t>{3, 4}));
+  EXPECT_EQ(spec.repetitions, 2);
+  EXPECT_EQ(spec.measures.settings.cost.s, 1);
+  EXPECT_DOUBLE_EQ(spec.measures.settings.cost.w, 0.25);
+  EXPECT_DOUBLE_EQ(spec.measures.tolerance_abs_N, 0.01);
+  EXPECT_EQ(spec.series.every, 5);
+  EXPECT_EQ(spec.report.format, "markdown");
+  EXPECT_EQ(spec.report.metrics.size(), 2U);
+  EXPECT_TRUE(spec.report.by_run);
+  ASSERT_EQ(spec.scenes.size(), 1U);
+  EXPECT_EQ(spec.scenes[0].scenarios, std::vector<std::string>{"squeeze"});
+  ASSERT_EQ(spec.methods.size(), 2U);
+  EXPECT_EQ(spec.methods[1].label, "iterative");
+  EXPECT_EQ(spec.config_hash.size(), 64U);
+}
+
+TEST(ParseExperiment, NameDefaultsToTheFileStem) {
+  const auto spec = ParseExperiment("methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\n",
+                                    "dir/my_study.toml", {});
+  EXPECT_EQ(spec.name, "my_study");
+  EXPECT_EQ(spec.database, "results/results.db");
+}
+
+TEST(ParseExperiment, ReportsEveryStructuralProblemWithItsPosition) {
+  const auto issues = IssuesOf([] {
+    ParseExperiment(R"toml(name = "x"
+colour = "blue"
+seeds = ["one"]
+[measures]
+cost_w = 1.5
+[[scenes]]
+id = "fake"
+prams = {}
+[[methods]]
+id = 3
+)toml",
+                    "bad.toml", {});
+  });
+  ASSERT_EQ(issues.size(), 5U);
+  const InputIssue* colour = Find(issues, "colour");
+  ASSERT_NE(colour, nullptr);
+  EXPECT_EQ(colour->file, "bad.toml");
+  EXPECT_EQ(colour->line, 2);
+  EXPECT_EQ(colour->column, 1);
+  EXPECT_EQ(colour->message, "unknown key");
+  const InputIssue* seed = Find(issues, "seeds[0]");
+  ASSERT_NE(seed, nullptr);
+  EXPECT_EQ(seed->line, 3);
+  EXPECT_EQ(seed->column, 10);
+  const InputIssue* w = Find(issues, "measures.cost_w");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->line, 5);
+  EXPECT_NE(Find(issues, "scenes[0].prams"), nullptr);
+  EXPECT_EQ(Find(issues, "scenes[0].prams")->line, 8);
+  EXPECT_NE(Find(issues, "methods[0].id"), nullptr);
+  // "file:line:col: key: message"
+  EXPECT_EQ(colour->ToString().rfind("bad.toml:2:1: colour: unknown key", 0), 0U)
+      << colour->ToString();
+}
+
+TEST(ParseExperiment, SyntaxErrorHasItsPosition) {
+  const auto issues = IssuesOf([] { ParseExperiment("name = \"x\"\nseeds = [1,\n", "s.toml", {}); });
+  ASSERT_EQ(issues.size(), 1U);
+  EXPECT_EQ(issues[0].file, "s.toml");
+  EXPECT_GE(issues[0].line, 2);
+  EXPECT_NE(issues[0].message.find("TOML syntax"), std::string::npos);
+}
+
+TEST(PlanExperiment, ReportsUnknownIdsUnavailableMethodsAndBadParametersAllAtOnce) {
+  const auto issues = IssuesOf([] {
+    Plan(R"toml(
+[[scenes]]
+id = "fake"
+[scenes.params]
+squeeze_N = "lots"
+bogus = 1
+[[scenes]]
+id = "nowhere"
+[[methods]]
+id = "opt_missing"
+[[methods]]
+id = "unavailable"
+[[methods]]
+id = "flaky"
+[methods.params]
+every = 0
+)toml");
+  });
+  ASSERT_EQ(issues.size(), 6U);
+  const InputIssue* squeeze = Find(issues, "scenes[0].params.squeeze_N");
+  ASSERT_NE(squeeze, nullptr);
+  EXPECT_EQ(squeeze->file, "x.toml");
+  EXPECT_EQ(squeeze->line, 5);
+  EXPECT_EQ(squeeze->column, 13);
+  ASSERT_NE(Find(issues, "scenes[0].params.bogus"), nullptr);
+  EXPECT_EQ(Find(issues, "scenes[0].params.bogus")->message, "unknown parameter");
+  const InputIssue* scene = Find(issues, "scenes[1].id");
+  ASSERT_NE(scene, nullptr);
+  EXPECT_EQ(scene->line, 8);
+  EXPECT_NE(scene->hint.find("fake"), std::string::npos);
+  const InputIssue* method = Find(issues, "methods[0].id");
+  ASSERT_NE(method, nullptr);
+  EXPECT_EQ(method->message, "unknown method 'opt_missing'");
+  EXPECT_EQ(method->line, 10);
+  const InputIssue* unavailable = Find(issues, "methods[1].id");
+  ASSERT_NE(unavailable, nullptr);
+  EXPECT_EQ(unavailable->hint, "rebuild with -DWB_FAKE=ON");
+  EXPECT_NE(Find(issues, "methods[2].params.every"), nullptr);
+}
+
+TEST(PlanExperiment, ExpandsScenariosSweepsSeedsAndRepetitions) {
+  const ExperimentPlan plan = Plan(R"toml(
+seeds = [1, 2]
+repetitions = 2
+[[scenes]]
+id = "fake"
+[scenes.sweep]
+squeeze_N = [1.0, 2.0, 3.0]
+[scenes.paired]
+duration_s = [0.1, 0.2]
+dt_s = [0.01, 0.02]
+[[methods]]
+id = "split"
+[methods.sweep]
+bias_N = [0.0, 1.0]
+)toml");
+  // 2 scenarios × 3 grid × 2 paired × 2 seeds × 2 repetitions.
+  EXPECT_EQ(plan.runs.size(), 48U);
+  ASSERT_EQ(plan.methods.size(), 2U);
+  EXPECT_EQ(plan.methods[0].label, "split[bias_N=0]");
+  EXPECT_EQ(plan.methods[1].label, "split[bias_N=1]");
+  EXPECT_EQ(plan.cell_count(), 96U);
+  const SceneRunPlan& run = plan.runs[1];
+  EXPECT_EQ(run.scenario, "agree");
+  EXPECT_EQ(run.label, "seed=1,rep=1,squeeze_N=1,dt_s=0.01,duration_s=0.1");
+  EXPECT_EQ(run.seed, RepetitionSeed(1, 1));
+  EXPECT_NE(run.seed, 1U);
+  EXPECT_EQ(plan.runs[0].seed, 1U);
+  EXPECT_DOUBLE_EQ(plan.runs[0].expected_samples, 11.0);
+  std::set<std::string> keys(plan.cell_keys.begin(), plan.cell_keys.end());
+  EXPECT_EQ(keys.size(), plan.cell_count());
+}
+
+TEST(PlanExperiment, PairedListsMustHaveEqualLengths) {
+  const auto issues = IssuesOf([] {
+    Plan("methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\n[scenes.paired]\nduration_s = [1.0, "
+         "2.0]\ndt_s = [0.1]\n");
+  });
+  ASSERT_EQ(issues.size(), 1U);
+  // Axes are in key order: dt_s (1 value) comes first, duration_s (2) disagrees with it.
+  EXPECT_EQ(issues[0].key_path, "scenes[0].paired.duration_s");
+  EXPECT_EQ(issues[0].line, 5);
+}
+
+TEST(PlanExperiment, KeysDependOnParametersSeedAndCodeVersion) {
+  const std::string toml = "methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\nscenarios = [\"agree\"]\n";
+  const auto a = Plan(toml);
+  const auto b = Plan(toml);
+  EXPECT_EQ(a.cell_keys, b.cell_keys);
+  EXPECT_NE(Plan(toml, {"seeds=[2]"}).cell_keys, a.cell_keys);
+  EXPECT_NE(Plan(toml, {"scenes[0].params.squeeze_N=9"}).cell_keys, a.cell_keys);
+  EXPECT_NE(Plan(toml, {"measures.cost_w=0.1"}).cell_keys, a.cell_keys);
+  const auto other_code = PlanExperiment(ParseExperiment(toml, "x.toml", {}), FakeMethods(),
+                                         FakeScenes(), "v2");
+  EXPECT_NE(other_code.cell_keys, a.cell_keys);
+  // Setting a parameter to its default value is the same experiment.
+  EXPECT_EQ(Plan(toml, {"scenes.fake.params.squeeze_N=2.0"}).cell_keys, a.cell_keys);
+}
+
+TEST(Overrides, SetAnyKeyByPathIndexOrId) {
+  const std::string toml = R"toml(
+name = "o"
+[[scenes]]
+id = "fake"
+[[methods]]
+id = "split"
+[[methods]]
+id = "flaky"
+label = "f"
+)toml";
+  const auto spec = ParseExperiment(toml, "o.toml",
+                                    {"database=/tmp/elsewhere.db", "scenes[0].params.squeeze_N=4",
+                                     "methods.f.params.every=3", "methods.1.label=g",
+                                     "seeds=[5,6]", "report.format=csv"});
+  EXPECT_EQ(spec.database, "/tmp/elsewhere.db");
+  EXPECT_EQ(std::get<long long>(spec.scenes[0].params.at("squeeze_N").value), 4);
+  EXPECT_EQ(spec.scenes[0].params.at("squeeze_N").file, "--set scenes[0].params.squeeze_N=4");
+  EXPECT_EQ(std::get<long long>(spec.methods[1].params.at("every").value), 3);
+  EXPECT_EQ(spec.methods[1].label, "g");
+  EXPECT_EQ(spec.seeds, (std::vector<std::uint64_t>{5, 6}));
+  EXPECT_EQ(spec.report.format, "csv");
+  // The effective configuration holds the overrides.
+  EXPECT_NE(spec.effective_toml.find("elsewhere"), std::string::npos);
+  EXPECT_NE(spec.config_hash, ParseExperiment(toml, "o.toml", {}).config_hash);
+}
+
+TEST(Overrides, BadOverridesAreReported) {
+  const std::string toml = "methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\n";
+  const auto issues = IssuesOf([&] {
+    ParseExperiment(toml, "o.toml", {"no_equals", "scenes.missing.params.x=1"});
+  });
+  ASSERT_EQ(issues.size(), 2U);
+  EXPECT_EQ(issues[0].file, "--set no_equals");
+  // A wrong value from --set names --set as its source.
+  const auto typed = IssuesOf([&] { Plan(toml, {"scenes[0].params.squeeze_N=lots"}); });
+  ASSERT_EQ(typed.size(), 1U);
+  EXPECT_EQ(typed[0].file, "--set scenes[0].params.squeeze_N=lots");
+  EXPECT_EQ(typed[0].key_path, "scenes[0].params.squeeze_N");
+}
+
+TEST(PlanExperiment, ScenarioChecks) {
+  const auto issues = IssuesOf([] {
+    Plan("methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\nscenarios = [\"sideways\"]\n"
+         "[[scenes]]\nid = \"snapshot\"\nscenarios = [\"a\"]\n");
+  });
+  ASSERT_EQ(issues.size(), 2U);
+  EXPECT_NE(issues[0].message.find("sideways"), std::string::npos);
+  EXPECT_NE(issues[1].message.find("has no scenarios"), std::string::npos);
+}
+
+TEST(PlanExperiment, DuplicateMethodLabelsAreRejected) {
+  const auto issues = IssuesOf([] {
+    Plan("methods = [\"split\", \"split\"]\n[[scenes]]\nid = \"fake\"\n");
+  });
+  ASSERT_EQ(issues.size(), 1U);
+  EXPECT_NE(issues[0].message.find("labelled 'split'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wb

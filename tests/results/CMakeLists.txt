@@ -1,0 +1,1 @@
+wb_add_gtest(database_test SOURCES database_test.cpp LIBS wb_results)

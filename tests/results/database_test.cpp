@@ -1,0 +1,169 @@
+/// \file
+/// The results database: schema version, read-only queries refusing writes, NaN stored as
+/// NULL, one cell per key, reads not blocked by an open write transaction (WAL), merge
+/// without duplicates.
+
+#include "framework/results/database.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "framework/core/error.hpp"
+
+namespace wb {
+namespace {
+
+class DatabaseTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("wb_database_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Db(const std::string& name) const { return (dir_ / name).string(); }
+
+  static CellRecord Cell(const std::string& key, double f_mean) {
+    CellRecord c;
+    c.cell_key = key;
+    c.run.run_key = "run-1";
+    c.run.scene = "fake";
+    c.run.samples = 2;
+    c.run.effectors = 2;
+    c.run.code_version = "v";
+    c.run.params = {{"dt_s", "0.001"}};
+    c.method.config_key = "method-1";
+    c.method.method = "split";
+    c.method.params = {{"w", "0.5"}};
+    c.code_version = "v";
+    c.samples = 2;
+    c.aggregates = {{"F_I_mean", f_mean}, {"F_I_inflation", std::nan("")}};
+    return c;
+  }
+
+  static std::vector<std::vector<std::string>> Rows(ResultsDb& db, const std::string& sql) {
+    std::vector<std::vector<std::string>> rows;
+    db.Query(sql, [&](const auto&, const std::vector<DbValue>& v) {
+      std::vector<std::string> row;
+      for (const auto& x : v) row.push_back(FormatDbValue(x));
+      rows.push_back(row);
+    });
+    return rows;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(DatabaseTest, CreatesAVersionedSchemaInWalMode) {
+  ResultsDb db(Db("a.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_EQ(db.SchemaVersion(), kSchemaVersion);
+  std::string mode;
+  db.Query("PRAGMA journal_mode",
+           [&](const auto&, const std::vector<DbValue>& v) { mode = FormatDbValue(v[0]); }, false);
+  EXPECT_EQ(mode, "wal");
+  EXPECT_EQ(Rows(db, "SELECT value FROM schema_info WHERE key = 'schema_version'"),
+            (std::vector<std::vector<std::string>>{{std::to_string(kSchemaVersion)}}));
+  const auto columns = Rows(db, "SELECT name FROM pragma_table_info('summary') ORDER BY cid");
+  std::vector<std::string> names;
+  for (const auto& r : columns) names.push_back(r[0]);
+  EXPECT_EQ(names, (std::vector<std::string>{"experiment", "run", "scene", "scenario", "method",
+                                             "metric", "value"}));
+}
+
+TEST_F(DatabaseTest, ReadOnlyQueriesRefuseWrites) {
+  { ResultsDb create(Db("q.db"), ResultsDb::Mode::kReadWrite); }
+  ResultsDb db(Db("q.db"), ResultsDb::Mode::kReadOnly);
+  auto none = [](const auto&, const auto&) {};
+  for (const char* sql : {"DELETE FROM cells", "DROP TABLE cells", "INSERT INTO schema_info VALUES "
+                          "('a', 'b')", "SELECT 1; UPDATE experiments SET name = 'x'",
+                          "PRAGMA user_version = 7", "CREATE TABLE t (x)"}) {
+    try {
+      db.Query(sql, none);
+      ADD_FAILURE() << "not refused: " << sql;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("would modify the database"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(db.SchemaVersion(), kSchemaVersion);
+  // The same check holds on a writable connection.
+  ResultsDb writable(Db("q.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_THROW(writable.Query("DELETE FROM cells", none), InputError);
+  EXPECT_THROW(ResultsDb(Db("missing.db"), ResultsDb::Mode::kReadOnly), InputError);
+}
+
+TEST_F(DatabaseTest, StoresNanAsNullAndReplacesACellWithTheSameKey) {
+  ResultsDb db(Db("c.db"), ResultsDb::Mode::kReadWrite);
+  const std::int64_t stage = db.NewStage();
+  SeriesRow row;
+  row.F_I = std::nan("");
+  row.T_I = 1.0;
+  db.StageSeries(stage, {row});
+  db.CommitCell(Cell("cell-1", 1.0), stage, -1);
+  EXPECT_EQ(Rows(db, "SELECT value IS NULL FROM aggregates WHERE metric = 'F_I_inflation'"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(Rows(db, "SELECT F_I IS NULL, T_I FROM series"),
+            (std::vector<std::vector<std::string>>{{"1", "1"}}));
+  db.CommitCell(Cell("cell-1", 2.0), -1, -1);
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM cells"), (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(Rows(db, "SELECT value FROM aggregates WHERE metric = 'F_I_mean'"),
+            (std::vector<std::vector<std::string>>{{"2"}}));
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM series"), (std::vector<std::vector<std::string>>{{"0"}}));
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM scene_runs"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(db.CompletedCells({"cell-1", "cell-2"}), std::set<std::string>{"cell-1"});
+}
+
+TEST_F(DatabaseTest, ReadsDoNotWaitForAnOpenWriteTransaction) {
+  ResultsDb writer(Db("w.db"), ResultsDb::Mode::kReadWrite);
+  writer.CommitCell(Cell("cell-1", 1.0), -1, -1);
+  auto none = [](const auto&, const auto&) {};
+  writer.Query("BEGIN IMMEDIATE; UPDATE aggregates SET value = 5 WHERE metric = 'F_I_mean'", none,
+               /*read_only=*/false);
+  ResultsDb reader(Db("w.db"), ResultsDb::Mode::kReadOnly);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(Rows(reader, "SELECT value FROM aggregates WHERE metric = 'F_I_mean'"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+  // No wait for the busy timeout (60 s): the reader sees the last committed state.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  writer.Query("COMMIT", none, false);
+  EXPECT_EQ(Rows(reader, "SELECT value FROM aggregates WHERE metric = 'F_I_mean'"),
+            (std::vector<std::vector<std::string>>{{"5"}}));
+}
+
+TEST_F(DatabaseTest, MergeAddsOnlyWhatIsMissing) {
+  {
+    ResultsDb a(Db("a.db"), ResultsDb::Mode::kReadWrite);
+    a.CommitCell(Cell("cell-1", 1.0), -1, -1);
+    a.SetMembership("e", {{"cell-1", "seed=1", "split", 0}});
+    ResultsDb b(Db("b.db"), ResultsDb::Mode::kReadWrite);
+    b.CommitCell(Cell("cell-1", 1.0), -1, -1);
+    b.CommitCell(Cell("cell-2", 3.0), -1, -1);
+    b.SetMembership("e", {{"cell-1", "seed=1", "split", 0}, {"cell-2", "seed=2", "split", 1}});
+    TimingRecord t;
+    t.benchmark = "split/n:2";
+    t.method = "split";
+    t.n = 2;
+    t.recorded_at = "2026-01-01T00:00:00.000Z";
+    b.WriteTimings({t});
+  }
+  ResultsDb out(Db("a.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_EQ(out.MergeFrom(Db("b.db")), 1);
+  EXPECT_EQ(out.MergeFrom(Db("b.db")), 0);
+  EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM cells"), (std::vector<std::vector<std::string>>{{"2"}}));
+  EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM scene_runs"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM timings"), (std::vector<std::vector<std::string>>{{"1"}}));
+  EXPECT_EQ(Rows(out, "SELECT run, value FROM summary WHERE metric = 'F_I_mean' ORDER BY run"),
+            (std::vector<std::vector<std::string>>{{"seed=1", "1"}, {"seed=2", "3"}}));
+  EXPECT_THROW(out.MergeFrom(Db("missing.db")), InputError);
+}
+
+}  // namespace
+}  // namespace wb

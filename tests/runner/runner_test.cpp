@@ -1,0 +1,358 @@
+/// \file
+/// The runner with fake scenes and methods: database contents, resume after an interruption,
+/// finished runs as no-ops, --force, shards + merge equal to the unsharded run, failures and
+/// exceptions recorded per cell, warm starts, NULL for NaN, and determinism across job counts.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "framework/experiment/experiment.hpp"
+#include "framework/results/database.hpp"
+#include "framework/runner/aggregate.hpp"
+#include "framework/runner/runner.hpp"
+#include "tests/runner/fake_plugins.hpp"
+
+namespace wb {
+namespace {
+
+using testing::FakeMethods;
+using testing::FakeScenes;
+
+constexpr const char* kExperiment = R"toml(
+name = "fake_study"
+seeds = [1, 2]
+
+[[scenes]]
+id = "fake"
+[scenes.params]
+duration_s = 0.2
+dt_s = 0.001
+squeeze_N = 3.0
+
+[[methods]]
+id = "split"
+
+[[methods]]
+id = "iterative"
+
+[[methods]]
+id = "flaky"
+[methods.params]
+every = 4
+
+[series]
+every = 2
+)toml";
+
+class RunnerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("wb_runner_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::string Db(const std::string& name) const { return (dir_ / name).string(); }
+
+  static ExperimentPlan Plan(const std::string& toml, const std::vector<std::string>& sets = {}) {
+    return PlanExperiment(ParseExperiment(toml, "fake.toml", sets), FakeMethods(), FakeScenes(),
+                          "test-code-1");
+  }
+
+  static RunOptions Options(int jobs = 2) {
+    RunOptions o;
+    o.jobs = jobs;
+    o.progress = ProgressStyle::kNone;
+    o.batch_samples = 37;  // not a divisor of the sample count: exercises partial batches
+    return o;
+  }
+
+  static RunResult Run(const ExperimentPlan& plan, const std::string& db,
+                       const RunOptions& options) {
+    return RunExperiment(plan, FakeMethods(), FakeScenes(), db, options);
+  }
+
+  static long long Count(const std::string& db, const std::string& sql) {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    long long n = -1;
+    r.Query(sql, [&](const auto&, const std::vector<DbValue>& v) { n = std::get<long long>(v[0]); });
+    return n;
+  }
+
+  /// summary rows keyed by run|scene|scenario|method|metric, timings excluded (they vary).
+  static std::map<std::string, std::string> Summary(const std::string& db,
+                                                    const std::string& experiment = "fake_study") {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    std::map<std::string, std::string> rows;
+    r.Query("SELECT run, scene, scenario, method, metric, value FROM summary WHERE experiment = '" +
+                experiment + "' AND metric NOT LIKE 'solve_ns%'",
+            [&](const auto&, const std::vector<DbValue>& v) {
+              const std::string key = FormatDbValue(v[0]) + "|" + FormatDbValue(v[1]) + "|" +
+                                      FormatDbValue(v[2]) + "|" + FormatDbValue(v[3]) + "|" +
+                                      FormatDbValue(v[4]);
+              EXPECT_EQ(rows.count(key), 0U) << "duplicate summary row " << key;
+              char buf[40];
+              if (const auto* d = std::get_if<double>(&v[5])) {
+                std::snprintf(buf, sizeof buf, "%.12g", *d);
+                rows[key] = buf;
+              } else {
+                rows[key] = FormatDbValue(v[5]);
+              }
+            });
+    return rows;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(RunnerTest, WritesCellsAggregatesSeriesAndSummary) {
+  const ExperimentPlan plan = Plan(kExperiment);
+  // Both scenarios (none named: all of them) × 2 seeds = 4 runs; 3 methods.
+  ASSERT_EQ(plan.runs.size(), 4U);
+  ASSERT_EQ(plan.cell_count(), 12U);
+  const RunResult result = Run(plan, Db("a.db"), Options());
+  EXPECT_FALSE(result.interrupted);
+  EXPECT_EQ(result.outcome.cells_computed, 12);
+  EXPECT_EQ(result.outcome.cells_failed, 0);
+
+  const std::string db = Db("a.db");
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM cells"), 12);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM scene_runs"), 4);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM method_configs"), 3);
+  EXPECT_EQ(Count(db, "SELECT MIN(samples) FROM scene_runs"), 201);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM aggregates"),
+            12 * static_cast<long long>(AggregateMetricNames().size()));
+  // every = 2: samples 0, 2, …, 200 → 101 rows per cell and per run.
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM series"), 12 * 101);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM run_series"), 4 * 101);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM run_series_effectors"), 4 * 101 * 2);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM experiments WHERE status = 'finished'"), 1);
+
+  const auto summary = Summary(db);
+  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - 4));  // minus solve_ns_*
+  // The equal split recovers the injected squeeze exactly.
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_mean"), "3");
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_truth_mean"), "3");
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_rmse"), "0");
+  EXPECT_EQ(summary.at("seed=2|fake|agree|split|false_disagreement_rate"), "0");
+  EXPECT_EQ(summary.at("seed=1|fake|agree|split|samples"), "201");
+  EXPECT_EQ(summary.at("seed=1|fake|agree|split|failures"), "0");
+  // flaky fails every 4th of 201 samples.
+  EXPECT_EQ(summary.at("seed=1|fake|agree|flaky|failures"), "50");
+  EXPECT_EQ(summary.at("seed=1|fake|agree|iterative|iterations_mean"), "3");
+  // Inflation is undefined where the truth is zero: NaN is stored as NULL.
+  EXPECT_EQ(summary.at("seed=1|fake|agree|split|F_I_inflation"), "NULL");
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM failures WHERE message = 'flaky failure'"), 4);
+  EXPECT_EQ(Count(db, "SELECT SUM(count) FROM failures WHERE message = 'flaky failure'"), 200);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM series WHERE status = 'failed' AND F_I IS NULL"),
+            Count(db, "SELECT COUNT(*) FROM series WHERE status = 'failed'"));
+}
+
+TEST_F(RunnerTest, WarmStartsIterativeMethodsOnTimeSeries) {
+  testing::g_warm_start_enabled = 0;
+  Run(Plan(kExperiment), Db("w.db"), Options(1));
+  EXPECT_EQ(testing::g_warm_start_enabled.load(), 4);  // one per scene run
+}
+
+TEST_F(RunnerTest, FinishedRunIsANoOpAndForceRecomputes) {
+  const ExperimentPlan plan = Plan(kExperiment);
+  Run(plan, Db("n.db"), Options());
+  const auto before = Summary(Db("n.db"));
+  const RunResult again = Run(plan, Db("n.db"), Options());
+  EXPECT_EQ(again.outcome.cells_computed, 0);
+  EXPECT_EQ(again.outcome.cells_skipped, 12);
+  RunOptions force = Options();
+  force.force = true;
+  const RunResult forced = Run(plan, Db("n.db"), force);
+  EXPECT_EQ(forced.outcome.cells_computed, 12);
+  EXPECT_EQ(Count(Db("n.db"), "SELECT COUNT(*) FROM cells"), 12);
+  EXPECT_EQ(Count(Db("n.db"), "SELECT COUNT(*) FROM series"), 12 * 101);
+  EXPECT_EQ(Summary(Db("n.db")), before);
+}
+
+TEST_F(RunnerTest, InterruptedRunResumesToTheSameAggregatesWithoutDuplicates) {
+  const ExperimentPlan plan = Plan(kExperiment);
+  Run(plan, Db("reference.db"), Options());
+
+  std::atomic<bool> stop{false};
+  RunOptions interrupted = Options(1);
+  interrupted.stop = &stop;
+  interrupted.on_cell_committed = [&](std::int64_t committed) {
+    if (committed >= 4) stop = true;  // like Ctrl-C in the middle of the second scene run
+  };
+  const RunResult first = Run(plan, Db("r.db"), interrupted);
+  EXPECT_TRUE(first.interrupted);
+  EXPECT_GE(first.outcome.cells_computed, 4);
+  EXPECT_LT(first.outcome.cells_computed, 12);
+  // Only whole cells are stored: every stored cell has all its series and aggregates.
+  const long long stored = Count(Db("r.db"), "SELECT COUNT(*) FROM cells");
+  EXPECT_EQ(stored, first.outcome.cells_computed);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM series"), stored * 101);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM experiments WHERE status = 'interrupted'"),
+            1);
+
+  const RunResult second = Run(plan, Db("r.db"), Options());
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.outcome.cells_skipped, stored);
+  EXPECT_EQ(second.outcome.cells_computed, 12 - stored);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM cells"), 12);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM series"), 12 * 101);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM scene_runs"), 4);
+  EXPECT_EQ(Count(Db("r.db"), "SELECT COUNT(*) FROM run_series"), 4 * 101);
+  EXPECT_EQ(Summary(Db("r.db")), Summary(Db("reference.db")));
+}
+
+TEST_F(RunnerTest, ShardsMergeIntoTheUnshardedRun) {
+  const ExperimentPlan plan = Plan(kExperiment);
+  Run(plan, Db("all.db"), Options());
+  long long sharded_cells = 0;
+  for (int i = 0; i < 3; ++i) {
+    RunOptions o = Options(1);
+    o.shard = ShardSpec{i, 3};
+    const RunResult r = Run(plan, Db("shard" + std::to_string(i) + ".db"), o);
+    EXPECT_EQ(r.outcome.cells_in_shard, 4);
+    sharded_cells += r.outcome.cells_computed;
+  }
+  EXPECT_EQ(sharded_cells, 12);
+  {
+    ResultsDb merged(Db("merged.db"), ResultsDb::Mode::kReadWrite);
+    EXPECT_EQ(merged.MergeFrom(Db("shard0.db")), 4);
+    EXPECT_EQ(merged.MergeFrom(Db("shard1.db")), 4);
+    EXPECT_EQ(merged.MergeFrom(Db("shard2.db")), 4);
+    EXPECT_EQ(merged.MergeFrom(Db("shard1.db")), 0);  // again: nothing new, no duplicates
+  }
+  EXPECT_EQ(Summary(Db("merged.db")), Summary(Db("all.db")));
+  for (const char* table : {"cells", "scene_runs", "method_configs", "series", "run_series",
+                            "run_series_effectors", "aggregates", "failures"}) {
+    EXPECT_EQ(Count(Db("merged.db"), std::string("SELECT COUNT(*) FROM ") + table),
+              Count(Db("all.db"), std::string("SELECT COUNT(*) FROM ") + table))
+        << table;
+  }
+  EXPECT_EQ(Count(Db("merged.db"), "SELECT COUNT(*) FROM experiments"), 3);
+}
+
+TEST_F(RunnerTest, ParseShardAndSlurmEnvironment) {
+  EXPECT_EQ(ParseShard("2/5").index, 2);
+  EXPECT_EQ(ParseShard("2/5").count, 5);
+  EXPECT_THROW(ParseShard("5/5"), InputError);
+  EXPECT_THROW(ParseShard("1"), InputError);
+  EXPECT_THROW(ParseShard("a/b"), InputError);
+  setenv("SLURM_ARRAY_TASK_ID", "4", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "1", 1);
+  const auto shard = ShardFromEnvironment();
+  ASSERT_TRUE(shard.has_value());
+  EXPECT_EQ(shard->index, 3);
+  EXPECT_EQ(shard->count, 4);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  unsetenv("SLURM_ARRAY_TASK_COUNT");
+  unsetenv("SLURM_ARRAY_TASK_MIN");
+  EXPECT_FALSE(ShardFromEnvironment().has_value());
+}
+
+TEST_F(RunnerTest, ExceptionsBecomeErrorCellsAndAreRetried) {
+  const std::string toml = R"toml(
+name = "fake_study"
+[[scenes]]
+id = "fake"
+scenarios = ["squeeze"]
+[scenes.params]
+duration_s = 0.05
+[[methods]]
+id = "thrower"
+[[methods]]
+id = "split"
+)toml";
+  const RunResult r = Run(Plan(toml), Db("e.db"), Options());
+  EXPECT_EQ(r.outcome.cells_computed, 2);
+  EXPECT_EQ(r.outcome.cells_failed, 1);
+  EXPECT_EQ(Count(Db("e.db"), "SELECT COUNT(*) FROM cells WHERE status = 'error'"), 1);
+  EXPECT_EQ(Count(Db("e.db"), "SELECT COUNT(*) FROM failures WHERE status = 'error' AND message "
+                              "LIKE '%deliberate test exception%'"),
+            1);
+  const auto summary = Summary(Db("e.db"));
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|thrower|samples"), "7");
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|thrower|failures"), "1");
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|failures"), "0");
+  // Error cells are not "done": a re-run retries them (and only them).
+  const RunResult again = Run(Plan(toml), Db("e.db"), Options());
+  EXPECT_EQ(again.outcome.cells_computed, 1);
+  EXPECT_EQ(Count(Db("e.db"), "SELECT COUNT(*) FROM cells"), 2);
+}
+
+TEST_F(RunnerTest, SceneFailureFailsItsCellsOnly) {
+  const std::string toml = R"toml(
+name = "fake_study"
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[scenes.sweep]
+fail_at_s = [-1.0, 0.01]
+[[methods]]
+id = "split"
+)toml";
+  const RunResult r = Run(Plan(toml), Db("s.db"), Options());
+  EXPECT_EQ(r.outcome.cells_computed, 2);
+  EXPECT_EQ(r.outcome.cells_failed, 1);
+  EXPECT_EQ(Count(Db("s.db"), "SELECT COUNT(*) FROM failures WHERE message LIKE "
+                              "'%deliberate scene failure%'"),
+            1);
+}
+
+TEST_F(RunnerTest, ChangedParametersMakeNewCellsAndTheSummaryFollowsTheFile) {
+  Run(Plan(kExperiment), Db("c.db"), Options());
+  const RunResult changed =
+      Run(Plan(kExperiment, {"scenes[0].params.squeeze_N=5.0"}), Db("c.db"), Options());
+  // Only the squeeze scenario depends on squeeze_N... but every run's key holds all effective
+  // parameters, so all 4 runs are new.
+  EXPECT_EQ(changed.outcome.cells_computed, 12);
+  const auto summary = Summary(Db("c.db"));
+  EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_mean"), "5");
+  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - 4));
+  EXPECT_EQ(Count(Db("c.db"), "SELECT COUNT(*) FROM cells"), 24);  // the old ones are kept
+}
+
+TEST_F(RunnerTest, JobCountDoesNotChangeResults) {
+  const ExperimentPlan plan = Plan(kExperiment);
+  Run(plan, Db("j1.db"), Options(1));
+  Run(plan, Db("j2.db"), Options(2));
+  Run(plan, Db("j4.db"), Options(4));
+  EXPECT_EQ(Summary(Db("j1.db")), Summary(Db("j2.db")));
+  EXPECT_EQ(Summary(Db("j1.db")), Summary(Db("j4.db")));
+}
+
+TEST_F(RunnerTest, SplitsMethodsOfASingleRunAcrossWorkers) {
+  const std::string toml = R"toml(
+name = "fake_study"
+[[scenes]]
+id = "snapshot"
+[[methods]]
+id = "split"
+[[methods]]
+id = "iterative"
+[[methods]]
+id = "split"
+label = "split_biased"
+[methods.params]
+bias_N = 0.5
+)toml";
+  const RunResult r = Run(Plan(toml), Db("p.db"), Options(2));
+  EXPECT_EQ(r.outcome.cells_computed, 3);
+  EXPECT_EQ(Count(Db("p.db"), "SELECT COUNT(*) FROM scene_runs"), 1);
+  EXPECT_EQ(Count(Db("p.db"), "SELECT COUNT(*) FROM run_series"), 1);  // every = 10: sample 0
+  EXPECT_EQ(Count(Db("p.db"), "SELECT effectors FROM scene_runs"), 3);
+  const auto summary = Summary(Db("p.db"));
+  EXPECT_EQ(summary.at("seed=1|snapshot||split_biased|samples"), "3");
+}
+
+}  // namespace
+}  // namespace wb
