@@ -6,6 +6,7 @@
 #include "methods/beam2d/beam2d.hpp"
 #include "methods/erhart_hirche/erhart_hirche.hpp"
 #include "methods/one_dimensional/groten_1d.hpp"
+#include "methods/optimization/opt_method.hpp"
 #include "methods/point_mass/point_mass.hpp"
 #include "methods/pseudoinverse/gm_plus.hpp"
 #include "methods/pseudoinverse/inertia_weighted.hpp"
@@ -25,6 +26,7 @@ const MethodCatalog& BuiltinMethods() {
     c.push_back(MakeMethodEntry<VirtualLinkageMethod>());
     c.push_back(MakeMethodEntry<GmPlusMethod>());
     c.push_back(MakeMethodEntry<InertiaWeightedMethod>());
+    c.push_back(MakeMethodEntry<OptMethod>());
     c.push_back(MakeMethodEntry<ErhartHircheMethod>());
     c.push_back(MakeMethodEntry<Beam2dMethod>());
     c.push_back(MakeMethodEntry<SchmidtsMethod>());

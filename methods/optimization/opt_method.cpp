@@ -1,0 +1,138 @@
+#include "methods/optimization/opt_method.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "framework/core/error.hpp"
+#include "framework/core/grasp.hpp"
+#include "framework/core/measures.hpp"
+
+namespace wb {
+
+void OptMethod::Params::Visit(ParamVisitor& v) {
+  v.Integer("s", &s, "1 includes the force-induced torques |S(r_i) f_M,i| in J (Donner2018 eq. 17)",
+            0, 1);
+  v.Real("w", &w, "weighting between force and torque norms, in [0, 1) (Donner2018 eq. 17)", "",
+         0.0, 1.0);
+  v.Choice("backend", &backend,
+           "solver: ipm (own structured interior-point method) or ipopt (smoothed NLP)",
+           "ipm,ipopt");
+  v.Integer("max_iterations", &max_iterations, "ipm iteration limit per run", 1, 1000);
+  v.Real("feasibility_tolerance", &feasibility_tolerance,
+         "ipm: relative primal and dual residual at convergence", "", 1e-15, 1e-3);
+  v.Real("gap_tolerance", &gap_tolerance, "ipm: relative duality gap at convergence", "", 1e-15,
+         1e-3);
+  v.Real("warm_blend", &warm_blend,
+         "ipm warm start: weight of the cold start point blended with the previous solution", "",
+         0.0, 1.0);
+  v.Real("ipopt_smoothing", &ipopt_smoothing,
+         "ipopt: epsilon of sqrt(|y|^2 + eps^2), relative to the largest applied norm", "", 0.0,
+         1e-2);
+  v.Real("ipopt_tolerance", &ipopt_tolerance, "ipopt: tol, constr_viol_tol, dual/compl tolerance",
+         "", 1e-15, 1e-3);
+  v.Real("certificate_tolerance", &certificate_tolerance,
+         "largest violation of (18)-(21), relative to the largest applied norm, reported as ok",
+         "", 1e-15, 1e-3);
+}
+
+MethodInfo OptMethod::StaticInfo() { return InfoFor(Params{}); }
+
+MethodInfo OptMethod::InfoFor(const Params& params) {
+  MethodInfo info;
+  info.id = "opt";
+  info.display_name = "Physically plausible convex decomposition";
+  info.citation = "Donner2018 Sec. III, eq. 17-21";
+  info.summary =
+      "minimum-norm manipulation wrench under the plausibility balls (19)-(21), solved as an SOCP";
+  info.capabilities.iterative = true;
+  // The ipopt backend allocates inside Ipopt and is far too slow for per-sample use.
+  info.capabilities.allocation_free = params.backend == "ipm";
+  info.capabilities.time_series = params.backend == "ipm";
+  info.invariance_note =
+      "rotation and permutation invariant up to the choice within a non-unique optimal set "
+      "(Donner2018 Sec. III-A: e.g. n > 2 point masses); the ipm returns a central point of it";
+  return info;
+}
+
+OptMethod::OptMethod(const Params& params) : Method(InfoFor(params)), params_(params) {
+  IssueCollector issues;
+  if (!(params_.w >= 0.0 && params_.w < 1.0)) {
+    issues.Add("w", "w must lie in [0, 1)", "Donner2018 eq. 17 defines w in [0, 1[");
+  }
+  if (params_.backend != "ipm" && params_.backend != "ipopt") {
+    issues.Add("backend", "unknown backend '" + params_.backend + "'", "use ipm or ipopt");
+  }
+  if (params_.s != 0 && params_.s != 1) issues.Add("s", "s must be 0 or 1");
+  issues.ThrowIfAny();
+  if (params_.backend == "ipopt") ipopt_ = std::make_unique<IpoptBackend>();
+}
+
+OptMethod::~OptMethod() = default;
+
+void OptMethod::SetWarmStart(bool enabled) {
+  warm_ = enabled;
+  if (!enabled) ipm_.ResetWarmStart();
+}
+
+void OptMethod::DoPrepare(Eigen::Index n) { ipm_.Prepare(n); }
+
+void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
+  const Eigen::Index n = p.n();
+  double sigma = 0.0;  // the largest applied norm, the scale of every tolerance
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vector3d f = p.h.col(i).head<3>();
+    sigma = std::max({sigma, f.norm(), p.h.col(i).tail<3>().norm(), p.r.col(i).cross(f).norm()});
+  }
+  if (!std::isfinite(sigma)) {
+    out->Fail(Status::kFailed, "applied wrench too large to represent (overflow)");
+    return;
+  }
+
+  if (params_.backend == "ipm") {
+    SocpIpmSettings settings;
+    settings.s = params_.s;
+    settings.w = params_.w;
+    settings.max_iterations = params_.max_iterations;
+    settings.feasibility_tolerance = params_.feasibility_tolerance;
+    settings.gap_tolerance = params_.gap_tolerance;
+    settings.warm_blend = params_.warm_blend;
+    const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
+    out->iterations = res.iterations;
+    out->primal_residual = res.primal_residual;
+    out->dual_residual = res.dual_residual;
+    out->duality_gap = res.duality_gap;
+    if (res.status == SocpStatus::kMaxIterations) {
+      out->Fail(Status::kFailed, "ipm: iteration limit reached before the tolerances were met");
+      return;
+    }
+    if (res.status == SocpStatus::kNumericalError) {
+      out->Fail(Status::kFailed, "ipm: numerical failure (loss of cone interior)");
+      return;
+    }
+  } else {
+    IpoptBackendSettings settings;
+    settings.s = params_.s;
+    settings.w = params_.w;
+    settings.smoothing = params_.ipopt_smoothing;
+    settings.tolerance = params_.ipopt_tolerance;
+    const IpoptBackendResult res = ipopt_->Solve(p.r, p.h, settings, &out->h_M);
+    out->iterations = res.iterations;
+    out->dual_residual = res.dual_residual;
+    out->duality_gap = 0.0;  // Ipopt reports no conic duality gap
+    if (!res.success) {
+      out->Fail(Status::kFailed, "ipopt: " + res.message);
+      return;
+    }
+  }
+
+  // Independent certificate in SI units: (18) and (19)–(21) hold to the tolerance.
+  const Vector6d eq_residual = ObjectWrench(p.r, out->h_M) - ObjectWrench(p.r, p.h);
+  const double violation = PlausibilityViolation(p.r, p.h, out->h_M);
+  const double worst = std::max(eq_residual.cwiseAbs().maxCoeff(), violation);
+  if (params_.backend == "ipopt") out->primal_residual = sigma > 0.0 ? worst / sigma : worst;
+  if (!(worst <= params_.certificate_tolerance * sigma)) {
+    out->Fail(Status::kFailed, "solution violates (18)-(21) beyond certificate_tolerance");
+  }
+}
+
+}  // namespace wb

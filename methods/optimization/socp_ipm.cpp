@@ -1,0 +1,778 @@
+#include "methods/optimization/socp_ipm.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "framework/core/skew.hpp"
+
+#ifdef WB_IPM_TRACE
+#include <cstdio>
+#endif
+
+namespace wb {
+namespace {
+
+using Vector4 = Eigen::Vector4d;
+
+// A norm below this fraction of the wrench scale σ counts as exactly zero: its ball is a point
+// and becomes an equality. The restriction is always inside the true feasible set (0 and the
+// projection of x onto a line through 0 lie on the ball ‖x_M − x/2‖ ≤ ‖x‖/2), so it never
+// produces an implausible h_M; it only moves the optimum by O(1e-13 σ).
+constexpr double kZeroNorm = 1e-13;
+// Singular values of the grasp equalities below this fraction of the largest are directions
+// that G does not constrain for the free variables (e.g. all forces fixed). The SVD of the
+// 6 × 6 triangular factor resolves singular values down to ~1e-16 σ_max, so 1e-12 separates
+// structural zeros from genuine (if small) ones reliably.
+constexpr double kRankTolerance = 1e-12;
+
+// J x with J = diag(1, −1, −1, −1).
+inline Vector4 JTimes(const Vector4& x) { return Vector4(x(0), -x(1), -x(2), -x(3)); }
+inline double JDot(const Vector4& a, const Vector4& b) {
+  return a(0) * b(0) - a.tail<3>().dot(b.tail<3>());
+}
+// Jordan product x ∘ y = (xᵀy, x₀ y₁ + y₀ x₁).
+inline Vector4 JordanProduct(const Vector4& x, const Vector4& y) {
+  Vector4 out;
+  out(0) = x.dot(y);
+  out.tail<3>() = x(0) * y.tail<3>() + y(0) * x.tail<3>();
+  return out;
+}
+// u with λ ∘ u = v (λ in the interior).
+inline Vector4 JordanSolve(const Vector4& lambda, const Vector4& v) {
+  const double det = lambda(0) * lambda(0) - lambda.tail<3>().squaredNorm();
+  Vector4 u;
+  u(0) = (lambda(0) * v(0) - lambda.tail<3>().dot(v.tail<3>())) / det;
+  u.tail<3>() = (v.tail<3>() - u(0) * lambda.tail<3>()) / lambda(0);
+  return u;
+}
+// Distance of x outside the cone along e: inf{α : x + α e ∈ Q} (negative inside).
+inline double ConeShift(const Vector4& x) { return x.tail<3>().norm() - x(0); }
+
+}  // namespace
+
+double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap) {
+  // Map x to the identity by the hyperbolic reflection that preserves the cone; the step to
+  // the boundary of e + α ρ is 1/(‖ρ₁‖ − ρ₀) (the construction of ECOS's conic line search).
+  const double xn2 = x(0) * x(0) - x.tail<3>().squaredNorm();
+  if (!(xn2 > 0.0) || !(x(0) > 0.0)) return 0.0;
+  const double xn = std::sqrt(xn2);
+  const Vector4 xb = x / xn;
+  const double xb_d = JDot(xb, d);
+  const double factor = (xb_d + d(0)) / (xb(0) + 1.0);
+  const Vector3d rho1 = (d.tail<3>() - factor * xb.tail<3>()) / xn;
+  const double rho0 = xb_d / xn;
+  const double denom = rho1.norm() - rho0;
+  if (!(denom > 0.0)) return cap;
+  return std::min(cap, 1.0 / denom);
+}
+
+void SocpIpm::Prepare(Eigen::Index n) {
+  blocks_.assign(static_cast<size_t>(n), Block{});
+  n_ = n;
+  have_previous_ = false;
+}
+
+bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings) {
+  // Wrench scale σ: J is positively homogeneous and (18)–(21) scale with h, so solving for
+  // h/σ and multiplying back is exact; it keeps 1e-9 N and 1e6 N problems at unit scale.
+  double sigma = 0.0;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const Vector3d f = h.col(i).head<3>();
+    sigma = std::max({sigma, f.norm(), h.col(i).tail<3>().norm(), r.col(i).cross(f).norm()});
+  }
+  if (!(sigma > 0.0) || !std::isfinite(sigma)) return false;
+  scale_ = sigma;
+
+  const double w = settings.w;
+  degree_ = 0;
+  free_variables_ = 0;
+  Vector6d b_raw = Vector6d::Zero();
+  Matrix6d r_factor = Matrix6d::Zero();
+  h_norm_ = 1.0;
+  c_norm_ = 0.0;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    Block& bl = blocks_[static_cast<size_t>(i)];
+    const Vector3d ri = r.col(i);
+    const Vector3d a = h.col(i).head<3>() / sigma;
+    const Vector3d c = h.col(i).tail<3>() / sigma;
+    const double rn = ri.norm();
+    const Vector3d rhat = rn > 0.0 ? Vector3d(ri / rn) : Vector3d::Zero();
+    const Vector3d bhat = rhat.cross(a);
+    const bool f_fixed = a.norm() <= kZeroNorm;                          // (19) is f_M,i = 0
+    const bool line = !f_fixed && rn > 0.0 && bhat.norm() <= kZeroNorm;  // (20) is S f_M,i = 0
+    const bool t_fixed = c.norm() <= kZeroNorm;                          // (21) is t_M,i = 0
+    const bool has_b2 = !f_fixed && !line && rn > 0.0;
+
+    bl.basis_f.setZero();
+    if (!f_fixed) {
+      if (line) {
+        bl.basis_f.col(0) = rhat;
+      } else {
+        bl.basis_f.setIdentity();
+      }
+    }
+    bl.basis_t = t_fixed ? Matrix3d(Matrix3d::Zero()) : Matrix3d(Matrix3d::Identity());
+    const Matrix3d s_rhat_b = Skew(rhat) * bl.basis_f;
+
+    bl.present[0] = !f_fixed;                                          // K1
+    bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;              // K2
+    bl.present[2] = !f_fixed;                                          // B1
+    bl.present[3] = has_b2;                                            // B2
+    bl.present[4] = w > 0.0 && !t_fixed;                               // K3
+    bl.present[5] = !t_fixed;                                          // B3
+    for (auto& g : bl.g_f) g.setZero();
+    for (auto& g : bl.g_t) g.setZero();
+    for (auto& hc : bl.h_cone) hc.setZero();
+    // K1: s = (u₁, f_M) = h − G v_f with h = 0.
+    bl.g_f[0](0, 3) = -1.0;
+    bl.g_f[0].block<3, 3>(1, 0) = -bl.basis_f;
+    // K2: s = (u₂, S(r̂) f_M).
+    bl.g_f[1](0, 4) = -1.0;
+    bl.g_f[1].block<3, 3>(1, 0) = -s_rhat_b;
+    // B1: s = (‖f‖/2, f/2 − f_M) [Donner2018 eq. 19].
+    bl.g_f[2].block<3, 3>(1, 0) = bl.basis_f;
+    bl.h_cone[2] << 0.5 * a.norm(), 0.5 * a;
+    // B2: s = (‖S(r̂) f‖/2, S(r̂) f/2 − S(r̂) f_M) [Donner2018 eq. 20 divided by ‖r_i‖].
+    bl.g_f[3].block<3, 3>(1, 0) = s_rhat_b;
+    bl.h_cone[3] << 0.5 * bhat.norm(), 0.5 * bhat;
+    // K3: s = (u₃, t_M).
+    bl.g_t[0](0, 3) = -1.0;
+    bl.g_t[0].block<3, 3>(1, 0) = -bl.basis_t;
+    // B3: s = (‖t‖/2, t/2 − t_M) [Donner2018 eq. 21].
+    bl.g_t[1].block<3, 3>(1, 0) = bl.basis_t;
+    bl.h_cone[5] << 0.5 * c.norm(), 0.5 * c;
+    const Eigen::Matrix4d jm = Vector4(1.0, -1.0, -1.0, -1.0).asDiagonal();
+    for (int k = 0; k < 4; ++k) bl.c_f[k].noalias() = bl.g_f[k].transpose() * jm * bl.g_f[k];
+    for (int k = 0; k < 2; ++k) bl.c_t[k].noalias() = bl.g_t[k].transpose() * jm * bl.g_t[k];
+
+    // Cost [Donner2018 eq. 17]: (1−w) u₁ + s w ‖r_i‖ u₂ + w u₃.
+    bl.cost_f.setZero();
+    bl.cost_t.setZero();
+    if (bl.present[0]) bl.cost_f(3) = 1.0 - w;
+    if (bl.present[1]) bl.cost_f(4) = w * rn;
+    if (bl.present[4]) bl.cost_t(3) = w;
+    c_norm_ += bl.cost_f.squaredNorm() + bl.cost_t.squaredNorm();
+
+    bl.mask_f.setZero();
+    bl.mask_t.setZero();
+    int structure = 0;
+    for (int j = 0; j < 3; ++j) {
+      if (bl.basis_f.col(j).squaredNorm() == 0.0) bl.mask_f(j) = 1.0;
+      if (bl.basis_t(j, j) == 0.0) bl.mask_t(j) = 1.0;
+    }
+    if (!bl.present[0]) bl.mask_f(3) = 1.0;
+    if (!bl.present[1]) bl.mask_f(4) = 1.0;
+    if (!bl.present[4]) bl.mask_t(3) = 1.0;
+    free_variables_ += static_cast<int>(3.0 - bl.mask_f.head<3>().sum()) +
+                       static_cast<int>(3.0 - bl.mask_t.head<3>().sum());
+    for (int k = 0; k < kCones; ++k) {
+      if (bl.present[k]) {
+        ++degree_;
+        structure |= 1 << k;
+        h_norm_ = std::max(h_norm_, bl.h_cone[k].norm());
+      }
+    }
+    structure |= (line ? 1 : 0) << kCones;
+    bl.structure = structure;
+
+    // Grasp rows of effector i [Donner2018 eq. 2, 18]: force rows B_f z, torque rows
+    // S(r_i) B_f z + B_t t.
+    bl.a_f.setZero();
+    bl.a_t.setZero();
+    bl.a_f.block<3, 3>(0, 0) = bl.basis_f;
+    bl.a_f.block<3, 3>(3, 0) = Skew(ri) * bl.basis_f;
+    bl.a_t.block<3, 3>(3, 0) = bl.basis_t;
+    // Right-hand side G h of the restricted data (feasible by h_M = projected h).
+    const Vector3d a_proj = bl.basis_f * (bl.basis_f.transpose() * a);
+    const Vector3d c_proj = bl.basis_t * c;
+    b_raw.head<3>() += a_proj;
+    b_raw.tail<3>() += ri.cross(a_proj) + c_proj;
+
+    // Incremental QR of Aᵀ: [R; A_iᵀ] = Q [R'; 0].
+    Eigen::Matrix<double, 15, 6> stack;
+    stack.topRows<6>() = r_factor;
+    stack.middleRows<5>(6) = bl.a_f.transpose();
+    stack.bottomRows<4>() = bl.a_t.transpose();
+    Eigen::HouseholderQR<Eigen::Matrix<double, 15, 6>> qr(stack);
+    r_factor = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
+  }
+  c_norm_ = std::max(1.0, std::sqrt(c_norm_));
+
+  // A = Rᵀ Qᵀ = V Σ Uᵀ Qᵀ with R = U Σ Vᵀ: replace A by T A, T = Σ⁻¹ Vᵀ on the numerically
+  // nonzero singular values, so the kept equalities have orthonormal rows.
+  Eigen::JacobiSVD<Matrix6d> svd(r_factor, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Vector6d sv = svd.singularValues();
+  transform_.setZero();
+  row_mask_.setZero();
+  rank_ = 0;
+  for (int j = 0; j < 6; ++j) {
+    if (sv(j) > kRankTolerance * sv(0) && sv(0) > 0.0) {
+      transform_.row(j) = svd.matrixV().col(j).transpose() / sv(j);
+      untransform_.row(j) = sv(j) * svd.matrixV().col(j).transpose();
+      ++rank_;
+    } else {
+      row_mask_(j) = 1.0;
+      untransform_.row(j).setZero();
+    }
+  }
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    Block& bl = blocks_[static_cast<size_t>(i)];
+    const Matrix65 af = transform_ * bl.a_f;
+    const Matrix64 at = transform_ * bl.a_t;
+    bl.a_f = af;
+    bl.a_t = at;
+  }
+  b_.noalias() = transform_ * b_raw;
+  h_norm_ = std::max(h_norm_, b_.norm());
+  return true;
+}
+
+void SocpIpm::SetIdentityScaling() {
+  for (Block& bl : blocks_) {
+    for (int k = 0; k < kCones; ++k) {
+      bl.beta[k] = 1.0;
+      bl.wbar[k] = Vector4(1.0, 0.0, 0.0, 0.0);
+      bl.v[k] = bl.wbar[k];
+      bl.lambda[k] = bl.z[k];
+    }
+  }
+}
+
+bool SocpIpm::ComputeScaling() {
+  // Nesterov–Todd scaling of each cone (Vandenberghe, "The CVXOPT linear and quadratic cone
+  // program solvers", Sec. 4): W = β (2 v vᵀ − J), W z = W⁻¹ s = λ.
+  for (Block& bl : blocks_) {
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      const Vector4& s = bl.s[k];
+      const Vector4& z = bl.z[k];
+      const double ss = JDot(s, s);
+      const double zz = JDot(z, z);
+      if (!(ss > 0.0) || !(zz > 0.0) || !(s(0) > 0.0) || !(z(0) > 0.0)) return false;
+      const double sn = std::sqrt(ss);
+      const double zn = std::sqrt(zz);
+      const Vector4 sb = s / sn;
+      const Vector4 zb = z / zn;
+      const double gamma = std::sqrt(0.5 * (1.0 + sb.dot(zb)));
+      Vector4 wb = (sb + JTimes(zb)) / (2.0 * gamma);
+      bl.wbar[k] = wb;
+      bl.beta[k] = std::sqrt(sn / zn);
+      bl.v[k] = (wb + Vector4(1.0, 0.0, 0.0, 0.0)) / std::sqrt(2.0 * (wb(0) + 1.0));
+      bl.lambda[k] = bl.beta[k] * (2.0 * bl.v[k] * bl.v[k].dot(z) - JTimes(z));
+    }
+  }
+  return true;
+}
+
+namespace {
+// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J).
+inline Vector4 ApplyW(double beta, const Vector4& v, const Vector4& x) {
+  return beta * (2.0 * v.dot(x) * v - JTimes(x));
+}
+inline Vector4 ApplyWInv(double beta, const Vector4& v, const Vector4& x) {
+  const Vector4 jv = JTimes(v);
+  return (2.0 * jv.dot(x) * jv - JTimes(x)) / beta;
+}
+inline Vector4 ApplyW2(double beta, const Vector4& wb, const Vector4& x) {
+  return beta * beta * (2.0 * wb.dot(x) * wb - JTimes(x));
+}
+inline Vector4 ApplyWInv2(double beta, const Vector4& wb, const Vector4& x) {
+  const Vector4 jw = JTimes(wb);
+  return (2.0 * jw.dot(x) * jw - JTimes(x)) / (beta * beta);
+}
+}  // namespace
+
+bool SocpIpm::Factor() {
+  // H_i = Σ_k G_kᵀ W_k⁻² G_k = Σ_k β_k⁻² (2 g_k g_kᵀ − G_kᵀ J G_k), g_k = G_kᵀ J w̄_k; absent
+  // variables get a unit diagonal (they appear nowhere, so their step is zero).
+  schur_.setZero();
+  for (Block& bl : blocks_) {
+    Matrix5 hf = bl.mask_f.asDiagonal();
+    for (int k = 0; k < 4; ++k) {
+      if (!bl.present[k]) continue;
+      const Vector5 g = bl.g_f[k].transpose() * JTimes(bl.wbar[k]);
+      const double ib2 = 1.0 / (bl.beta[k] * bl.beta[k]);
+      hf.noalias() += (2.0 * ib2) * g * g.transpose();
+      hf -= ib2 * bl.c_f[k];
+    }
+    Eigen::Matrix4d ht = bl.mask_t.asDiagonal();
+    for (int k = 0; k < 2; ++k) {
+      if (!bl.present[4 + k]) continue;
+      const Vector4 g = bl.g_t[k].transpose() * JTimes(bl.wbar[4 + k]);
+      const double ib2 = 1.0 / (bl.beta[4 + k] * bl.beta[4 + k]);
+      ht.noalias() += (2.0 * ib2) * g * g.transpose();
+      ht -= ib2 * bl.c_t[k];
+    }
+    bl.llt_f.compute(hf);
+    if (bl.llt_f.info() != Eigen::Success) {
+      hf.diagonal().array() += 1e-14 * hf.diagonal().maxCoeff();
+      bl.llt_f.compute(hf);
+      if (bl.llt_f.info() != Eigen::Success) return false;
+    }
+    bl.llt_t.compute(ht);
+    if (bl.llt_t.info() != Eigen::Success) {
+      ht.diagonal().array() += 1e-14 * ht.diagonal().maxCoeff();
+      bl.llt_t.compute(ht);
+      if (bl.llt_t.info() != Eigen::Success) return false;
+    }
+    bl.hinv_af = bl.llt_f.solve(bl.a_f.transpose());
+    bl.hinv_at = bl.llt_t.solve(bl.a_t.transpose());
+    schur_.noalias() += bl.a_f * bl.hinv_af;
+    schur_.noalias() += bl.a_t * bl.hinv_at;
+  }
+  schur_.diagonal() += row_mask_;
+  schur_llt_.compute(schur_);
+  if (schur_llt_.info() != Eigen::Success) {
+    schur_.diagonal().array() += 1e-14 * schur_.diagonal().maxCoeff();
+    schur_llt_.compute(schur_);
+    if (schur_llt_.info() != Eigen::Success) return false;
+  }
+  return true;
+}
+
+void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
+  // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
+  // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
+  Vector6d rhs = -by;
+  for (Block& bl : blocks_) {
+    const Vector5& bxf = correction ? bl.ex_f : bl.bx_f;
+    const Vector4& bxt = correction ? bl.ex_t : bl.bx_t;
+    Vector5 rf = bxf;
+    Vector4 rt = bxt;
+    for (int k = 0; k < 4; ++k) {
+      if (!bl.present[k]) continue;
+      const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
+      rf.noalias() += bl.g_f[k].transpose() * ApplyWInv2(bl.beta[k], bl.wbar[k], bz);
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (!bl.present[4 + k]) continue;
+      const Vector4& bz = correction ? bl.ez[4 + k] : bl.bz[4 + k];
+      rt.noalias() += bl.g_t[k].transpose() * ApplyWInv2(bl.beta[4 + k], bl.wbar[4 + k], bz);
+    }
+    rf = rf.cwiseProduct(Vector5::Ones() - bl.mask_f);
+    rt = rt.cwiseProduct(Vector4::Ones() - bl.mask_t);
+    Vector5& xf = correction ? bl.cx_f : bl.dx_f;
+    Vector4& xt = correction ? bl.cx_t : bl.dx_t;
+    xf = bl.llt_f.solve(rf);
+    xt = bl.llt_t.solve(rt);
+    rhs.noalias() += bl.a_f * xf;
+    rhs.noalias() += bl.a_t * xt;
+  }
+  rhs = rhs.cwiseProduct(Vector6d::Ones() - row_mask_);
+  *dy = schur_llt_.solve(rhs);
+  for (Block& bl : blocks_) {
+    Vector5& xf = correction ? bl.cx_f : bl.dx_f;
+    Vector4& xt = correction ? bl.cx_t : bl.dx_t;
+    xf.noalias() -= bl.hinv_af * *dy;
+    xt.noalias() -= bl.hinv_at * *dy;
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
+      const Vector4 gx = k < 4 ? Vector4(bl.g_f[k] * xf) : Vector4(bl.g_t[k - 4] * xt);
+      Vector4& dz = correction ? bl.cz[k] : bl.dz[k];
+      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], gx - bz);
+    }
+  }
+}
+
+void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
+  SolveReduced(false, by, dy);
+  double rhs2 = by.squaredNorm();
+  for (const Block& bl : blocks_) {
+    rhs2 += bl.bx_f.squaredNorm() + bl.bx_t.squaredNorm();
+    for (int k = 0; k < kCones; ++k) {
+      if (bl.present[k]) rhs2 += ApplyWInv(bl.beta[k], bl.v[k], bl.bz[k]).squaredNorm();
+    }
+  }
+  rhs2 = std::max(rhs2, 1e-300);
+  double prev_e2 = 0.0;
+  for (int step = 0; step < refinement_steps + 3; ++step) {
+    // Residual of the unreduced system.
+    Vector6d ey = by;
+    for (Block& bl : blocks_) {
+      bl.ex_f = bl.bx_f;
+      bl.ex_t = bl.bx_t;
+      bl.ex_f.noalias() -= bl.a_f.transpose() * *dy;
+      bl.ex_t.noalias() -= bl.a_t.transpose() * *dy;
+      ey.noalias() -= bl.a_f * bl.dx_f;
+      ey.noalias() -= bl.a_t * bl.dx_t;
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        if (k < 4) {
+          bl.ex_f.noalias() -= bl.g_f[k].transpose() * bl.dz[k];
+          bl.ez[k] = bl.bz[k] - bl.g_f[k] * bl.dx_f;
+        } else {
+          bl.ex_t.noalias() -= bl.g_t[k - 4].transpose() * bl.dz[k];
+          bl.ez[k] = bl.bz[k] - bl.g_t[k - 4] * bl.dx_t;
+        }
+        bl.ez[k] += ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
+      }
+    }
+    // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
+    double e2 = ey.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm();
+    for (Block& bl : blocks_) {
+      e2 += bl.ex_f.cwiseProduct(Vector5::Ones() - bl.mask_f).squaredNorm() +
+            bl.ex_t.cwiseProduct(Vector4::Ones() - bl.mask_t).squaredNorm();
+      for (int k = 0; k < kCones; ++k) {
+        if (bl.present[k]) e2 += ApplyWInv(bl.beta[k], bl.v[k], bl.ez[k]).squaredNorm();
+      }
+    }
+#ifdef WB_IPM_TRACE
+    std::fprintf(stderr, "   refine %d residual %.3e\n", step, std::sqrt(e2));
+#endif
+    // Stop when converged to round-off or no longer contracting; allow up to three extra
+    // passes beyond the requested number while it still contracts.
+    if (e2 <= 1e-30 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2) ||
+        (step >= refinement_steps && e2 <= 1e-26 * rhs2)) {
+      break;
+    }
+    prev_e2 = e2;
+    Vector6d cy;
+    SolveReduced(true, ey, &cy);
+    *dy += cy;
+    for (Block& bl : blocks_) {
+      bl.dx_f += bl.cx_f;
+      bl.dx_t += bl.cx_t;
+      for (int k = 0; k < kCones; ++k) {
+        if (bl.present[k]) bl.dz[k] += bl.cz[k];
+      }
+    }
+  }
+}
+
+void SocpIpm::ColdStartPoint() {
+  // Least-squares start of CVXOPT `coneqp` with W = I: the primal point minimises ‖s‖ subject
+  // to G x + s = h, A x = b; the dual point minimises ‖z‖ subject to Gᵀz + Aᵀy + c = 0; both
+  // are shifted into the cone interior along e.
+  SetIdentityScaling();
+  Factor();  // H = GᵀG + masks is positive definite by construction.
+  for (Block& bl : blocks_) {
+    bl.bx_f.setZero();
+    bl.bx_t.setZero();
+    for (int k = 0; k < kCones; ++k) bl.bz[k] = bl.h_cone[k];
+  }
+  Vector6d dy;
+  SolveKkt(b_, &dy, 1);
+  double shift_s = -1.0;
+  for (Block& bl : blocks_) {
+    bl.x_f0 = bl.dx_f;
+    bl.x_t0 = bl.dx_t;
+    for (int k = 0; k < kCones; ++k) {
+      bl.s0[k] = bl.present[k] ? Vector4(-bl.dz[k]) : Vector4::Zero();
+      if (bl.present[k]) shift_s = std::max(shift_s, ConeShift(bl.s0[k]));
+    }
+  }
+  for (Block& bl : blocks_) {
+    bl.bx_f = -bl.cost_f;
+    bl.bx_t = -bl.cost_t;
+    for (int k = 0; k < kCones; ++k) bl.bz[k].setZero();
+  }
+  SolveKkt(Vector6d::Zero(), &y0_, 1);
+  double shift_z = -1.0;
+  for (Block& bl : blocks_) {
+    for (int k = 0; k < kCones; ++k) {
+      bl.z0[k] = bl.present[k] ? Vector4(bl.dz[k]) : Vector4::Zero();
+      if (bl.present[k]) shift_z = std::max(shift_z, ConeShift(bl.z0[k]));
+    }
+  }
+  const Vector4 e(1.0, 0.0, 0.0, 0.0);
+  for (Block& bl : blocks_) {
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      if (shift_s >= 0.0) bl.s0[k] += (1.0 + shift_s) * e;
+      if (shift_z >= 0.0) bl.z0[k] += (1.0 + shift_z) * e;
+    }
+  }
+}
+
+void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
+                        double* dcost) {
+  r_y_ = -b_;
+  double rx2 = 0.0, rz2 = 0.0;
+  *gap = 0.0;
+  *pcost = 0.0;
+  *dcost = -b_.dot(y_);
+  for (Block& bl : blocks_) {
+    bl.r_xf = bl.cost_f;
+    bl.r_xt = bl.cost_t;
+    bl.r_xf.noalias() += bl.a_f.transpose() * y_;
+    bl.r_xt.noalias() += bl.a_t.transpose() * y_;
+    r_y_.noalias() += bl.a_f * bl.x_f;
+    r_y_.noalias() += bl.a_t * bl.x_t;
+    *pcost += bl.cost_f.dot(bl.x_f) + bl.cost_t.dot(bl.x_t);
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      if (k < 4) {
+        bl.r_xf.noalias() += bl.g_f[k].transpose() * bl.z[k];
+        bl.r_z[k] = bl.g_f[k] * bl.x_f;
+      } else {
+        bl.r_xt.noalias() += bl.g_t[k - 4].transpose() * bl.z[k];
+        bl.r_z[k] = bl.g_t[k - 4] * bl.x_t;
+      }
+      bl.r_z[k] += bl.s[k] - bl.h_cone[k];
+      rz2 += bl.r_z[k].squaredNorm();
+      *gap += bl.s[k].dot(bl.z[k]);
+      *dcost -= bl.h_cone[k].dot(bl.z[k]);
+    }
+    rx2 += bl.r_xf.squaredNorm() + bl.r_xt.squaredNorm();
+  }
+  r_y_ = r_y_.cwiseProduct(Vector6d::Ones() - row_mask_);
+  *pres = std::max(r_y_.norm(), std::sqrt(rz2)) / h_norm_;
+  *dres = std::sqrt(rx2) / c_norm_;
+}
+
+SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
+  SocpResult best;
+  best.status = SocpStatus::kNumericalError;
+  double best_merit = std::numeric_limits<double>::infinity();
+  // On a stall, falls back to the best iterate when it is acceptable.
+  auto finish = [&](SocpResult res) {
+    if (res.status == SocpStatus::kOptimal) return res;
+    const double f = settings.acceptable_factor;
+    if (best_merit <= f) {
+      y_ = best_y_;
+      for (Block& bl : blocks_) {
+        bl.x_f = bl.best_x_f;
+        bl.x_t = bl.best_x_t;
+        for (int k = 0; k < kCones; ++k) {
+          bl.s[k] = bl.best_s[k];
+          bl.z[k] = bl.best_z[k];
+        }
+      }
+      best.iterations = res.iterations;
+      best.status = SocpStatus::kOptimal;
+      return best;
+    }
+    return res;
+  };
+  SocpResult res;
+  const Vector4 e(1.0, 0.0, 0.0, 0.0);
+  for (int it = 0;; ++it) {
+    double pres, dres, gap, pcost, dcost;
+    Residuals(&pres, &dres, &gap, &pcost, &dcost);
+    res.iterations = it;
+    res.primal_residual = pres;
+    res.dual_residual = dres;
+    res.duality_gap = std::max(gap, std::abs(pcost - dcost)) / std::max(1.0, std::abs(pcost));
+    res.cost = pcost;
+#ifdef WB_IPM_TRACE
+    std::fprintf(stderr, "it %2d pres %.3e dres %.3e gap %.3e pcost %.10g dcost %.10g\n", it, pres,
+                 dres, res.duality_gap, pcost, dcost);
+#endif
+    if (!std::isfinite(pres) || !std::isfinite(dres) || !std::isfinite(res.duality_gap)) {
+      res.status = SocpStatus::kNumericalError;
+      return finish(res);
+    }
+    if (pres <= settings.feasibility_tolerance && dres <= settings.feasibility_tolerance &&
+        res.duality_gap <= settings.gap_tolerance) {
+      res.status = SocpStatus::kOptimal;
+      return res;
+    }
+    const double merit = std::max({pres / settings.feasibility_tolerance,
+                                   dres / settings.feasibility_tolerance,
+                                   res.duality_gap / settings.gap_tolerance});
+    if (merit < best_merit) {
+      best_merit = merit;
+      best = res;
+      best_y_ = y_;
+      for (Block& bl : blocks_) {
+        bl.best_x_f = bl.x_f;
+        bl.best_x_t = bl.x_t;
+        for (int k = 0; k < kCones; ++k) {
+          bl.best_s[k] = bl.s[k];
+          bl.best_z[k] = bl.z[k];
+        }
+      }
+    }
+    if (it >= settings.max_iterations) {
+      res.status = SocpStatus::kMaxIterations;
+      return finish(res);
+    }
+    if (!ComputeScaling() || !Factor()) {
+      res.status = SocpStatus::kNumericalError;
+      return finish(res);
+    }
+    const double mu = gap / degree_;
+
+    // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ.
+    for (Block& bl : blocks_) {
+      bl.bx_f = -bl.r_xf;
+      bl.bx_t = -bl.r_xt;
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        bl.rs[k] = -bl.lambda[k];  // λ ⋄ (−λ ∘ λ)
+        bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
+      }
+    }
+    Vector6d dy;
+    SolveKkt(-r_y_, &dy, settings.refinement_steps);
+    double alpha = 1.0;
+    for (Block& bl : blocks_) {
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
+        // complementarity row) so that solve errors never accumulate in the primal residual.
+        bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
+                                        : Vector4(bl.g_t[k - 4] * bl.dx_t));
+        alpha = SocMaxStep(bl.s[k], bl.ds[k], alpha);
+        alpha = SocMaxStep(bl.z[k], bl.dz[k], alpha);
+      }
+    }
+    double gap_aff = 0.0;
+    for (Block& bl : blocks_) {
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        gap_aff += (bl.s[k] + alpha * bl.ds[k]).dot(bl.z[k] + alpha * bl.dz[k]);
+        bl.ds_a[k] = ApplyWInv(bl.beta[k], bl.v[k], bl.ds[k]);
+        bl.dz_a[k] = ApplyW(bl.beta[k], bl.v[k], bl.dz[k]);
+      }
+    }
+    const double ratio = std::clamp(gap_aff / gap, 0.0, 1.0);
+    const double sigma = ratio * ratio * ratio;  // Mehrotra's centring heuristic
+
+    // Corrector: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e.
+    for (Block& bl : blocks_) {
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        const Vector4 target = -JordanProduct(bl.lambda[k], bl.lambda[k]) -
+                               JordanProduct(bl.ds_a[k], bl.dz_a[k]) + sigma * mu * e;
+        bl.rs[k] = JordanSolve(bl.lambda[k], target);
+        bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
+      }
+    }
+    SolveKkt(-r_y_, &dy, settings.refinement_steps);
+    double step = 1.0 / 0.99;
+    for (Block& bl : blocks_) {
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
+        // complementarity row) so that solve errors never accumulate in the primal residual.
+        bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
+                                        : Vector4(bl.g_t[k - 4] * bl.dx_t));
+        step = SocMaxStep(bl.s[k], bl.ds[k], step);
+        step = SocMaxStep(bl.z[k], bl.dz[k], step);
+      }
+    }
+    step *= 0.99;
+    if (!(step > 1e-14)) {
+      res.status = SocpStatus::kNumericalError;
+      return finish(res);
+    }
+    y_ += step * dy;
+    for (Block& bl : blocks_) {
+      bl.x_f += step * bl.dx_f;
+      bl.x_t += step * bl.dx_t;
+      for (int k = 0; k < kCones; ++k) {
+        if (!bl.present[k]) continue;
+        bl.s[k] += step * bl.ds[k];
+        bl.z[k] += step * bl.dz[k];
+      }
+    }
+  }
+}
+
+void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
+                            Wrenches* h_M) const {
+  (void)r;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const Block& bl = blocks_[static_cast<size_t>(i)];
+    if (trivial) {
+      // The unique feasible point: the applied wrench restricted to the free subspace.
+      const Vector3d f = h.col(i).head<3>();
+      h_M->col(i).head<3>() = bl.basis_f * (bl.basis_f.transpose() * f);
+      h_M->col(i).tail<3>() = bl.basis_t * h.col(i).tail<3>();
+    } else {
+      h_M->col(i).head<3>() = scale_ * (bl.basis_f * bl.x_f.head<3>());
+      h_M->col(i).tail<3>() = scale_ * (bl.basis_t * bl.x_t.head<3>());
+    }
+  }
+}
+
+SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings,
+                          bool warm, Wrenches* h_M) {
+  SocpResult res;
+  if (!Setup(r, h, settings)) {
+    // All applied norms zero: h_M = 0 is the only feasible point.
+    h_M->setZero();
+    res.status = SocpStatus::kOptimal;
+    res.trivial = true;
+    have_previous_ = false;
+    return res;
+  }
+  if (free_variables_ == rank_ || degree_ == 0) {
+    // (18) leaves no freedom: the projected applied wrench is the unique feasible point (e.g.
+    // n = 1, or every effector but one fixed by a zero ball) and thus optimal.
+    WriteSolution(r, h, true, h_M);
+    res.status = SocpStatus::kOptimal;
+    res.trivial = true;
+    have_previous_ = false;
+    return res;
+  }
+
+  ColdStartPoint();
+  bool use_warm = warm && have_previous_;
+  if (use_warm) {
+    for (const Block& bl : blocks_) {
+      if (bl.structure != bl.prev_structure) {
+        use_warm = false;
+        break;
+      }
+    }
+  }
+  int iterations = 0;
+  if (use_warm) {
+    // Previous solution (rescaled to this σ) blended with this problem's cold start point.
+    const double theta = settings.warm_blend;
+    const double rescale = prev_scale_ / scale_;
+    y_ = (1.0 - theta) * (untransform_ * prev_y_) + theta * y0_;
+    for (Block& bl : blocks_) {
+      bl.x_f = (1.0 - theta) * rescale * bl.prev_x_f + theta * bl.x_f0;
+      bl.x_t = (1.0 - theta) * rescale * bl.prev_x_t + theta * bl.x_t0;
+      for (int k = 0; k < kCones; ++k) {
+        bl.s[k] = (1.0 - theta) * rescale * bl.prev_s[k] + theta * bl.s0[k];
+        bl.z[k] = (1.0 - theta) * bl.prev_z[k] + theta * bl.z0[k];
+      }
+    }
+    res = Run(settings);
+    iterations = res.iterations;
+    res.warm_started = true;
+  }
+  if (!use_warm || res.status != SocpStatus::kOptimal) {
+    y_ = y0_;
+    for (Block& bl : blocks_) {
+      bl.x_f = bl.x_f0;
+      bl.x_t = bl.x_t0;
+      for (int k = 0; k < kCones; ++k) {
+        bl.s[k] = bl.s0[k];
+        bl.z[k] = bl.z0[k];
+      }
+    }
+    res = Run(settings);
+    res.warm_started = false;
+  }
+  res.iterations += iterations;
+  WriteSolution(r, h, false, h_M);
+  if (res.status == SocpStatus::kOptimal) {
+    prev_scale_ = scale_;
+    prev_y_ = transform_.transpose() * y_;
+    for (Block& bl : blocks_) {
+      bl.prev_x_f = bl.x_f;
+      bl.prev_x_t = bl.x_t;
+      for (int k = 0; k < kCones; ++k) {
+        bl.prev_s[k] = bl.s[k];
+        bl.prev_z[k] = bl.z[k];
+      }
+      bl.prev_structure = bl.structure;
+    }
+    have_previous_ = true;
+  } else {
+    have_previous_ = false;
+  }
+  return res;
+}
+
+}  // namespace wb

@@ -1,0 +1,183 @@
+#pragma once
+/// \file
+/// A primal-dual interior-point solver for exactly the second-order cone program of Donner2018
+/// eq. 17–21, written for its structure.
+///
+/// Conic form (scaled so that the largest applied norm is 1). Per effector i the variables are
+/// a force block v_f = (z_f, u_1, u_2) ∈ R⁵ with f_M,i = B_f z_f, and a torque block
+/// v_t = (t_M,i, u_3) ∈ R⁴. B_f is I, [r̂ 0 0] (when S(r_i) f_i = 0 but f_i ≠ 0, so (20) is the
+/// equality S(r_i) f_M,i = 0) or 0 (f_i = 0: (19) is the equality f_M,i = 0). Likewise t_M,i is
+/// fixed to 0 when t_i = 0. Zero-radius balls are therefore equalities eliminated by the
+/// parametrisation, never degenerate cones. The cones of effector i are
+///   K1: (u_1, f_M,i) ∈ Q⁴,  K2: (u_2, S(r̂_i) f_M,i) ∈ Q⁴,  K3: (u_3, t_M,i) ∈ Q⁴  (epigraphs),
+///   B1: (‖f_i‖/2, f_i/2 − f_M,i) ∈ Q⁴                     [Donner2018 eq. 19]
+///   B2: (‖S(r̂_i)f_i‖/2, S(r̂_i)f_i/2 − S(r̂_i)f_M,i) ∈ Q⁴   [Donner2018 eq. 20, divided by ‖r_i‖]
+///   B3: (‖t_i‖/2, t_i/2 − t_M,i) ∈ Q⁴                     [Donner2018 eq. 21]
+/// (x_Mᵀx_M ≤ xᵀx_M is ‖x_M − x/2‖ ≤ ‖x‖/2), the cost is
+///   (1−w) u_1 + s w ‖r_i‖ u_2 + w u_3                     [Donner2018 eq. 17]
+/// and the only coupling is the six grasp equalities G h_M = G h [Donner2018 eq. 18], which are
+/// replaced once per problem by an equivalent set with orthonormal rows (rank-revealing QR and
+/// SVD of the 6 × 6 factor), dropping directions that G does not constrain.
+///
+/// Algorithm: infeasible-start primal-dual path following in the form of Vandenberghe's CVXOPT
+/// `coneqp` (linear cost) — Nesterov–Todd scaling, Mehrotra predictor–corrector, least-squares
+/// cold start. Each Newton step eliminates ds and dz per cone, solves one 5 × 5 and one 4 × 4
+/// Cholesky system per effector and one 6 × 6 Schur system for the grasp multipliers: O(n) per
+/// iteration. Every linear solve is followed by iterative refinement on the unreduced KKT
+/// system. All storage is sized by `Prepare(n)`; `Solve` does not allocate.
+
+#include <Eigen/Cholesky>
+#include <vector>
+
+#include "framework/core/types.hpp"
+
+namespace wb {
+
+/// Settings of the interior-point solver.
+struct SocpIpmSettings {
+  int s = 0;                          ///< includes ‖S(r_i) f_M,i‖ in the cost [Donner2018 eq. 17]
+  double w = 0.5;                     ///< force/torque weighting in [0, 1) [Donner2018 eq. 17]
+  int max_iterations = 60;            ///< iteration limit of one (cold or warm) run
+  double feasibility_tolerance = 1e-10;  ///< relative primal and dual residual at exit
+  double gap_tolerance = 1e-10;          ///< relative duality gap at exit
+  int refinement_steps = 2;              ///< iterative-refinement passes per KKT solve
+  double warm_blend = 0.1;  ///< weight of the cold start point in a warm start (0: previous only)
+  /// When progress stalls (round-off) before the tolerances are met, the best iterate is
+  /// accepted if its residuals and gap are within this factor of the tolerances.
+  double acceptable_factor = 10.0;
+};
+
+/// Outcome of one solve.
+enum class SocpStatus {
+  kOptimal,         ///< residuals and duality gap below the tolerances
+  kMaxIterations,   ///< iteration limit reached without meeting the tolerances
+  kNumericalError,  ///< factorisation or step failure
+};
+
+/// Certificate of one solve, in the scaled units of the solver (largest applied norm = 1).
+struct SocpResult {
+  SocpStatus status = SocpStatus::kNumericalError;
+  int iterations = 0;            ///< total interior-point iterations (warm + cold restart)
+  double primal_residual = 0.0;  ///< max(‖Ax − b‖, ‖Gx + s − h‖) / max(1, ‖b‖, ‖h‖)
+  double dual_residual = 0.0;    ///< ‖Gᵀz + Aᵀy + c‖ / max(1, ‖c‖)
+  double duality_gap = 0.0;      ///< sᵀz / max(1, |cᵀx|)
+  double cost = 0.0;             ///< cᵀx in scaled units
+  bool warm_started = false;     ///< the accepted run started from the previous solution
+  bool trivial = false;          ///< the feasible set was a single point (no iterations)
+};
+
+/// The structured interior-point solver for Donner2018 eq. 17–21.
+class SocpIpm {
+ public:
+  /// Cone slots per effector: K1, K2, B1, B2 act on the force block, K3, B3 on the torque block.
+  static constexpr int kCones = 6;
+
+  /// Sizes all storage for n effectors. May allocate.
+  void Prepare(Eigen::Index n);
+
+  /// Solves for positions r and applied wrenches h (3 × n, 6 × n, finite, n == prepared) and
+  /// writes h_M (6 × n, preallocated). With `warm` and a stored previous solution of the same
+  /// structure, starts from the blend of it with the cold start point and falls back to a cold
+  /// restart when that run fails. Does not allocate.
+  SocpResult Solve(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings,
+                   bool warm, Wrenches* h_M);
+
+  /// Forgets the stored previous solution.
+  void ResetWarmStart() { have_previous_ = false; }
+
+ private:
+  using Vector4 = Eigen::Vector4d;
+  using Vector5 = Eigen::Matrix<double, 5, 1>;
+  using Matrix45 = Eigen::Matrix<double, 4, 5>;
+  using Matrix5 = Eigen::Matrix<double, 5, 5>;
+  using Matrix65 = Eigen::Matrix<double, 6, 5>;
+  using Matrix64 = Eigen::Matrix<double, 6, 4>;
+
+  // One effector's data, iterate and work space.
+  struct Block {
+    // Problem data.
+    Matrix3d basis_f;        // B_f
+    Matrix3d basis_t;        // B_t (I or 0)
+    Matrix45 g_f[4];         // G of K1, K2, B1, B2 on v_f
+    Eigen::Matrix4d g_t[2];  // G of K3, B3 on v_t
+    Vector4 h_cone[kCones];  // h of each cone
+    bool present[kCones];    // cone exists
+    Matrix5 c_f[4];          // G_kᵀ J G_k (constant)
+    Eigen::Matrix4d c_t[2];
+    Vector5 mask_f;  // 1 where a force-block variable is absent
+    Vector4 mask_t;
+    Vector5 cost_f;
+    Vector4 cost_t;
+    Matrix65 a_f;  // transformed grasp rows on v_f
+    Matrix64 a_t;  // transformed grasp rows on v_t
+    // Iterate.
+    Vector5 x_f;
+    Vector4 x_t;
+    Vector4 s[kCones], z[kCones];
+    // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
+    double beta[kCones];
+    Vector4 wbar[kCones], v[kCones], lambda[kCones];
+    // Factorisations of H_f, H_t and H⁻¹ Aᵀ.
+    Eigen::LLT<Matrix5> llt_f;
+    Eigen::LLT<Eigen::Matrix4d> llt_t;
+    Eigen::Matrix<double, 5, 6> hinv_af;  // H_f⁻¹ A_fᵀ
+    Eigen::Matrix<double, 4, 6> hinv_at;  // H_t⁻¹ A_tᵀ
+    // Work: residuals, directions, right-hand sides.
+    Vector5 r_xf, dx_f, bx_f, ex_f, cx_f;
+    Vector4 r_xt, dx_t, bx_t, ex_t, cx_t;
+    Vector4 r_z[kCones], ds[kCones], dz[kCones], bz[kCones], ez[kCones], cz[kCones], rs[kCones];
+    Vector4 ds_a[kCones], dz_a[kCones];
+    // Cold start and previous solution (for warm start).
+    Vector5 x_f0;
+    Vector4 x_t0;
+    Vector4 s0[kCones], z0[kCones];
+    Vector5 prev_x_f;
+    Vector4 prev_x_t;
+    Vector4 prev_s[kCones], prev_z[kCones];
+    Vector5 best_x_f;
+    Vector4 best_x_t;
+    Vector4 best_s[kCones], best_z[kCones];
+    int structure = 0;  // bit code of masks and cones
+    int prev_structure = -1;
+  };
+
+  // Sets up the blocks; returns false when the input is unusable.
+  bool Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings);
+  // One interior-point run from the current iterate.
+  SocpResult Run(const SocpIpmSettings& settings);
+  void ColdStartPoint();
+  void Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost);
+  bool ComputeScaling();
+  void SetIdentityScaling();
+  bool Factor();
+  // Solves the KKT system with right-hand side (bx, by, bz) in the blocks into (dx, dy, dz),
+  // with iterative refinement.
+  void SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps);
+  void SolveReduced(bool correction, const Vector6d& by, Vector6d* dy);
+  void WriteSolution(const Positions& r, const Wrenches& h, bool trivial, Wrenches* h_M) const;
+
+  std::vector<Block> blocks_;
+  Eigen::Index n_ = 0;
+  double scale_ = 1.0;  // σ: wrench scale
+  int degree_ = 0;      // number of cones
+  int rank_ = 0;        // rank of the grasp equalities
+  int free_variables_ = 0;
+  Vector6d b_ = Vector6d::Zero();  // transformed right-hand side
+  Vector6d row_mask_ = Vector6d::Zero();
+  Matrix6d schur_ = Matrix6d::Zero();
+  Eigen::LLT<Matrix6d> schur_llt_;
+  Vector6d y_ = Vector6d::Zero(), y0_ = Vector6d::Zero(), prev_y_ = Vector6d::Zero();
+  Vector6d r_y_ = Vector6d::Zero();
+  Vector6d best_y_ = Vector6d::Zero();
+  Matrix6d transform_ = Matrix6d::Identity();  // T with Ã = T A
+  Matrix6d untransform_ = Matrix6d::Identity();  // maps original-coordinate y to transformed
+  double prev_scale_ = 1.0;
+  bool have_previous_ = false;
+  double h_norm_ = 1.0, c_norm_ = 1.0;
+};
+
+/// Largest α ≥ 0 (capped at `cap`) with x + α d in the second-order cone Q⁴, for x in its
+/// interior. Exposed for tests.
+double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap);
+
+}  // namespace wb

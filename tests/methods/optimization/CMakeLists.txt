@@ -1,0 +1,1 @@
+wb_add_gtest(opt_test SOURCES opt_test.cpp LIBS wb_method_optimization)

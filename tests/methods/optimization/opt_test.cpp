@@ -1,0 +1,385 @@
+/// \file
+/// Tests of `opt` [Donner2018 eq. 17–21]: the conic line search, the paper's known answers
+/// (Fig. 2, walker turning, Proposition 2), the ipm/ipopt cross-check on seeded random
+/// instances, hostile inputs, allocation-freedom and warm starts.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "framework/core/grasp.hpp"
+#include "framework/core/measures.hpp"
+#include "methods/optimization/opt_method.hpp"
+#include "methods/optimization/socp_ipm.hpp"
+#include "tests/support/allocation_counter.hpp"
+#include "tests/support/canonical_problems.hpp"
+#include "tests/support/invariants.hpp"
+
+namespace wb {
+namespace {
+
+using testing::MakeProblem;
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+OptMethod::Params MakeParams(int s, double w, const char* backend = "ipm") {
+  OptMethod::Params p;
+  p.s = s;
+  p.w = w;
+  p.backend = backend;
+  return p;
+}
+
+double Sigma(const Problem& p) {
+  double sigma = 0.0;
+  for (Eigen::Index i = 0; i < p.n(); ++i) {
+    const Vector3d f = p.h.col(i).head<3>();
+    sigma = std::max({sigma, f.norm(), p.h.col(i).tail<3>().norm(), p.r.col(i).cross(f).norm()});
+  }
+  return sigma;
+}
+
+// Checks a decomposition's certificate: ok, invariants, plausibility.
+void ExpectCertified(const Problem& p, const Decomposition& d, double tol = 1e-8) {
+  ASSERT_EQ(d.status, Status::kOk) << d.message;
+  EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
+  EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), tol * std::max(Sigma(p), 1e-300));
+}
+
+TEST(SocMaxStep, MatchesBisection) {
+  std::mt19937_64 rng(7);  // seed 7
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Eigen::Vector4d x(0, g(rng), g(rng), g(rng));
+    x(0) = x.tail<3>().norm() + std::abs(g(rng)) + 1e-3;
+    const Eigen::Vector4d d(3 * g(rng), 3 * g(rng), 3 * g(rng), 3 * g(rng));
+    const double step = SocMaxStep(x, d, 1e6);
+    auto inside = [&](double a) {
+      const Eigen::Vector4d y = x + a * d;
+      return y(0) >= y.tail<3>().norm();
+    };
+    if (step >= 1e6) {
+      EXPECT_TRUE(inside(1e6));
+      continue;
+    }
+    EXPECT_TRUE(inside(step * (1 - 1e-9)));
+    EXPECT_FALSE(inside(step * (1 + 1e-6)));
+  }
+}
+
+// [Donner2018 Fig. 2] case (1): f = (2, 0) at x = ∓0.5 m gives zero internal force.
+TEST(Opt, DonnerFig2Case1) {
+  for (const char* backend : {"ipm", "ipopt"}) {
+    OptMethod m(MakeParams(0, 0.5, backend));
+    const Problem p = testing::DonnerFig2(2, 0);
+    Decomposition d;
+    m.Decompose(p, &d);
+    ExpectCertified(p, d);
+    EXPECT_NEAR(d.h_I.cwiseAbs().maxCoeff(), 0.0, 1e-8) << backend;
+  }
+}
+
+// [Donner2018 Fig. 2] case (3): f = (3, −1) gives f_I = ±1.
+TEST(Opt, DonnerFig2Case3) {
+  for (const char* backend : {"ipm", "ipopt"}) {
+    for (int s : {0, 1}) {
+      OptMethod m(MakeParams(s, 0.5, backend));
+      const Problem p = testing::DonnerFig2(3, -1);
+      Decomposition d;
+      m.Decompose(p, &d);
+      ExpectCertified(p, d);
+      EXPECT_NEAR(d.h_I(0, 0), 1.0, 1e-6) << backend;
+      EXPECT_NEAR(d.h_I(0, 1), -1.0, 1e-6) << backend;
+      EXPECT_NEAR(d.h_M(0, 1), 0.0, 1e-6) << backend;
+    }
+  }
+}
+
+// [Donner2018 Sec. V-A] walker turning: force by agent 1 at r_1 = (−0.5, 0, 0), pure torque by
+// agent 2 at the CoM, no opposition ⇒ F_I = T_I = 0.
+TEST(Opt, WalkerTurningHasNoDisagreement) {
+  const Problem p = MakeProblem({Vector3d(-0.5, 0, 0), Vector3d(0, 0, 0)},
+                                {Vector3d(0, 3.0, 0), Vector3d(0, 0, 0)},
+                                {Vector3d(0, 0, 0), Vector3d(0, 0, 1.2)});
+  for (const char* backend : {"ipm", "ipopt"}) {
+    for (int s : {0, 1}) {
+      for (double w : {0.0, 0.001, 0.5, 0.999}) {
+        OptMethod m(MakeParams(s, w, backend));
+        Decomposition d;
+        m.Decompose(p, &d);
+        ExpectCertified(p, d);
+        const Disagreement dis = ComputeDisagreement(p.r, d.h_I);
+        EXPECT_NEAR(dis.F_I, 0.0, 1e-7) << backend << " s=" << s << " w=" << w;
+        EXPECT_NEAR(dis.T_I, 0.0, 1e-7) << backend << " s=" << s << " w=" << w;
+      }
+    }
+  }
+}
+
+// Proposition 2 [Donner2018 eq. 22–23]: for point masses (all r_i = 0) the optimal force
+// parts are parallel to f_o and sum to it, so J* = (1−w)‖f_o‖ + w‖t_o‖ for any s, w.
+TEST(Opt, PointMassMatchesClosedForm) {
+  std::mt19937_64 rng(2018);  // seed 2018
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + trial % 5;
+    Problem p = testing::RandomProblem(rng, n);
+    p.r.setZero();
+    const Vector6d h_o = ObjectWrench(p.r, p.h);
+    for (int s : {0, 1}) {
+      for (double w : {0.001, 0.5, 0.999}) {
+        OptMethod m(MakeParams(s, w));
+        Decomposition d;
+        m.Decompose(p, &d);
+        ExpectCertified(p, d);
+        const double closed = (1 - w) * h_o.head<3>().norm() + w * h_o.tail<3>().norm();
+        const double cost = Cost(p.r, d.h_M, CostWeights{s, w});
+        EXPECT_NEAR(cost, closed, 1e-8 * std::max(1.0, closed)) << "trial " << trial;
+        // Eq. 22 with θ of eq. 23 is one optimal point; it must cost the same.
+        double p_f = 0;
+        for (int i = 0; i < n; ++i) p_f += std::max(p.h.col(i).head<3>().dot(h_o.head<3>()), 0.0);
+        Wrenches pm = Wrenches::Zero(6, n);
+        double p_t = 0;
+        for (int i = 0; i < n; ++i) p_t += std::max(p.h.col(i).tail<3>().dot(h_o.tail<3>()), 0.0);
+        for (int i = 0; i < n; ++i) {
+          pm.col(i).head<3>() =
+              std::max(p.h.col(i).head<3>().dot(h_o.head<3>()), 0.0) / p_f * h_o.head<3>();
+          pm.col(i).tail<3>() =
+              std::max(p.h.col(i).tail<3>().dot(h_o.tail<3>()), 0.0) / p_t * h_o.tail<3>();
+        }
+        EXPECT_NEAR(Cost(p.r, pm, CostWeights{s, w}), closed, 1e-9 * std::max(1.0, closed));
+      }
+    }
+  }
+}
+
+// A random instance of the distribution: forces of 0.01–100 N (log-uniform norm,
+// uniform direction), torques likewise in N m, positions in a 1 m cube, and with probability
+// 0.15 each a force or torque that is exactly zero, or a single zero component.
+Problem RandomInstance(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto vec = [&](double lo, double hi) {
+    Vector3d d(g(rng), g(rng), g(rng));
+    d.normalize();
+    return Vector3d(std::pow(10.0, lo + (hi - lo) * u(rng)) * d);
+  };
+  Problem p;
+  p.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) p.r(k, i) = u(rng) - 0.5;
+    Vector3d f = vec(-2, 2);
+    Vector3d t = vec(-2, 2);
+    const double pick = u(rng);
+    if (pick < 0.15) {
+      f.setZero();
+    } else if (pick < 0.3) {
+      t.setZero();
+    } else if (pick < 0.4) {
+      f(static_cast<int>(3 * u(rng)) % 3) = 0.0;
+    } else if (pick < 0.5) {
+      t(static_cast<int>(3 * u(rng)) % 3) = 0.0;
+    }
+    p.h.col(i).head<3>() = f;
+    p.h.col(i).tail<3>() = t;
+  }
+  return p;
+}
+
+// Cross-check of the two backends on seeded random instances (the acceptance test).
+// Tolerances:
+//  * cost: 1e-6 relative. The ipm certifies J_ipm − J* ≤ gap ≤ 1e-10 J*; Ipopt's smoothed
+//    optimum costs at most m ε ≤ 60 · 1e-9 σ more than J* when evaluated with exact norms
+//    (m ≤ 6n norms, ε = 1e-9 σ) and can be at most ~1e-11 σ cheaper through infeasibility, so
+//    the difference is ~6e-8 σ ≪ 1e-6 J* for J* ≳ 0.06 σ; the denominator max(J*, 0.1 σ)
+//    keeps near-zero optima (pure squeeze, J* ≈ 0) from dividing by ~0.
+//  * constraint violation: 1e-8 σ for both (Ipopt runs with constr_viol_tol 1e-11 in scaled
+//    units and bound_relax_factor 0).
+//  * ipm duality gap: 1e-8 relative (it stops at 1e-10).
+TEST(Opt, BackendsAgreeOnRandomInstances) {
+  const std::uint64_t seed = 20180417;
+  std::mt19937_64 rng(seed);
+  // Ipopt itself is not instrumented, but sanitized builds of this test run ~5× slower; 1000
+  // instances still finish in well under a minute, so the count is the same in every build.
+  const int instances = kSanitized ? 1000 : 1200;
+  int ipm_iterations = 0;
+  int max_iterations = 0;
+  double worst_rel = 0.0;
+  for (int k = 0; k < instances; ++k) {
+    const int n = 2 + k % 9;
+    const int s = (k / 9) % 2;
+    const double w = std::array<double, 3>{0.001, 0.5, 0.999}[(k / 18) % 3];
+    const Problem p = RandomInstance(rng, n);
+    const double sigma = Sigma(p);
+    OptMethod ipm(MakeParams(s, w, "ipm"));
+    OptMethod ipopt(MakeParams(s, w, "ipopt"));
+    Decomposition a, b;
+    ipm.Decompose(p, &a);
+    ipopt.Decompose(p, &b);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << " instance " << k << " n=" << n
+                                      << " s=" << s << " w=" << w);
+    ASSERT_EQ(a.status, Status::kOk) << a.message;
+    ASSERT_EQ(b.status, Status::kOk) << b.message;
+    EXPECT_LE(a.duality_gap, 1e-8);
+    EXPECT_LE(PlausibilityViolation(p.r, p.h, a.h_M), 1e-8 * sigma);
+    EXPECT_LE(PlausibilityViolation(p.r, p.h, b.h_M), 1e-8 * sigma);
+    EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, a));
+    EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, b));
+    const double ja = Cost(p.r, a.h_M, CostWeights{s, w});
+    const double jb = Cost(p.r, b.h_M, CostWeights{s, w});
+    const double rel = std::abs(ja - jb) / std::max(ja, 0.1 * sigma);
+    worst_rel = std::max(worst_rel, rel);
+    EXPECT_LE(rel, 1e-6) << "ipm " << ja << " ipopt " << jb;
+    ipm_iterations += a.iterations;
+    max_iterations = std::max(max_iterations, a.iterations);
+  }
+  std::printf("seed %llu: %d instances, ipm mean iterations %.2f, max %d, worst cost diff %.3g\n",
+              static_cast<unsigned long long>(seed), instances,
+              static_cast<double>(ipm_iterations) / instances, max_iterations, worst_rel);
+}
+
+TEST(Opt, HostileInputsYieldStatus) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Problem> problems;
+  problems.push_back(MakeProblem({Vector3d(-0.5, 0, 0), Vector3d(0.5, 0, 0)},
+                                 {Vector3d::Zero(), Vector3d::Zero()}, {}));  // all zero
+  problems.push_back(MakeProblem({Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero()},
+                                 {Vector3d(1, 2, 3), Vector3d(-1, 0, 2), Vector3d(0, 0, -4)},
+                                 {Vector3d(0.1, 0, 0), Vector3d(0, 0, 0), Vector3d(0, 1, 0)}));
+  problems.push_back(MakeProblem({Vector3d(0.1, 0.2, 0.3)}, {Vector3d(1, 2, 3)},
+                                 {Vector3d(0.1, -0.2, 0.3)}));  // n = 1
+  problems.push_back(MakeProblem({Vector3d(-1, 0, 0), Vector3d(0, 0, 0), Vector3d(1, 0, 0)},
+                                 {Vector3d(1, 0, 0), Vector3d(-2, 0, 0), Vector3d(3, 0, 0)},
+                                 {}));  // collinear, forces along the line
+  problems.push_back(MakeProblem({Vector3d(-1, 0, 0), Vector3d(0, 0, 0), Vector3d(1, 0, 0)},
+                                 {Vector3d(1, 1, 0), Vector3d(-2, 0, 1), Vector3d(3, -1, 0)},
+                                 {Vector3d(0, 0, 1), Vector3d(0, 0, 0), Vector3d(0, 0, -1)}));
+  for (double mag : {1e-9, 1e6}) {
+    problems.push_back(MakeProblem({Vector3d(-0.5, 0.1, 0), Vector3d(0.5, 0, 0.2)},
+                                   {Vector3d(mag, 2 * mag, 0), Vector3d(-mag, 0, mag)},
+                                   {Vector3d(0, 0, 0.1 * mag), Vector3d(0.2 * mag, 0, 0)}));
+  }
+  // Mixed magnitudes: a 1e-9 N effector next to 1e6 N ones.
+  problems.push_back(MakeProblem({Vector3d(-0.5, 0, 0), Vector3d(0.5, 0, 0), Vector3d(0, 0.3, 0)},
+                                 {Vector3d(1e6, 0, 0), Vector3d(-1e6, 1, 0), Vector3d(1e-9, 0, 0)},
+                                 {}));
+  for (const char* backend : {"ipm", "ipopt"}) {
+    for (const Problem& p : problems) {
+      OptMethod m(MakeParams(1, 0.5, backend));
+      Decomposition d;
+      m.Decompose(p, &d);
+      ExpectCertified(p, d);
+    }
+    Problem bad = problems[1];
+    bad.h(2, 1) = nan;
+    OptMethod m(MakeParams(0, 0.5, backend));
+    Decomposition d;
+    EXPECT_EQ(m.Decompose(bad, &d), Status::kFailed);
+  }
+}
+
+TEST(Opt, AllZeroAndSingleEffectorAreExact) {
+  OptMethod m(MakeParams(0, 0.5));
+  const Problem one = MakeProblem({Vector3d(0.1, 0.2, 0.3)}, {Vector3d(1, 2, 3)},
+                                  {Vector3d(0.1, -0.2, 0.3)});
+  Decomposition d;
+  m.Decompose(one, &d);
+  ExpectCertified(one, d);
+  EXPECT_LE(d.h_I.cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(Opt, RejectsInvalidParameters) {
+  EXPECT_THROW(OptMethod(MakeParams(0, 1.0)), InputError);
+  EXPECT_THROW(OptMethod(MakeParams(0, -0.1)), InputError);
+  EXPECT_THROW(OptMethod(MakeParams(0, 0.5, "cvx")), InputError);
+  EXPECT_NO_THROW(OptMethod(MakeParams(1, 0.0)));
+}
+
+// w = 0: the torque terms vanish (dual degenerate); the answer is still certified and costs
+// the same in both backends.
+TEST(Opt, ZeroWeightIsCertified) {
+  std::mt19937_64 rng(99);  // seed 99
+  for (int k = 0; k < 50; ++k) {
+    const Problem p = RandomInstance(rng, 2 + k % 6);
+    OptMethod a(MakeParams(k % 2, 0.0, "ipm"));
+    OptMethod b(MakeParams(k % 2, 0.0, "ipopt"));
+    Decomposition da, db;
+    a.Decompose(p, &da);
+    b.Decompose(p, &db);
+    ExpectCertified(p, da);
+    ExpectCertified(p, db);
+    EXPECT_LE(da.duality_gap, 1e-8);
+    const double ja = Cost(p.r, da.h_M, CostWeights{k % 2, 0.0});
+    const double jb = Cost(p.r, db.h_M, CostWeights{k % 2, 0.0});
+    EXPECT_LE(std::abs(ja - jb), 1e-6 * std::max(ja, 0.1 * Sigma(p))) << k;
+  }
+}
+
+TEST(Opt, DecomposeDoesNotAllocateAfterPrepare) {
+  std::mt19937_64 rng(5);  // seed 5
+  for (int n : {2, 3, 10, 32}) {
+    OptMethod m(MakeParams(1, 0.5));
+    m.SetWarmStart(true);
+    Decomposition d;
+    d.Resize(n);
+    Problem p = RandomInstance(rng, n);
+    m.Decompose(p, &d);  // prepares
+    for (int k = 0; k < 5; ++k) {
+      p.h += 0.01 * testing::RandomProblem(rng, n).h;
+      std::size_t count = 0;
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        testing::AllocationScope scope;
+        m.Decompose(p, &d);
+        count = scope.count();
+        Eigen::internal::set_is_malloc_allowed(true);
+      }
+      EXPECT_EQ(count, 0u) << "n=" << n;
+      EXPECT_EQ(d.status, Status::kOk) << d.message;
+    }
+  }
+}
+
+// A smooth series: warm starts give the same certified answers with fewer iterations.
+TEST(Opt, WarmStartAlongSeries) {
+  std::mt19937_64 rng(11);  // seed 11
+  for (int n : {2, 4, 10}) {
+    const Problem base = testing::RandomProblem(rng, n);
+    const Problem drift = testing::RandomProblem(rng, n);
+    OptMethod cold(MakeParams(0, 0.5));
+    OptMethod warm(MakeParams(0, 0.5));
+    warm.SetWarmStart(true);
+    int cold_it = 0, warm_it = 0;
+    for (int k = 0; k < 200; ++k) {
+      Problem p = base;
+      p.h += std::sin(2 * M_PI * 0.5 * k * 1e-3) * drift.h;  // 0.5 Hz at 1 kHz
+      Decomposition a, b;
+      cold.Decompose(p, &a);
+      warm.Decompose(p, &b);
+      ExpectCertified(p, a);
+      ExpectCertified(p, b);
+      const double ja = Cost(p.r, a.h_M, CostWeights{0, 0.5});
+      const double jb = Cost(p.r, b.h_M, CostWeights{0, 0.5});
+      EXPECT_NEAR(ja, jb, 1e-8 * std::max(1.0, ja));
+      cold_it += a.iterations;
+      warm_it += b.iterations;
+    }
+    std::printf("n=%d: mean iterations cold %.2f warm %.2f\n", n, cold_it / 200.0,
+                warm_it / 200.0);
+    EXPECT_LT(warm_it, cold_it);
+  }
+}
+
+}  // namespace
+}  // namespace wb
