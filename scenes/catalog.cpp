@@ -3,6 +3,8 @@
 
 #include "framework/scene.hpp"
 #include "scenes/beam/beam_scene.hpp"
+#include "scenes/random/random_scene.hpp"
+#include "scenes/snapshots/snapshots_scene.hpp"
 #include "scenes/walker/walker_scene.hpp"
 
 namespace wb {
@@ -12,6 +14,8 @@ const SceneCatalog& BuiltinScenes() {
     SceneCatalog c;
     c.push_back(MakeSceneEntry<WalkerScene>());
     c.push_back(MakeSceneEntry<BeamScene>());
+    c.push_back(MakeSceneEntry<RandomScene>());
+    c.push_back(MakeSceneEntry<SnapshotsScene>());
     return c;
   }();
   return catalog;

@@ -1,0 +1,2 @@
+add_library(wb_scene_snapshots STATIC snapshots_scene.cpp)
+target_link_libraries(wb_scene_snapshots PUBLIC wb_framework PRIVATE wb_scene_common)

@@ -1,0 +1,88 @@
+/// \file
+/// Methods on the random and snapshots scenes: `opt` recovers every constructed truth
+/// (snapshots, random `aligned`, random `internal`), and the closed-form methods reproduce
+/// Donner2018 Fig. 2 and the walker-turning findings.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/scenes/method_util.hpp"
+#include "tests/scenes/scene_test_util.hpp"
+
+namespace wb::testing {
+namespace {
+
+// The sensor reading equals the constructed wrench here, so the 1e-6 relative applies.
+constexpr double kExactTruth = 1e-6;
+
+TEST(SnapshotsMethods, OptMatchesTruth) {
+  WB_SKIP_UNLESS_METHOD("opt");
+  auto s = MakeScene("snapshots", {});
+  const auto v = RecordAll(*s);
+  const auto d = RunMethod("opt", v);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const double scale = std::max(1.0, WrenchMagnitude(v[k].problem));
+    EXPECT_LE(std::abs(d[k].F_I - v[k].F_I_truth) / scale, kExactTruth)
+        << "snapshot " << k << ": opt F_I = " << d[k].F_I << ", truth " << v[k].F_I_truth;
+    EXPECT_LE(std::abs(d[k].T_I - v[k].T_I_truth) / scale, kExactTruth)
+        << "snapshot " << k << ": opt T_I = " << d[k].T_I << ", truth " << v[k].T_I_truth;
+  }
+}
+
+TEST(SnapshotsMethods, ClosedFormFindings) {
+  auto s = MakeScene("snapshots", {});
+  const auto v = RecordAll(*s);
+  const auto pm = RunMethod("pm", v), pinv = RunMethod("pinv", v);
+  // Fig. 2: G† splits f_o equally: f_G+,I = (1, −1) in case (1), 0 in (2), (2, −2) in (3).
+  EXPECT_NEAR(pinv[0].F_I, 1.0, 1e-12);
+  EXPECT_NEAR(pinv[1].F_I, 0.0, 1e-12);
+  EXPECT_NEAR(pinv[2].F_I, 2.0, 1e-12);
+  // pm on a 1-D case is eq. 8 [Donner2018 Prop. 2]; walker turning: pm zero, pinv not.
+  for (int k : {0, 1, 2, 3})
+    EXPECT_NEAR(pm[static_cast<std::size_t>(k)].F_I, v[static_cast<std::size_t>(k)].F_I_truth,
+                1e-12)
+        << k;
+  EXPECT_GT(pinv[3].F_I + pinv[3].T_I, 0.1);
+}
+
+void ExpectOptOnRandom(const char* scenario) {
+  auto s = MakeScene("random", {{"scenario", scenario},
+                                {"duration_s", "0.2"},
+                                {"effectors_min", "2"},
+                                {"effectors_max", "6"}});
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    const auto v = RecordAll(*s, seed);
+    EXPECT_LE(MaxRelativeTruthError(v, RunMethod("opt", v)), kExactTruth)
+        << scenario << ", seed " << seed << ", n = " << v[0].problem.n();
+  }
+}
+
+TEST(RandomMethods, OptMatchesAlignedTruth) {
+  WB_SKIP_UNLESS_METHOD("opt");
+  ExpectOptOnRandom("aligned");
+}
+
+TEST(RandomMethods, OptMatchesInternalTruth) {
+  WB_SKIP_UNLESS_METHOD("opt");
+  ExpectOptOnRandom("internal");
+}
+
+TEST(RandomMethods, EveryMethodRunsOnGeneral) {
+  // Every built-in method accepts the samples (dynamic inputs present; status ok). gm_plus is
+  // left out: it needs m_i* with Σ m_i* r_i = 0 [Erhart2015 eq. 14], which its default m* = 1
+  // violates on a random grasp (it answers not_applicable, correctly).
+  auto s =
+      MakeScene("random", {{"duration_s", "0.05"}, {"effectors_min", "3"}, {"effectors_max", "3"}});
+  const auto v = RecordAll(*s, 5);
+  for (const char* id : {"pm", "pinv", "nonsqueezing", "inertia_weighted", "virtual_linkage",
+                         "erhart_hirche", "opt"}) {
+    if (!MethodAvailable(id)) continue;
+    const auto d = RunMethod(id, v);
+    ASSERT_EQ(d.size(), v.size()) << id;
+  }
+}
+
+}  // namespace
+}  // namespace wb::testing
