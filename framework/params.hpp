@@ -39,7 +39,7 @@ class ParamVisitor {
   virtual void Integer(const char* name, int* value, const char* doc, int min, int max) = 0;
   /// A boolean field.
   virtual void Flag(const char* name, bool* value, const char* doc) = 0;
-  /// A string field restricted to `choices` (comma-separated; empty = free text).
+  /// A string field restricted to `choices` ("a|b|c"; empty = free text).
   virtual void Choice(const char* name, std::string* value, const char* doc,
                       const char* choices) = 0;
   /// A list of reals (e.g. per-effector values); empty means "default".

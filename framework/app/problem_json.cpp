@@ -144,7 +144,7 @@ std::string FormatResultLine(const std::string& id_json, const std::string& meth
   out["id"] = json::parse(id_json);
   out["method"] = method_id;
   out["status"] = StatusName(d.status);
-  if (d.status != Status::kOk) out["message"] = d.message;
+  if (!d.message.empty()) out["message"] = d.message;  // also notes on ok results
   if (d.status == Status::kOk) {
     json man = json::array();
     json inr = json::array();

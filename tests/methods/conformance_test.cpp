@@ -29,12 +29,25 @@ std::vector<std::string> AvailableMethodIds() {
 class ConformanceTest : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<Method> Make() const { return CreateMethod(BuiltinMethods(), GetParam(), {}); }
+
+  /// The canonical problems for this method: all of them, except that methods too slow for time
+  /// series (multi-start non-convex solves taking seconds) get the paper examples only, so the
+  /// suite stays within CI's time under sanitizers; their own tests cover random grasps.
+  std::vector<testing::NamedProblem> Problems() const {
+    auto all = testing::ConformanceProblems(kSeed);
+    if (FindMethod(BuiltinMethods(), GetParam())->info.capabilities.time_series) return all;
+    std::vector<testing::NamedProblem> few;
+    for (auto& np : all) {
+      if (np.name.rfind("random_", 0) != 0) few.push_back(std::move(np));
+    }
+    return few;
+  }
 };
 
 TEST_P(ConformanceTest, InvariantsHoldOrStatusExplains) {
   auto method = Make();
   int ok = 0;
-  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+  for (const auto& [name, p] : Problems()) {
     Decomposition d;
     const Status status = method->Decompose(p, &d);
     if (status == Status::kOk) {
@@ -52,7 +65,7 @@ TEST_P(ConformanceTest, InvariantsHoldOrStatusExplains) {
 TEST_P(ConformanceTest, Deterministic) {
   auto a = Make();
   auto b = Make();
-  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+  for (const auto& [name, p] : Problems()) {
     Decomposition da, db, da2;
     a->Decompose(p, &da);
     b->Decompose(p, &db);
@@ -70,7 +83,7 @@ TEST_P(ConformanceTest, EffectorPermutation) {
     GTEST_SKIP() << GetParam() << ": " << method->info().invariance_note;
   }
   std::mt19937_64 rng(kSeed);
-  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+  for (const auto& [name, p] : Problems()) {
     std::vector<int> perm(static_cast<size_t>(p.n()));
     for (size_t k = 0; k < perm.size(); ++k) perm[k] = static_cast<int>(perm.size() - 1 - k);
     const Problem q = testing::Permuted(p, perm);
@@ -93,7 +106,7 @@ TEST_P(ConformanceTest, RotationOfObjectFrame) {
     GTEST_SKIP() << GetParam() << ": " << method->info().invariance_note;
   }
   std::mt19937_64 rng(kSeed + 1);
-  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+  for (const auto& [name, p] : Problems()) {
     const Matrix3d R = testing::RandomRotation(rng);
     const Problem q = testing::Rotated(p, R);
     Decomposition dp, dq;
@@ -118,7 +131,7 @@ TEST_P(ConformanceTest, NoHeapUseInDecompose) {
   if (!method->info().capabilities.allocation_free) {
     GTEST_SKIP() << GetParam() << " does not claim to be allocation-free";
   }
-  for (const auto& [name, p] : testing::ConformanceProblems(kSeed)) {
+  for (const auto& [name, p] : Problems()) {
     Decomposition d;
     d.Resize(p.n());
     method->Prepare(p.n());
