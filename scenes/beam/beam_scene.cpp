@@ -4,6 +4,7 @@
 #include "scenes/beam/beam_scene.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "framework/core/skew.hpp"
 #include "scenes/bullet/bullet_world.hpp"
@@ -190,22 +191,27 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
 
-    // Truth (see header): eq. 8 along the beam axis; eq. 8 on z-torques while the opposing
-    // torques are injected; zero otherwise.
-    sample.h_I_truth.setZero(6, 2);
-    double fI1 = 0.0, fI2 = 0.0;
-    OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
-    sample.h_I_truth(0, 0) = fI1;
-    sample.h_I_truth(0, 1) = fI2;
-    if (torque_disagreement) {
-      const double to1 = prob.h(5, 0) + r[0].x() * prob.h(1, 0);
-      const double to2 = prob.h(5, 1) + r[1].x() * prob.h(1, 1);
-      double tI1 = 0.0, tI2 = 0.0;
-      OneDimensionalInternal(to1, to2, &tI1, &tI2);
+    // Truth (see header): eq. 8 on f_x and eq. 8 on the pure torques t_z, valid when the
+    // y-forces share a sign (i) or all z-torque contributions share a sign (ii); NaN otherwise.
+    const double fy1 = prob.h(1, 0), fy2 = prob.h(1, 1);
+    const double c[4] = {r[0].x() * fy1, r[1].x() * fy2, prob.h(5, 0), prob.h(5, 1)};
+    const bool same_fy = fy1 * fy2 >= 0.0;                                          // (i)
+    const bool same_torque = (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[3] >= 0) ||  // (ii)
+                             (c[0] <= 0 && c[1] <= 0 && c[2] <= 0 && c[3] <= 0);
+    if (same_fy || same_torque) {
+      sample.h_I_truth.setZero(6, 2);
+      double fI1 = 0.0, fI2 = 0.0, tI1 = 0.0, tI2 = 0.0;
+      OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
+      OneDimensionalInternal(prob.h(5, 0), prob.h(5, 1), &tI1, &tI2);
+      sample.h_I_truth(0, 0) = fI1;
+      sample.h_I_truth(0, 1) = fI2;
       sample.h_I_truth(5, 0) = tI1;
       sample.h_I_truth(5, 1) = tI2;
+      SetTruthFromInternal(&sample);
+    } else {
+      sample.h_I_truth.resize(6, 0);
+      sample.F_I_truth = sample.T_I_truth = std::numeric_limits<double>::quiet_NaN();
     }
-    SetTruthFromInternal(&sample);
     ++delivered;
     if (!sink(sample)) break;
   }

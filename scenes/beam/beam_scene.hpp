@@ -27,14 +27,21 @@
 /// other along the beam axis) throughout; `opposing_torque_Nm` adds +τ to t_1z and −τ to t_2z
 /// during [0.6 T, T], where no rotation is demanded.
 ///
-/// Ground truth (on the measured h). With m_1* = m_2*, the torque demand is met by f_iy and t_iz
-/// whose torque contributions r_ix f_iy and t_iz all share the sign of t_oz, so by (20)–(21)
-/// each can only be fully manipulation (their maxima sum to t_oz): f_M,iy = f_iy, t_M,i = t_i.
-/// With f_iy fixed, (19) restricts f_M,ix to [0, f_ix], a 1-D problem on the beam axis with
-/// the unique minimum-norm answer of eq. 8 [Donner2018 eq. 8, Def. 1]: f_I,ix by eq. 8 on the
-/// measured f_1x, f_2x (zero without squeeze, since α ∈ [0, 1] keeps both shares on one side).
-/// While the opposing torque is applied the torques about z are, to the same argument, a 1-D
-/// problem: t_I,iz by eq. 8 on the measured t_o,iz = t_iz + r_ix f_iy. F_I, T_I by eq. 28.
+/// Ground truth (on the measured h). The ball (19) with diameter [0, f_i] projects onto any
+/// axis e as the interval between 0 and f_i·e, likewise (20), (21). Two cases fix the split:
+/// (i) f_1y, f_2y share a sign (translation phases): f_I,1y, f_I,2y ≥ 0 (resp. ≤ 0) with
+/// f_I,1y + f_I,2y = 0 forces f_I,y = 0, so f_I lies on the beam axis, r_i × f_I,i = 0, and
+/// the problem splits into two 1-D problems: f_I,ix by eq. 8 on f_1x, f_2x and t_I,iz by eq. 8
+/// on the pure torques t_1z, t_2z (not on t_o,i: the force-induced torques cannot be
+/// internal) [Donner2018 eq. 8, Def. 1]. (ii) the torque contributions r_ix f_iy and t_iz all
+/// share the sign of t_oz (rotation phases; G_M^+ with m_1* = m_2* gives one of (i), (ii) at
+/// every instant): by (20)–(21) each must be full, their maxima summing to t_oz, so
+/// f_M,iy = f_iy, t_M,i = t_i, and (19) leaves f_M,ix ∈ [0, f_ix] — eq. 8 on the beam axis;
+/// eq. 8 on the same-sign t_z gives t_I = 0, so one formula covers both cases. Where the
+/// injected opposing torques meet opposite-sign y-forces (neither case: force-induced torque
+/// may trade against pure torque, the answer depends on the cost weights) the truth is NaN
+/// (undefined); this happens only near sign changes of f_oy and in the rest phase.
+/// F_I, T_I by eq. 28.
 /// The effector-inertia residuals in the readings add deviations that are bounded in the
 /// tests. The scene has no randomness: the seed is ignored.
 

@@ -45,8 +45,11 @@ TEST(BeamScene, InjectedDisagreementTruth) {
   for (const Sample& s : disagreeing) {
     // Squeeze of 3 N always exceeds the axial load share here, so F_I ≈ 3 N minus the load.
     EXPECT_GT(s.F_I_truth, 0.0) << s.time_s;
-    // Once the heading controller has settled (rest phase) T_I is the injected 2 N m; while
-    // the residual torque demand of the turn decays, T_I = min(|t_o,1|, |t_o,2|) differs.
+    // The truth is defined on every sample of this run (the y-forces share a sign while the
+    // torques oppose). Once the heading controller has settled (rest phase) T_I is the
+    // injected 2 N m; while the residual torque demand decays, T_I = min(|t_1z|, |t_2z|) by
+    // eq. 8 on the pure torques differs slightly.
+    ASSERT_FALSE(std::isnan(s.F_I_truth)) << s.time_s;
     if (s.time_s >= 0.9 * kT) {
       EXPECT_NEAR(s.T_I_truth, 2.0, 0.05) << s.time_s;
     }
