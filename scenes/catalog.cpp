@@ -3,6 +3,7 @@
 
 #include "framework/scene.hpp"
 #include "scenes/beam/beam_scene.hpp"
+#include "scenes/cooperative_arms/cooperative_arms_scene.hpp"
 #include "scenes/random/random_scene.hpp"
 #include "scenes/snapshots/snapshots_scene.hpp"
 #include "scenes/walker/walker_scene.hpp"
@@ -16,6 +17,7 @@ const SceneCatalog& BuiltinScenes() {
     c.push_back(MakeSceneEntry<BeamScene>());
     c.push_back(MakeSceneEntry<RandomScene>());
     c.push_back(MakeSceneEntry<SnapshotsScene>());
+    c.push_back(MakeSceneEntry<CooperativeArmsScene>());
     return c;
   }();
   return catalog;

@@ -1,0 +1,3 @@
+add_library(wb_scene_cooperative_arms STATIC cooperative_arms_scene.cpp)
+target_link_libraries(wb_scene_cooperative_arms PUBLIC wb_framework
+  PRIVATE wb_scene_bullet wb_scene_common)

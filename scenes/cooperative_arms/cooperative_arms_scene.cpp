@@ -1,0 +1,251 @@
+/// \file
+/// The cooperative-arms scene [Verginis Sec. III–IV] (see cooperative_arms_scene.hpp).
+
+#include "scenes/cooperative_arms/cooperative_arms_scene.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "framework/core/grasp.hpp"
+#include "framework/core/skew.hpp"
+#include "scenes/bullet/bullet_world.hpp"
+#include "scenes/common/truth.hpp"
+
+namespace wb {
+namespace {
+
+constexpr int kN = 4;
+constexpr double kG = 9.81;
+
+Vector3d Vee(const Matrix3d& m) { return {m(2, 1), m(0, 2), m(1, 0)}; }
+
+/// R_d(t) = R_z(ψ) R_y(θ) R_x(φ) with η_d = [0.1 sin t, 0.1 sin 0.5t, 0.1 sin t] [Verginis Sec.
+/// IV].
+Matrix3d DesiredRotation(double t) {
+  const double phi = 0.1 * std::sin(t), theta = 0.1 * std::sin(0.5 * t), psi = 0.1 * std::sin(t);
+  return (Eigen::AngleAxisd(psi, Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Vector3d::UnitY()) *
+          Eigen::AngleAxisd(phi, Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+/// ω_d = vee(Ṙ_d R_dᵀ) by a central difference (error O(h²) ≈ 1e-10).
+Vector3d DesiredOmega(double t) {
+  const double h = 1e-5;
+  const Matrix3d dR = (DesiredRotation(t + h) - DesiredRotation(t - h)) / (2 * h);
+  return Vee(dR * DesiredRotation(t).transpose());
+}
+
+}  // namespace
+
+void CooperativeArmsScene::Params::Visit(ParamVisitor& v) {
+  v.Choice("scenario", &scenario,
+           "load distribution: g1 = M G^T (G M G^T)^-1, g2 = G^T (G G^T)^-1, g3 = W G^T (G W "
+           "G^T)^-1 with swap weights",
+           "g1|g2|g3");
+  v.Real("duration_s", &duration_s, "simulated time", "s", 0.01, 3600.0);
+  v.Real("dt_s", &dt_s, "physics step", "s", 1e-5, 0.01);
+  v.Real("sample_period_s", &sample_period_s, "time between samples (multiple of dt_s)", "s", 1e-5,
+         10.0);
+  v.Real("plate_mass_kg", &plate_mass_kg, "plate mass m_o (0.3 x 0.3 x 0.02 m box)", "kg", 1e-3,
+         100.0);
+  v.RealList("effector_mass_kg", &effector_mass_kg, "task-space masses m_1..m_4", "kg");
+  v.RealList("effector_inertia_kgm2", &effector_inertia_kgm2,
+             "task-space rotational inertias j_1..j_4 (J_i = j_i I)", "kg m^2");
+  v.Real("kp_per_s2", &kp_per_s2, "position gain K_p (times I)", "1/s^2", 0.0, 1e5);
+  v.Real("kr_per_s2", &kr_per_s2, "orientation gain k_R", "1/s^2", 0.0, 1e5);
+  v.Real("kv_scale_per_s", &kv_scale_per_s, "K_v = scale diag(1,1,1,5,5,5) (paper: 7, 7.25)", "1/s",
+         0.0, 1e4);
+}
+
+SceneInfo CooperativeArmsScene::StaticInfo() {
+  SceneInfo info;
+  info.id = "cooperative_arms";
+  info.display_name = "Four cooperative arms holding a plate";
+  info.citation = "Verginis Sec. III-IV (eq. 11, 15, Thm. 2)";
+  info.summary =
+      "Four task-space agents rigidly carry a plate on a sinusoidal trajectory under "
+      "inverse-dynamics control with load distribution G*_1, G*_2 or G*_3, in Bullet";
+  info.truth =
+      "reference internal wrench by Verginis eq. 11 (zero for G*_1 by Thm. 2), not a "
+      "Donner2018 Def. 1 truth";
+  info.scenarios = {"g1", "g2", "g3"};
+  info.time_series = true;
+  return info;
+}
+
+CooperativeArmsScene::CooperativeArmsScene(const Params& params)
+    : Scene(StaticInfo()), params_(params) {
+  IssueCollector issues;
+  const double ratio = params_.sample_period_s / params_.dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
+    issues.Add("sample_period_s", "must be a positive multiple of dt_s");
+  }
+  if (params_.effector_mass_kg.size() != kN) issues.Add("effector_mass_kg", "needs 4 values");
+  if (params_.effector_inertia_kgm2.size() != kN) {
+    issues.Add("effector_inertia_kgm2", "needs 4 values");
+  }
+  for (double m : params_.effector_mass_kg) {
+    if (!(m > 0)) issues.Add("effector_mass_kg", "values must be > 0");
+  }
+  for (double j : params_.effector_inertia_kgm2) {
+    if (!(j > 0)) issues.Add("effector_inertia_kgm2", "values must be > 0");
+  }
+  issues.ThrowIfAny();
+}
+
+std::int64_t CooperativeArmsScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  (void)seed;  // no randomness
+  const Params& p = params_;
+  const double dt = p.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(p.duration_s / dt));
+  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
+
+  bullet::WorldSettings ws;
+  ws.dt_s = dt;
+  ws.gravity_m_per_s2 = Vector3d(0, 0, -kG);
+  bullet::World world(ws);
+  const double a = 0.3, c = 0.02, m_o = p.plate_mass_kg;
+  const Vector3d J_o(m_o / 12 * (a * a + c * c), m_o / 12 * (a * a + c * c), m_o / 12 * 2 * a * a);
+  bullet::BodySpec plate_spec;
+  plate_spec.mass_kg = m_o;
+  plate_spec.principal_inertia_kgm2 = J_o;
+  plate_spec.position_m = Vector3d(-0.225, -0.612, 0.161);  // x_o(0) [Verginis Sec. IV]
+  btRigidBody* plate = world.AddBody(plate_spec);
+
+  Positions r_o(3, kN);
+  r_o << 0.15, -0.15, 0, 0, 0, 0, 0.15, -0.15, 0, 0, 0, 0;
+  btRigidBody* eff[kN];
+  btTypedConstraint* sensor[kN];
+  Eigen::Matrix<double, 6 * kN, 1> m_diag;
+  for (int i = 0; i < kN; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    bullet::BodySpec s;
+    s.mass_kg = p.effector_mass_kg[ui];
+    s.principal_inertia_kgm2 = Vector3d::Constant(p.effector_inertia_kgm2[ui]);
+    s.position_m = plate_spec.position_m + r_o.col(i);
+    eff[i] = world.AddBody(s);
+    sensor[i] = bullet::AttachEffector(&world, plate, eff[i], r_o.col(i), bullet::CouplingMask{});
+    m_diag.segment<3>(6 * i).setConstant(p.effector_mass_kg[ui]);
+    m_diag.segment<3>(6 * i + 3).setConstant(p.effector_inertia_kgm2[ui]);
+  }
+  const Eigen::Matrix<double, 6 * kN, 1> m_inv = m_diag.cwiseInverse();
+
+  Sample sample;
+  Problem& prob = sample.problem;
+  prob.Resize(kN);
+  prob.r = r_o;
+  prob.mass.resize(kN);
+  prob.rotational_inertia.resize(3, 3 * kN);
+  for (int i = 0; i < kN; ++i) {
+    prob.mass(i) = p.effector_mass_kg[static_cast<std::size_t>(i)];
+    prob.rotational_inertia.block<3, 3>(0, 3 * i) =
+        p.effector_inertia_kgm2[static_cast<std::size_t>(i)] * Matrix3d::Identity();
+  }
+  prob.commanded_acceleration.setZero(6, kN);
+  prob.has_twist = true;
+
+  const int mode = p.scenario == "g1" ? 1 : (p.scenario == "g2" ? 2 : 3);
+  Eigen::Matrix<double, 6, 1> kv;
+  kv << 1, 1, 1, 5, 5, 5;
+  kv *= p.kv_scale_per_s;
+
+  std::int64_t delivered = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const btTransform& tf = plate->getWorldTransform();
+    const Matrix3d R = bullet::ToEigen(tf.getBasis());
+    const Vector3d p_o = bullet::ToEigen(tf.getOrigin());
+    const Vector3d v_lin = bullet::ToEigen(plate->getLinearVelocity());
+    const Vector3d w = bullet::ToEigen(plate->getAngularVelocity());
+
+    // Desired motion and α_d = v̇_d − K_v e_v − K_x e_x.
+    const Vector3d pd(-0.225 + 0.1 * std::sin(t), -0.712 + 0.1 * std::cos(t),
+                      0.16 + 0.1 * std::sin(t));
+    const Vector3d vd(0.1 * std::cos(t), -0.1 * std::sin(t), 0.1 * std::cos(t));
+    const Vector3d ad(-0.1 * std::sin(t), -0.1 * std::cos(t), -0.1 * std::sin(t));
+    const Matrix3d Rd = DesiredRotation(t);
+    const Vector3d wd = DesiredOmega(t);
+    const Vector3d wd_dot = (DesiredOmega(t + 1e-4) - DesiredOmega(t - 1e-4)) / 2e-4;
+    const Vector3d e_R = 0.5 * Vee(R * Rd.transpose() - Rd * R.transpose());
+    Vector6d alpha_d;
+    alpha_d.head<3>() = ad - kv.head<3>().cwiseProduct(v_lin - vd) - p.kp_per_s2 * (p_o - pd);
+    alpha_d.tail<3>() = wd_dot - kv.tail<3>().cwiseProduct(w - wd) - p.kr_per_s2 * e_R;
+
+    // Grasp matrix in world axes, object terms.
+    Positions r_w(3, kN);
+    for (int i = 0; i < kN; ++i) r_w.col(i) = R * r_o.col(i);
+    const Eigen::MatrixXd G = GraspMatrix(r_w);
+    const Matrix3d J_w = R * J_o.asDiagonal() * R.transpose();
+    Matrix6d M_o = Matrix6d::Zero();
+    M_o.topLeftCorner<3, 3>() = m_o * Matrix3d::Identity();
+    M_o.bottomRightCorner<3, 3>() = J_w;
+    Vector6d w_o;  // g_o + C_o v_o
+    w_o << 0, 0, m_o * kG, w.cross(J_w * w);
+
+    // Load distribution G* (6N × 6).
+    Eigen::MatrixXd Gs;
+    if (mode == 1) {
+      const Eigen::MatrixXd MGt = m_diag.asDiagonal() * G.transpose();
+      Gs = MGt * (G * MGt).inverse();
+    } else if (mode == 2) {
+      Gs = G.transpose() * (G * G.transpose()).inverse();
+    } else {
+      Eigen::MatrixXd W = Eigen::MatrixXd::Zero(6 * kN, 6 * kN);
+      for (int i = 0; i < kN; ++i) {
+        W.block<3, 3>(6 * i, 6 * i + 3).setIdentity();
+        W.block<3, 3>(6 * i + 3, 6 * i).setIdentity();
+      }
+      const Eigen::MatrixXd WGt = W * G.transpose();
+      Gs = WGt * (G * WGt).inverse();
+    }
+
+    // u [Verginis eq. 15] with u_A = 0, C = 0.
+    Eigen::VectorXd g(6 * kN), b(6 * kN);
+    for (int i = 0; i < kN; ++i) {
+      g.segment<6>(6 * i) << 0, 0, m_diag(6 * i) * kG, 0, 0, 0;
+      b.segment<6>(6 * i) << w.cross(w.cross(r_w.col(i))), 0, 0, 0;
+    }
+    const Eigen::VectorXd u = g + m_diag.asDiagonal() * b + Gs * w_o +
+                              (m_diag.asDiagonal() * G.transpose() + Gs * M_o) * alpha_d;
+    for (int i = 0; i < kN; ++i) {
+      eff[i]->applyCentralForce(bullet::ToBt(Vector3d(u.segment<3>(6 * i))));
+      eff[i]->applyTorque(bullet::ToBt(Vector3d(u.segment<3>(6 * i + 3))));
+    }
+
+    const bool record = (k + 1) % every == 0;
+    Eigen::VectorXd h_int;
+    if (record) {
+      // [Verginis eq. 11]: h_int = −Aᵀ (A M⁻¹ Aᵀ)⁻¹ A (α − b), rows of A spanning null(G)ᵀ.
+      const Eigen::MatrixXd A = Eigen::FullPivLU<Eigen::MatrixXd>(G).kernel().transpose();
+      const Eigen::VectorXd alpha = m_inv.asDiagonal() * (u - g);
+      const Eigen::MatrixXd AMA = A * m_inv.asDiagonal() * A.transpose();
+      h_int = -A.transpose() * AMA.ldlt().solve(A * (alpha - b));
+      const Eigen::VectorXd acc = G.transpose() * alpha_d + b;  // commanded agent accelerations
+      for (int i = 0; i < kN; ++i) {
+        prob.commanded_acceleration.col(i) << R.transpose() * acc.segment<3>(6 * i),
+            R.transpose() * acc.segment<3>(6 * i + 3);
+      }
+    }
+
+    world.Step();
+    if (!record) continue;
+
+    sample.time_s = static_cast<double>(k + 1) * dt;
+    const bullet::BodyState after = bullet::ReadState(*plate);
+    for (int i = 0; i < kN; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r_o.col(i));
+    prob.linear_velocity = after.linear_velocity;
+    prob.angular_velocity = after.angular_velocity;
+    sample.h_I_truth.resize(6, kN);
+    for (int i = 0; i < kN; ++i) {
+      // The agents' internal wrench on the object is −h_int (reaction), in {o}.
+      sample.h_I_truth.col(i) << -(R.transpose() * h_int.segment<3>(6 * i)),
+          -(R.transpose() * h_int.segment<3>(6 * i + 3));
+    }
+    SetTruthFromInternal(&sample);
+    ++delivered;
+    if (!sink(sample)) break;
+  }
+  return delivered;
+}
+
+}  // namespace wb

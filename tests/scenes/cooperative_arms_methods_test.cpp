@@ -1,0 +1,74 @@
+/// \file
+/// What the decomposition methods report on the cooperative-arms scene [Verginis Sec. IV],
+/// where the reference is Verginis eq. 11 rather than a Donner2018 Def. 1 truth.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "tests/scenes/method_util.hpp"
+#include "tests/scenes/scene_test_util.hpp"
+
+namespace wb::testing {
+namespace {
+
+// Verginis eq. 11 is the inertia-weighted split: the agents' reaction is M (v̇ − α), the
+// Gauss-principle projection in the M⁻¹ metric, the same metric as `inertia_weighted`
+// (M Gᵀ (G M Gᵀ)⁻¹ on the sample's m_i, J_i). So `inertia_weighted` on the sensed wrenches
+// reproduces eq. 11's F_I, up to the sensors' deviation from the commanded wrench (the
+// constraint solver's drift correction; measured ≤ 1e-3 N, asserted at 5e-3 N, 1 % of the
+// 0.35 N reference). `pinv` reads zero where the agents themselves used G† (g2), the
+// self-consistency every pseudoinverse shows for its own distribution.
+TEST(CooperativeArmsMethods, InertiaWeightedReproducesEq11) {
+  for (const char* scenario : {"g1", "g2", "g3"}) {
+    auto scene = MakeScene("cooperative_arms", {{"scenario", scenario}, {"duration_s", "1"}});
+    const auto v = RecordAll(*scene);
+    const auto iw = RunMethod("inertia_weighted", v);
+    const auto pinv = RunMethod("pinv", v);
+    double worst = 0.0, ref = 0.0, pinv_max = 0.0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      worst = std::max(worst, std::abs(iw[k].F_I - v[k].F_I_truth));
+      ref = std::max(ref, v[k].F_I_truth);
+      pinv_max = std::max(pinv_max, pinv[k].F_I);
+    }
+    std::printf("%s: eq. 11 max F_I %.4g N, |inertia_weighted - eq. 11| <= %.3g N, pinv max %.3g\n",
+                scenario, ref, worst, pinv_max);
+    EXPECT_LE(worst, 5e-3) << scenario;
+    if (std::string(scenario) == "g2") {
+      EXPECT_LE(pinv_max, 5e-3);
+    }
+    if (std::string(scenario) == "g1") {
+      EXPECT_GT(pinv_max, 0.1);  // pinv reports G*_1's split as internal
+    }
+  }
+}
+
+// What opt reports (Donner2018 Def. 1) on the G*_1 run, printed; a solver failure is reported
+// with the instance.
+TEST(CooperativeArmsMethods, OptReport) {
+  WB_SKIP_UNLESS_METHOD("opt");
+  auto scene = MakeScene("cooperative_arms", {{"scenario", "g1"}, {"duration_s", "0.2"}});
+  const auto v = RecordAll(*scene);
+  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), "opt", {});
+  Decomposition d;
+  double mx = 0.0;
+  for (const Sample& s : v) {
+    const Status st = m->Decompose(s.problem, &d);
+    if (st != Status::kOk) {
+      ADD_FAILURE() << "opt " << StatusName(st) << " at t = " << s.time_s << " (" << d.message
+                    << "); r =\n"
+                    << s.problem.r << "\nh =\n"
+                    << s.problem.h.transpose();
+      continue;
+    }
+    mx = std::max(mx, ComputeDisagreement(s.problem.r, d.h_I).F_I);
+  }
+  std::printf("opt on G*_1: max F_I %.3g N\n", mx);
+}
+
+}  // namespace
+}  // namespace wb::testing
