@@ -188,10 +188,14 @@ void AddRunCommand(CLI::App& app, CliState& state) {
       ->check(CLI::IsMember({"table", "markdown", "csv", "html", "none"}));
   run->add_option("--plots", opt->plots, "render plots into this directory after the run");
   run->add_flag("--dry-run", opt->dry_run, "validate and list the scene runs and methods only");
-  run->callback([opt, &state, &app] {
+  run->callback([opt, &state] {
+    // The command as recorded in experiments.command_line.
     opt->argv = {"bench", "run", opt->file};
-    for (const auto& s : opt->sets) opt->argv.push_back("--set " + s);
-    (void)app;
+    for (const auto& s : opt->sets) opt->argv.push_back("--set '" + s + "'");
+    if (!opt->db.empty()) opt->argv.push_back("--db " + opt->db);
+    if (opt->jobs > 0) opt->argv.push_back("--jobs " + std::to_string(opt->jobs));
+    if (opt->force) opt->argv.emplace_back("--force");
+    if (!opt->shard.empty()) opt->argv.push_back("--shard " + opt->shard);
     state.exit_code = RunRun(*opt);
   });
 }

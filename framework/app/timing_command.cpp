@@ -42,6 +42,13 @@ int RunTiming(const TimingCommandOptions& opt, const std::vector<std::string>& e
       options.n.push_back(static_cast<int>(v));
     }
   }
+  for (const auto& e : extras) {
+    if (e.rfind("--benchmark_", 0) != 0) {
+      throw InputError("unrecognised argument '" + e + "'", "bench timing",
+                       "bench timing takes --methods, --n, --seed, --db, --no-db and "
+                       "Google Benchmark's --benchmark_* flags");
+    }
+  }
   options.seed = opt.seed;
   options.benchmark_args = extras;
   options.build = CurrentBuildInfo();
