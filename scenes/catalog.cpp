@@ -4,6 +4,7 @@
 #include "framework/scene.hpp"
 #include "scenes/beam/beam_scene.hpp"
 #include "scenes/cooperative_arms/cooperative_arms_scene.hpp"
+#include "scenes/grasp/grasp_scene.hpp"
 #include "scenes/random/random_scene.hpp"
 #include "scenes/snapshots/snapshots_scene.hpp"
 #include "scenes/walker/walker_scene.hpp"
@@ -18,6 +19,7 @@ const SceneCatalog& BuiltinScenes() {
     c.push_back(MakeSceneEntry<RandomScene>());
     c.push_back(MakeSceneEntry<SnapshotsScene>());
     c.push_back(MakeSceneEntry<CooperativeArmsScene>());
+    c.push_back(MakeSceneEntry<GraspScene>());
     return c;
   }();
   return catalog;

@@ -43,8 +43,14 @@ World::~World() {
 
 btRigidBody* World::AddBody(const BodySpec& spec) {
   std::unique_ptr<btCollisionShape> shape;
-  const bool collides = spec.box_half_extents_m.minCoeff() > 0.0;
-  if (collides) {
+  const bool collides = spec.box_half_extents_m.minCoeff() > 0.0 || spec.sphere_radius_m > 0.0 ||
+                        spec.cylinder_radius_m > 0.0;
+  if (spec.sphere_radius_m > 0.0) {
+    shape = std::make_unique<btSphereShape>(spec.sphere_radius_m);
+  } else if (spec.cylinder_radius_m > 0.0) {
+    shape = std::make_unique<btCylinderShapeZ>(
+        btVector3(spec.cylinder_radius_m, spec.cylinder_radius_m, spec.cylinder_half_height_m));
+  } else if (collides) {
     shape = std::make_unique<btBoxShape>(ToBt(spec.box_half_extents_m));
   } else {
     shape = std::make_unique<btSphereShape>(0.01);
@@ -63,6 +69,7 @@ btRigidBody* World::AddBody(const BodySpec& spec) {
   auto body = std::make_unique<btRigidBody>(ci);
   body->setActivationState(DISABLE_DEACTIVATION);
   body->setSleepingThresholds(0.0, 0.0);
+  if (!spec.rotates) body->setAngularFactor(btVector3(0, 0, 0));
   if (spec.planar) {
     body->setLinearFactor(btVector3(1, 1, 0));
     body->setAngularFactor(btVector3(0, 0, 1));

@@ -56,7 +56,11 @@ struct BodySpec {
   Vector3d position_m = Vector3d::Zero();          ///< CoM position in the world [m]
   Matrix3d rotation = Matrix3d::Identity();        ///< body frame -> world
   Vector3d box_half_extents_m = Vector3d::Zero();  ///< collision box; zero: no collisions
-  double friction = 0.0;                           ///< Coulomb friction coefficient
+  double sphere_radius_m = 0.0;                    ///< collision sphere instead (when > 0)
+  double cylinder_radius_m = 0.0;       ///< collision cylinder about body z instead (when > 0)
+  double cylinder_half_height_m = 0.0;  ///< half height of that cylinder [m]
+  bool rotates = true;                  ///< false: angular factor 0 (a non-rotating body)
+  double friction = 0.0;                ///< Coulomb friction coefficient
   bool planar = false;  ///< restrict to translation in world x-y and rotation about world z
 };
 

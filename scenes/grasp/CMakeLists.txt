@@ -1,0 +1,2 @@
+add_library(wb_scene_grasp STATIC grasp_scene.cpp)
+target_link_libraries(wb_scene_grasp PUBLIC wb_framework PRIVATE wb_scene_bullet wb_scene_common)

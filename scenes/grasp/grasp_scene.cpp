@@ -1,0 +1,230 @@
+/// \file
+/// The grasp scene (see grasp_scene.hpp).
+
+#include "scenes/grasp/grasp_scene.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+#include "framework/core/grasp.hpp"
+#include "framework/core/skew.hpp"
+#include "scenes/bullet/bullet_world.hpp"
+#include "scenes/common/profiles.hpp"
+#include "scenes/common/truth.hpp"
+
+namespace wb {
+namespace {
+
+constexpr int kFingers = 3;
+constexpr double kG = 9.81;
+constexpr double kDeg = 3.141592653589793 / 180.0;
+
+}  // namespace
+
+void GraspScene::Params::Visit(ParamVisitor& v) {
+  v.Choice("scenario", &scenario,
+           "symmetric: fingers at 0/120/240 deg, lifted and turned; asymmetric: 0/100/230 deg, "
+           "lifted",
+           "symmetric|asymmetric");
+  v.Real("duration_s", &duration_s, "simulated time T (phases scale with it)", "s", 0.1, 3600.0);
+  v.Real("dt_s", &dt_s, "physics step", "s", 1e-5, 0.01);
+  v.Real("sample_period_s", &sample_period_s, "time between samples (multiple of dt_s)", "s", 1e-5,
+         10.0);
+  v.Real("object_mass_kg", &object_mass_kg, "object mass m_o", "kg", 1e-3, 100.0);
+  v.Real("object_radius_m", &object_radius_m, "cylinder radius", "m", 1e-3, 10.0);
+  v.Real("object_half_height_m", &object_half_height_m, "cylinder half height", "m", 1e-3, 10.0);
+  v.Real("finger_mass_kg", &finger_mass_kg, "finger mass", "kg", 1e-4, 10.0);
+  v.Real("finger_radius_m", &finger_radius_m, "finger sphere radius", "m", 1e-4, 1.0);
+  v.Real("friction", &friction, "Coulomb friction coefficient of object and fingers", "", 0.0,
+         10.0);
+  v.Real("grip_N", &grip_N, "mean commanded grip per finger (truth: F_I = 1.5 grip_N)", "N", 0.0,
+         1e4);
+  v.Real("contact_height_m", &contact_height_m,
+         "height of the contacts above the CoM plane (> 0 keeps the grip plausible-internal)", "m",
+         1e-4, 10.0);
+  v.Real("lift_m", &lift_m, "lift height over [0.1 T, 0.5 T]", "m", -10.0, 10.0);
+  v.Real("turn_rad", &turn_rad, "turn about the vertical axis over [0.4 T, 0.9 T] (symmetric)",
+         "rad", -3.0, 3.0);
+}
+
+SceneInfo GraspScene::StaticInfo() {
+  SceneInfo info;
+  info.id = "grasp";
+  info.display_name = "Three-finger grasp";
+  info.citation = "SPEC §5; Donner2018 Sec. III-B (three-fingered grasp)";
+  info.summary =
+      "A cylinder held by three frictional point-contact fingers, lifted (and turned) under "
+      "gravity; sensors are Bullet contact impulses";
+  info.truth = "the commanded grip g_i n_i (normals through the axis), F_I = 1/2 sum g_i";
+  info.scenarios = {"symmetric", "asymmetric"};
+  info.time_series = true;
+  return info;
+}
+
+GraspScene::GraspScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+  IssueCollector issues;
+  const double ratio = params_.sample_period_s / params_.dt_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
+    issues.Add("sample_period_s", "must be a positive multiple of dt_s");
+  }
+  if (params_.contact_height_m >= params_.object_half_height_m) {
+    issues.Add("contact_height_m", "must be below the top of the cylinder");
+  }
+  issues.ThrowIfAny();
+}
+
+std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  (void)seed;  // no randomness
+  const Params& p = params_;
+  const double T = p.duration_s, dt = p.dt_s;
+  const auto steps = static_cast<std::int64_t>(std::llround(T / dt));
+  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
+  const bool symmetric = p.scenario == "symmetric";
+  const double angles[kFingers] = {0.0, symmetric ? 120.0 * kDeg : 100.0 * kDeg,
+                                   symmetric ? 240.0 * kDeg : 230.0 * kDeg};
+
+  bullet::WorldSettings ws;
+  ws.dt_s = dt;
+  bullet::World world(ws);
+  world.world().getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  const double R0 = p.object_radius_m, h = p.object_half_height_m, m_o = p.object_mass_kg;
+  const Vector3d J_o(m_o * (3 * R0 * R0 + 4 * h * h) / 12, m_o * (3 * R0 * R0 + 4 * h * h) / 12,
+                     0.5 * m_o * R0 * R0);
+  const Vector3d p0(0, 0, 0.2);
+  bullet::BodySpec os;
+  os.mass_kg = m_o;
+  os.principal_inertia_kgm2 = J_o;
+  os.position_m = p0;
+  os.cylinder_radius_m = R0;
+  os.cylinder_half_height_m = h;
+  os.friction = p.friction;
+  btRigidBody* object = world.AddBody(os);
+
+  Vector3d radial[kFingers];  // unit radial directions in {o}
+  btRigidBody* finger[kFingers];
+  const double m_f = p.finger_mass_kg;
+  for (int i = 0; i < kFingers; ++i) {
+    radial[i] = Vector3d(std::cos(angles[i]), std::sin(angles[i]), 0);
+    bullet::BodySpec fs;
+    fs.mass_kg = m_f;
+    fs.principal_inertia_kgm2 =
+        Vector3d::Constant(0.4 * m_f * p.finger_radius_m * p.finger_radius_m);
+    fs.position_m = p0 + (R0 + p.finger_radius_m) * radial[i] + Vector3d(0, 0, p.contact_height_m);
+    fs.sphere_radius_m = p.finger_radius_m;
+    fs.friction = p.friction;
+    fs.rotates = false;
+    finger[i] = world.AddBody(fs);
+  }
+  // Grip magnitudes: Σ g_i n_i = 0 (kernel of the 2 × 3 radial matrix), Σ g_i = 3 grip_N.
+  Eigen::Matrix<double, 2, 3> U;
+  for (int i = 0; i < kFingers; ++i) U.col(i) = radial[i].head<2>();
+  Eigen::Vector3d grip = Eigen::FullPivLU<Eigen::Matrix<double, 2, 3>>(U).kernel().col(0);
+  if (grip.sum() < 0) grip = -grip;
+  grip *= 3.0 * p.grip_N / grip.sum();
+
+  Sample sample;
+  Problem& prob = sample.problem;
+  prob.Resize(kFingers);
+  prob.mass = Eigen::Vector3d::Constant(m_f);
+  prob.rotational_inertia.resize(3, 3 * kFingers);
+  for (int i = 0; i < kFingers; ++i) {
+    prob.rotational_inertia.block<3, 3>(0, 3 * i) =
+        0.4 * m_f * p.finger_radius_m * p.finger_radius_m * Matrix3d::Identity();
+  }
+  prob.commanded_acceleration.setZero(6, kFingers);
+  prob.has_twist = true;
+  const double kp = 400.0, kd = 40.0;  // object pose PD [1/s², 1/s]
+
+  std::int64_t delivered = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const bullet::BodyState st = bullet::ReadState(*object);
+    const Matrix3d R = st.rotation;
+    const Vector3d v_w = R * st.linear_velocity, w_w = R * st.angular_velocity;
+    const Profile lift = SmoothStep(t, 0.1 * T, 0.4 * T, p.lift_m);
+    const Profile yaw = SmoothStep(t, 0.4 * T, 0.5 * T, symmetric ? p.turn_rad : 0.0);
+    const Vector3d pd = p0 + Vector3d(0, 0, lift.value);
+    const Vector3d a_cmd = Vector3d(0, 0, lift.accel) + kp * (pd - st.position_m) +
+                           kd * (Vector3d(0, 0, lift.rate) - v_w);
+    const Matrix3d Rd = Eigen::AngleAxisd(yaw.value, Vector3d::UnitZ()).toRotationMatrix();
+    const Matrix3d E = R * Rd.transpose() - Rd * R.transpose();
+    const Vector3d e_R(0.5 * E(2, 1), 0.5 * E(0, 2), 0.5 * E(1, 0));
+    const Vector3d alpha_cmd =
+        Vector3d(0, 0, yaw.accel) - kp * e_R + kd * (Vector3d(0, 0, yaw.rate) - w_w);
+    const Matrix3d J_w = R * J_o.asDiagonal() * R.transpose();
+    Vector6d h_o;  // world axes
+    h_o << m_o * (a_cmd + Vector3d(0, 0, kG)), J_w * alpha_cmd + w_w.cross(J_w * w_w);
+
+    // Forces-only minimum-norm split over the nominal contacts, plus the grip.
+    Positions r_w(3, kFingers);
+    for (int i = 0; i < kFingers; ++i) {
+      r_w.col(i) = R * (R0 * radial[i] + Vector3d(0, 0, p.contact_height_m));
+    }
+    Eigen::Matrix<double, 6, 3 * kFingers> Gf;
+    for (int i = 0; i < kFingers; ++i) {
+      Gf.block<3, 3>(0, 3 * i).setIdentity();
+      Gf.block<3, 3>(3, 3 * i) = Skew(r_w.col(i));
+    }
+    const Eigen::Matrix<double, 3 * kFingers, 1> f_M =
+        Gf.transpose() * (Gf * Gf.transpose()).ldlt().solve(h_o);
+    for (int i = 0; i < kFingers; ++i) {
+      const Vector3d a_i = a_cmd + alpha_cmd.cross(r_w.col(i)) + w_w.cross(w_w.cross(r_w.col(i)));
+      const Vector3d f_cmd = f_M.segment<3>(3 * i) - grip(i) * (R * radial[i]);
+      // The finger pushes f_cmd on the object and carries its own inertia and weight.
+      finger[i]->applyCentralForce(bullet::ToBt(f_cmd + m_f * (a_i + Vector3d(0, 0, kG))));
+      if ((k + 1) % every == 0) {
+        prob.commanded_acceleration.col(i) << R.transpose() * a_i, R.transpose() * alpha_cmd;
+      }
+    }
+
+    world.Step();
+    if ((k + 1) % every != 0) continue;
+
+    // Contact sensors: impulses ÷ dt on the object, at the mean contact point.
+    const bullet::BodyState after = bullet::ReadState(*object);
+    prob.h.setZero();
+    btDispatcher* dispatcher = world.world().getDispatcher();
+    for (int i = 0; i < kFingers; ++i) {
+      Vector3d f = Vector3d::Zero(), c = Vector3d::Zero();
+      int points = 0;
+      for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+        const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(m);
+        const bool object_a = man->getBody0() == object && man->getBody1() == finger[i];
+        const bool object_b = man->getBody1() == object && man->getBody0() == finger[i];
+        if (!object_a && !object_b) continue;
+        for (int j = 0; j < man->getNumContacts(); ++j) {
+          const btManifoldPoint& pt = man->getContactPoint(j);
+          const Vector3d imp =
+              bullet::ToEigen(pt.m_normalWorldOnB * pt.getAppliedImpulse() +
+                              pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                              pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2);
+          f += (object_a ? 1.0 : -1.0) * imp / dt;  // impulse on body A is +
+          c += bullet::ToEigen(object_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+          ++points;
+        }
+      }
+      const Vector3d r_i =
+          points > 0 ? Vector3d(after.rotation.transpose() * (c / points - after.position_m))
+                     : Vector3d(R0 * radial[i] + Vector3d(0, 0, p.contact_height_m));
+      prob.r.col(i) = r_i;
+      prob.h.col(i).head<3>() = after.rotation.transpose() * f;
+    }
+    prob.linear_velocity = after.linear_velocity;
+    prob.angular_velocity = after.angular_velocity;
+    sample.time_s = static_cast<double>(k + 1) * dt;
+    if (symmetric) {
+      sample.h_I_truth.setZero(6, kFingers);
+      for (int i = 0; i < kFingers; ++i) sample.h_I_truth.col(i).head<3>() = -grip(i) * radial[i];
+      SetTruthFromInternal(&sample);  // F_I = ½ Σ g_i, T_I ≈ 0 [Donner2018 eq. 28]
+    } else {
+      sample.h_I_truth.resize(6, 0);
+      sample.F_I_truth = sample.T_I_truth = std::numeric_limits<double>::quiet_NaN();
+    }
+    ++delivered;
+    if (!sink(sample)) break;
+  }
+  return delivered;
+}
+
+}  // namespace wb
