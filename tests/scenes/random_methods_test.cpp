@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <sstream>
 
 #include "tests/scenes/method_util.hpp"
 #include "tests/scenes/scene_test_util.hpp"
@@ -47,15 +49,41 @@ TEST(SnapshotsMethods, ClosedFormFindings) {
   EXPECT_GT(pinv[3].F_I + pinv[3].T_I, 0.1);
 }
 
+// opt on every sample; a solver failure is reported once per seed with the instance (17
+// digits), then counted.
 void ExpectOptOnRandom(const char* scenario) {
   auto s = MakeScene("random", {{"scenario", scenario},
                                 {"duration_s", "0.2"},
                                 {"effectors_min", "2"},
                                 {"effectors_max", "6"}});
+  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), "opt", {});
+  Decomposition d;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     const auto v = RecordAll(*s, seed);
-    EXPECT_LE(MaxRelativeTruthError(v, RunMethod("opt", v)), kExactTruth)
-        << scenario << ", seed " << seed << ", n = " << v[0].problem.n();
+    int failed = 0;
+    double worst = 0.0;
+    for (const Sample& x : v) {
+      const Status st = m->Decompose(x.problem, &d);
+      if (st != Status::kOk) {
+        if (failed++ == 0) {
+          std::ostringstream os;
+          os.precision(17);
+          os << "r =\n" << x.problem.r << "\nh^T =\n" << x.problem.h.transpose();
+          ADD_FAILURE() << scenario << ", seed " << seed << ", n = " << x.problem.n() << ": opt "
+                        << StatusName(st) << " at t = " << x.time_s << " (" << d.message << "); "
+                        << os.str();
+        }
+        continue;
+      }
+      const Disagreement got = ComputeDisagreement(x.problem.r, d.h_I);
+      const double scale = std::max(1.0, WrenchMagnitude(x.problem));
+      worst = std::max(
+          worst,
+          std::max(std::abs(got.F_I - x.F_I_truth), std::abs(got.T_I - x.T_I_truth)) / scale);
+    }
+    EXPECT_EQ(failed, 0) << scenario << ", seed " << seed << ": opt failed on " << failed << " of "
+                         << v.size() << " samples";
+    EXPECT_LE(worst, kExactTruth) << scenario << ", seed " << seed << ", n = " << v[0].problem.n();
   }
 }
 
