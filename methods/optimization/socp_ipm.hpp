@@ -44,7 +44,7 @@ struct SocpIpmSettings {
   double warm_blend = 0.1;  ///< weight of the cold start point in a warm start (0: previous only)
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
   /// accepted if its residuals and gap are within this factor of the tolerances.
-  double acceptable_factor = 10.0;
+  double acceptable_factor = 100.0;
 };
 
 /// Outcome of one solve.

@@ -1,0 +1,69 @@
+/// \file
+/// Google Benchmark of `opt` [Donner2018 eq. 17–21] per solve: ipm cold, ipm warm along a smooth
+/// 1 kHz series, and the ipopt backend, for n = 2, 3, 4, 10, 32, 100 in the same run.
+/// Counters: iterations per solve and time per iteration.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "methods/optimization/opt_method.hpp"
+#include "tests/support/canonical_problems.hpp"
+
+namespace wb {
+namespace {
+
+// A smooth series: a random grasp whose wrenches drift sinusoidally (0.5 Hz sampled at 1 kHz).
+std::vector<Problem> Series(int n, int samples) {
+  std::mt19937_64 rng(1000 + n);  // seed 1000 + n
+  const Problem base = testing::RandomProblem(rng, n);
+  const Problem drift = testing::RandomProblem(rng, n);
+  std::vector<Problem> out;
+  for (int k = 0; k < samples; ++k) {
+    Problem p = base;
+    p.h += 0.3 * std::sin(2 * M_PI * 0.5 * k * 1e-3) * drift.h;
+    out.push_back(p);
+  }
+  return out;
+}
+
+void Run(benchmark::State& state, const char* backend, bool warm) {
+  const int n = static_cast<int>(state.range(0));
+  const std::vector<Problem> series = Series(n, 1000);
+  OptMethod::Params params;
+  params.backend = backend;
+  OptMethod method(params);
+  method.SetWarmStart(warm);
+  Decomposition d;
+  d.Resize(n);
+  method.Prepare(n);
+  size_t k = 0;
+  double iterations = 0;
+  int64_t failures = 0;
+  for (auto _ : state) {
+    method.Decompose(series[k], &d);
+    benchmark::DoNotOptimize(d.h_M.data());
+    iterations += d.iterations;
+    failures += d.status != Status::kOk;
+    k = (k + 1) % series.size();
+  }
+  state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  state.counters["failures"] = static_cast<double>(failures);
+  state.counters["s_per_iteration"] = benchmark::Counter(
+      iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_OptIpmCold(benchmark::State& s) { Run(s, "ipm", false); }
+void BM_OptIpmWarm(benchmark::State& s) { Run(s, "ipm", true); }
+void BM_OptIpopt(benchmark::State& s) { Run(s, "ipopt", false); }
+
+BENCHMARK(BM_OptIpmCold)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(32)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OptIpmWarm)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(32)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OptIpopt)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Unit(benchmark::kMicrosecond)->Iterations(20);
+
+}  // namespace
+}  // namespace wb
+
+BENCHMARK_MAIN();
