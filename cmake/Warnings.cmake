@@ -15,3 +15,14 @@ if(WB_SANITIZE)
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(wb_options INTERFACE -fsanitize=address,undefined)
 endif()
+
+# Fuzzing (clang only): libraries get coverage instrumentation, fuzz executables link libFuzzer.
+option(WB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+if(WB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WB_FUZZ needs clang (the fuzz preset uses clang++-14)")
+  endif()
+  target_compile_options(wb_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -g)
+  target_link_options(wb_options INTERFACE -fsanitize=address,undefined)
+endif()

@@ -132,10 +132,10 @@ int RunAnalyze(const AnalyzeOptions& opt) {
   toml.precision(17);
   toml << "name = " << TomlString(name) << "\n"
        << "description = " << TomlString("bench analyze " + opt.recording) << "\n"
-       << "database = " << TomlString(opt.db) << "\n"
-       << "methods = [";
-  for (size_t k = 0; k < opt.methods.size(); ++k) toml << (k ? ", " : "") << TomlString(opt.methods[k]);
-  toml << "]\n\n[[scenes]]\nid = \"recording\"\n[scenes.params]\n"
+       << "database = " << TomlString(opt.db) << "\n";
+  // One table per method, so `--set methods.<id>.params.<key>=…` can reach its parameters.
+  for (const auto& id : opt.methods) toml << "\n[[methods]]\nid = " << TomlString(id) << "\n";
+  toml << "\n[[scenes]]\nid = \"recording\"\n[scenes.params]\n"
        << "file = " << TomlString(params.file) << "\nfile_sha256 = " << TomlString(params.file_sha256)
        << "\ngrasp = " << TomlString(params.grasp) << "\ngrasp_sha256 = "
        << TomlString(params.grasp_sha256) << "\nduration_s = " << params.duration_s
@@ -169,6 +169,8 @@ int RunAnalyze(const AnalyzeOptions& opt) {
                                               : ProgressStyle::kAuto;
   options.command_line = "bench analyze " + opt.recording + " --grasp " + opt.grasp;
   const RunResult result = RunExperiment(plan, BuiltinMethods(), scenes, spec.database, options);
+  std::cerr << "computed " << result.outcome.cells_computed << " cells, "
+            << result.outcome.cells_skipped << " already stored -> " << spec.database << '\n';
   if (opt.format != "none") {
     ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
     ReportOptions report;

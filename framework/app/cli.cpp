@@ -26,6 +26,7 @@ int RunCli(int argc, char** argv) {
   AddMergeCommand(app, state);
   AddTimingCommand(app, state);
   AddAnalyzeCommand(app, state);
+  AddExportCommand(app, state);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

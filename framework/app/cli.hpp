@@ -33,5 +33,7 @@ void AddMergeCommand(CLI::App& app, CliState& state);
 void AddTimingCommand(CLI::App& app, CliState& state);
 /// `bench analyze RECORDING.csv --grasp DESCRIPTION.toml …` (recorded sensor data).
 void AddAnalyzeCommand(CLI::App& app, CliState& state);
+/// `bench export-recording --scene ID --out REC.csv --grasp-out GRASP.toml …`.
+void AddExportCommand(CLI::App& app, CliState& state);
 
 }  // namespace wb

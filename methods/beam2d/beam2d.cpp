@@ -306,16 +306,21 @@ void Beam2dMethod::DoDecompose(const Problem& p, Decomposition* out) {
   const double force = std::max(p.h.col(0).head<3>().norm(), p.h.col(1).head<3>().norm());
   const double torque =
       std::max(p.h.col(0).tail<3>().norm(), p.h.col(1).tail<3>().norm()) + lever * force;
+  const bool keep_out_of_plane = params_.out_of_plane == "keep";
   bool planar = true;
   for (Eigen::Index i = 0; i < 2; ++i) {
-    planar = planar && std::abs(p.r(2, i)) <= kPlanarTol * lever &&
-             std::abs(p.h(2, i)) <= kPlanarTol * force &&
+    planar = planar && std::abs(p.r(2, i)) <= kPlanarTol * lever;
+    if (keep_out_of_plane) continue;
+    planar = planar && std::abs(p.h(2, i)) <= kPlanarTol * force &&
              std::abs(p.h(3, i)) <= kPlanarTol * torque &&
              std::abs(p.h(4, i)) <= kPlanarTol * torque;
   }
   if (!planar) {
     out->message.assign(
-        "beam2d needs a planar problem: r_z = 0, f_z = 0 and t_x = t_y = 0 for both effectors");
+        keep_out_of_plane
+            ? "beam2d needs the effectors in the x/y-plane (r_z = 0)"
+            : "beam2d needs a planar problem: r_z = 0, f_z = 0 and t_x = t_y = 0 for both "
+              "effectors (out_of_plane=keep projects recordings into the plane)");
     out->status = Status::kNotApplicable;
     return;
   }
@@ -335,6 +340,12 @@ void Beam2dMethod::DoDecompose(const Problem& p, Decomposition* out) {
   for (int i = 0; i < 2; ++i) {
     out->h_M.col(i).head<2>() = sol.f_M[i];
     out->h_M(5, i) = sol.t_M[i];
+    if (keep_out_of_plane) {
+      // Deviation (Donner2018 Sec. VI projects into the plane): f_z, t_x, t_y unanalysed.
+      out->h_M(2, i) = p.h(2, i);
+      out->h_M(3, i) = p.h(3, i);
+      out->h_M(4, i) = p.h(4, i);
+    }
   }
   last_cases_ = sol.cases;
 }

@@ -96,15 +96,27 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in);
 /// Analytic planar two-effector decomposition (pTtTC). O(1), allocation-free.
 class Beam2dMethod final : public Method {
  public:
-  /// No parameters: pTtTC is the s = 0, w → 1 solution.
+  /// pTtTC is the s = 0, w → 1 solution; the only choice is what to do with out-of-plane parts.
   struct Params {
-    /// Lists no fields.
-    void Visit(ParamVisitor&) {}
+    /// "reject": a problem with f_z, t_x or t_y beyond the planarity tolerance is not
+    /// applicable. "keep": the problem is projected into the plane as Donner2018 Sec. VI does
+    /// for its recordings — the in-plane part is decomposed, the out-of-plane part (f_z, t_x,
+    /// t_y, a subproblem of its own when r_z = 0) is left in h_M unanalysed, with no internal
+    /// part, so G h_M = G h still holds.
+    std::string out_of_plane = "reject";
+    /// Lists the fields.
+    void Visit(ParamVisitor& v) {
+      v.Choice("out_of_plane", &out_of_plane,
+               "reject problems with out-of-plane components, or keep them in h_M unanalysed",
+               "reject|keep");
+    }
   };
   /// Static info for the catalogue.
   static MethodInfo StaticInfo();
   /// Creates the method.
-  explicit Beam2dMethod(const Params&) : Method(StaticInfo()) {}
+  explicit Beam2dMethod(const Params& params) : Method(StaticInfo()), params_(params) {}
+  /// Lists the parameters.
+  void VisitParams(ParamVisitor& v) override { params_.Visit(v); }
 
   /// Cases of the last successful Decompose (for tests and coverage).
   const Beam2dCases& last_cases() const { return last_cases_; }
@@ -113,6 +125,7 @@ class Beam2dMethod final : public Method {
   void DoDecompose(const Problem& p, Decomposition* out) override;
 
  private:
+  Params params_;
   Beam2dCases last_cases_;
 };
 

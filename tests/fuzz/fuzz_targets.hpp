@@ -1,0 +1,27 @@
+#pragma once
+/// \file
+/// Fuzz targets for the three parsers (issue "Reliability"): each takes arbitrary bytes, must
+/// either reject them with InputError or accept them, and must never crash, hang or return a
+/// decomposition marked ok that breaks its invariants. The same functions run under libFuzzer
+/// (scripts/fuzz.sh) and, over the kept corpus and crash reproducers, as regression tests.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace wb::fuzz {
+
+/// `bench decompose` JSON Lines: parses one line; when it parses, runs every fast method of the
+/// catalogue on it and checks the invariants of every ok result.
+int DecomposeJson(const std::uint8_t* data, std::size_t size);
+
+/// `bench analyze` recordings: parses a CSV and processes it against a fixed two-sensor grasp.
+int RecordingCsv(const std::uint8_t* data, std::size_t size);
+
+/// `bench analyze` grasp descriptions (TOML).
+int GraspDescription(const std::uint8_t* data, std::size_t size);
+
+/// `bench run` experiment files (TOML): parses, validates and plans against the built-in
+/// catalogues (no simulation runs).
+int ExperimentToml(const std::uint8_t* data, std::size_t size);
+
+}  // namespace wb::fuzz
