@@ -5,6 +5,7 @@
 
 #include "framework/app/cli.hpp"
 #include "framework/catalog.hpp"
+#include "framework/scene.hpp"
 
 namespace wb {
 
@@ -35,7 +36,25 @@ void AddListCommand(CLI::App& app, CliState& state) {
         }
       }
     } else {
-      std::cout << "(no scenes in this build)\n";
+      for (const auto& sc : BuiltinScenes()) {
+        std::cout << sc.info.id << "  " << sc.info.display_name << "  [" << sc.info.citation
+                  << "]";
+        if (!sc.info.scenarios.empty()) {
+          std::cout << "  scenarios:";
+          for (const auto& s : sc.info.scenarios) std::cout << ' ' << s;
+        }
+        std::cout << '\n';
+        if (!*verbose) continue;
+        std::cout << "    " << sc.info.summary << '\n';
+        std::cout << "    truth: " << sc.info.truth << '\n';
+        for (const auto& p : sc.describe()) {
+          std::cout << "    --set scenes[0].params." << p.name << "=" << p.default_value << "  ("
+                    << p.type;
+          if (!p.unit.empty()) std::cout << ", " << p.unit;
+          if (!p.range.empty()) std::cout << ", " << p.range;
+          std::cout << ")  " << p.doc << '\n';
+        }
+      }
     }
     state.exit_code = 0;
   });
