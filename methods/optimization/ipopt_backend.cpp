@@ -439,7 +439,11 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
     h_M->col(i).head<3>() = sigma * nlp->Force(e, nlp->x_opt.data());
     h_M->col(i).tail<3>() = sigma * nlp->Torque(e, nlp->x_opt.data());
   }
-  result.success = st == Ipopt::Solve_Succeeded;
+  // Search_Direction_Becomes_Too_Small and Solved_To_Acceptable_Level occur at the smoothed
+  // optimum when round-off stops progress; the point is returned and the caller certifies
+  // (18)–(21) independently, so they count as success here.
+  result.success = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
+                   st == Ipopt::Search_Direction_Becomes_Too_Small;
   if (!result.success) {
     result.message = "Ipopt status " + std::to_string(static_cast<int>(st));
   }

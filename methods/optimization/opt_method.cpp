@@ -25,6 +25,9 @@ void OptMethod::Params::Visit(ParamVisitor& v) {
   v.Real("warm_blend", &warm_blend,
          "ipm warm start: weight of the cold start point blended with the previous solution", "",
          0.0, 1.0);
+  v.Real("warm_margin", &warm_margin,
+         "ipm warm start: depth by which s and z are moved into their cones (scaled units)", "",
+         0.0, 1.0);
   v.Real("ipopt_smoothing", &ipopt_smoothing,
          "ipopt: epsilon of sqrt(|y|^2 + eps^2), relative to the largest applied norm", "", 0.0,
          1e-2);
@@ -96,6 +99,7 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
     settings.feasibility_tolerance = params_.feasibility_tolerance;
     settings.gap_tolerance = params_.gap_tolerance;
     settings.warm_blend = params_.warm_blend;
+    settings.warm_margin = params_.warm_margin;
     const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
     out->iterations = res.iterations;
     out->primal_residual = res.primal_residual;

@@ -9,9 +9,6 @@
 
 #include "framework/core/skew.hpp"
 
-#ifdef WB_IPM_TRACE
-#include <cstdio>
-#endif
 
 namespace wb {
 namespace {
@@ -51,6 +48,23 @@ inline Vector4 JordanSolve(const Vector4& lambda, const Vector4& v) {
 }
 // Distance of x outside the cone along e: inf{α : x + α e ∈ Q} (negative inside).
 inline double ConeShift(const Vector4& x) { return x.tail<3>().norm() - x(0); }
+
+// True when every column y_i of `v` (3 × n) is a nonnegative multiple of d = Σ y_i/‖Σ y_i‖ up
+// to a perpendicular component of kZeroNorm σ, and Σ y_i ≠ 0 relative to σ.
+bool SumCollapses(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& v,
+                  double sigma) {
+  const Vector3d total = v.rowwise().sum();
+  const double tn = total.norm();
+  if (!(tn > kZeroNorm * sigma)) return false;
+  const Vector3d d = total / tn;
+  for (Eigen::Index i = 0; i < v.cols(); ++i) {
+    const Vector3d y = v.col(i);
+    const double along = d.dot(y);
+    if ((y - along * d).norm() > kZeroNorm * sigma) return false;
+    if (along < -kZeroNorm * sigma) return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -94,6 +108,16 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   Matrix6d r_factor = Matrix6d::Zero();
   h_norm_ = 1.0;
   c_norm_ = 0.0;
+  // Collapsed force and torque sums. The first three rows of (18) are Σ f_M,i = f_o, and on
+  // ball (19) d·f_M,i ≤ (d·f_i + ‖f_i‖)/2 for any unit d, with equality only at f_M,i = f_i
+  // when f_i is a nonnegative multiple of d. So when every applied force is a nonnegative
+  // multiple of d = f_o/‖f_o‖ (up to a component of kZeroNorm σ), f_M,i = f_i is the only
+  // feasible choice and the feasible set has an empty interior in those variables; they are
+  // fixed instead of handing the solver cones that touch the equalities only at their
+  // boundary. Likewise for the torques once the forces are fixed (rows 4–6 of (18) reduce to
+  // Σ t_M,i = Σ t_i and (21) is the same ball). [Donner2018 eq. 18, 19, 21]
+  const bool forces_collapsed = SumCollapses(h.topRows<3>(), sigma);
+  const bool torques_collapsed = forces_collapsed && SumCollapses(h.bottomRows<3>(), sigma);
   for (Eigen::Index i = 0; i < n_; ++i) {
     Block& bl = blocks_[static_cast<size_t>(i)];
     const Vector3d ri = r.col(i);
@@ -102,10 +126,17 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     const double rn = ri.norm();
     const Vector3d rhat = rn > 0.0 ? Vector3d(ri / rn) : Vector3d::Zero();
     const Vector3d bhat = rhat.cross(a);
-    const bool f_fixed = a.norm() <= kZeroNorm;                          // (19) is f_M,i = 0
-    const bool line = !f_fixed && rn > 0.0 && bhat.norm() <= kZeroNorm;  // (20) is S f_M,i = 0
-    const bool t_fixed = c.norm() <= kZeroNorm;                          // (21) is t_M,i = 0
+    // (19) is the point f_M,i = f_i.
+    const bool f_fixed = a.norm() <= kZeroNorm || forces_collapsed;
+    // (20) is S(r_i) f_M,i = S(r_i) f_i: f_M,i = f_⊥ + r̂ z with f_⊥ = f_i − r̂ r̂ᵀ f_i.
+    const bool line = !f_fixed && rn > 0.0 && bhat.norm() <= kZeroNorm;
+    // (21) is the point t_M,i = t_i.
+    const bool t_fixed = c.norm() <= kZeroNorm || torques_collapsed;
     const bool has_b2 = !f_fixed && !line && rn > 0.0;
+    // Fixed parts: f_M,i = off_f + B_f z_f, t_M,i = off_t + B_t t. Keeping the applied value
+    // (rather than 0) for a point ball keeps (18) exact and every ball satisfied exactly.
+    bl.off_f = f_fixed ? a : (line ? Vector3d(a - rhat * rhat.dot(a)) : Vector3d::Zero());
+    bl.off_t = t_fixed ? c : Vector3d::Zero();
 
     bl.basis_f.setZero();
     if (!f_fixed) {
@@ -127,15 +158,16 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     for (auto& g : bl.g_f) g.setZero();
     for (auto& g : bl.g_t) g.setZero();
     for (auto& hc : bl.h_cone) hc.setZero();
-    // K1: s = (u₁, f_M) = h − G v_f with h = 0.
+    // K1: s = (u₁, f_M) = h − G v_f with h = (0, off_f).
     bl.g_f[0](0, 3) = -1.0;
     bl.g_f[0].block<3, 3>(1, 0) = -bl.basis_f;
+    bl.h_cone[0].tail<3>() = bl.off_f;
     // K2: s = (u₂, S(r̂) f_M).
     bl.g_f[1](0, 4) = -1.0;
     bl.g_f[1].block<3, 3>(1, 0) = -s_rhat_b;
     // B1: s = (‖f‖/2, f/2 − f_M) [Donner2018 eq. 19].
     bl.g_f[2].block<3, 3>(1, 0) = bl.basis_f;
-    bl.h_cone[2] << 0.5 * a.norm(), 0.5 * a;
+    bl.h_cone[2] << 0.5 * a.norm(), 0.5 * a - bl.off_f;
     // B2: s = (‖S(r̂) f‖/2, S(r̂) f/2 − S(r̂) f_M) [Donner2018 eq. 20 divided by ‖r_i‖].
     bl.g_f[3].block<3, 3>(1, 0) = s_rhat_b;
     bl.h_cone[3] << 0.5 * bhat.norm(), 0.5 * bhat;
@@ -187,10 +219,10 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.a_f.block<3, 3>(3, 0) = Skew(ri) * bl.basis_f;
     bl.a_t.block<3, 3>(3, 0) = bl.basis_t;
     // Right-hand side G h of the restricted data (feasible by h_M = projected h).
-    const Vector3d a_proj = bl.basis_f * (bl.basis_f.transpose() * a);
-    const Vector3d c_proj = bl.basis_t * c;
-    b_raw.head<3>() += a_proj;
-    b_raw.tail<3>() += ri.cross(a_proj) + c_proj;
+    const Vector3d a_free = a - bl.off_f;
+    const Vector3d c_free = c - bl.off_t;
+    b_raw.head<3>() += a_free;
+    b_raw.tail<3>() += ri.cross(a_free) + c_free;
 
     // Incremental QR of Aᵀ: [R; A_iᵀ] = Q [R'; 0].
     Eigen::Matrix<double, 15, 6> stack;
@@ -421,9 +453,6 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
         if (bl.present[k]) e2 += ApplyWInv(bl.beta[k], bl.v[k], bl.ez[k]).squaredNorm();
       }
     }
-#ifdef WB_IPM_TRACE
-    std::fprintf(stderr, "   refine %d residual %.3e\n", step, std::sqrt(e2));
-#endif
     // Stop when converged to round-off or no longer contracting; allow up to three extra
     // passes beyond the requested number while it still contracts.
     if (e2 <= 1e-30 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2) ||
@@ -528,12 +557,16 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
 SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
   SocpResult best;
   best.status = SocpStatus::kNumericalError;
+  best.primal_residual = best.dual_residual = best.duality_gap =
+      std::numeric_limits<double>::infinity();
   double best_merit = std::numeric_limits<double>::infinity();
+  bool best_acceptable = false;
   // On a stall, falls back to the best iterate when it is acceptable.
   auto finish = [&](SocpResult res) {
     if (res.status == SocpStatus::kOptimal) return res;
-    const double f = settings.acceptable_factor;
-    if (best_merit <= f) {
+    if (best.primal_residual <= settings.acceptable_feasibility &&
+        best.dual_residual <= settings.acceptable_feasibility &&
+        best.duality_gap <= settings.acceptable_gap) {
       y_ = best_y_;
       for (Block& bl : blocks_) {
         bl.x_f = bl.best_x_f;
@@ -559,10 +592,6 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
     res.dual_residual = dres;
     res.duality_gap = std::max(gap, std::abs(pcost - dcost)) / std::max(1.0, std::abs(pcost));
     res.cost = pcost;
-#ifdef WB_IPM_TRACE
-    std::fprintf(stderr, "it %2d pres %.3e dres %.3e gap %.3e pcost %.10g dcost %.10g\n", it, pres,
-                 dres, res.duality_gap, pcost, dcost);
-#endif
     if (!std::isfinite(pres) || !std::isfinite(dres) || !std::isfinite(res.duality_gap)) {
       res.status = SocpStatus::kNumericalError;
       return finish(res);
@@ -572,10 +601,16 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
       res.status = SocpStatus::kOptimal;
       return res;
     }
+    // The best iterate: acceptable ones (see SocpIpmSettings) rank before all others, then
+    // by the largest ratio to the targets.
+    const bool acceptable = pres <= settings.acceptable_feasibility &&
+                            dres <= settings.acceptable_feasibility &&
+                            res.duality_gap <= settings.acceptable_gap;
     const double merit = std::max({pres / settings.feasibility_tolerance,
                                    dres / settings.feasibility_tolerance,
                                    res.duality_gap / settings.gap_tolerance});
-    if (merit < best_merit) {
+    if ((acceptable && !best_acceptable) || (acceptable == best_acceptable && merit < best_merit)) {
+      best_acceptable = acceptable;
       best_merit = merit;
       best = res;
       best_y_ = y_;
@@ -681,13 +716,11 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
   for (Eigen::Index i = 0; i < n_; ++i) {
     const Block& bl = blocks_[static_cast<size_t>(i)];
     if (trivial) {
-      // The unique feasible point: the applied wrench restricted to the free subspace.
-      const Vector3d f = h.col(i).head<3>();
-      h_M->col(i).head<3>() = bl.basis_f * (bl.basis_f.transpose() * f);
-      h_M->col(i).tail<3>() = bl.basis_t * h.col(i).tail<3>();
+      // The unique feasible point: h itself (its free parts are fixed by (18)).
+      h_M->col(i) = h.col(i);
     } else {
-      h_M->col(i).head<3>() = scale_ * (bl.basis_f * bl.x_f.head<3>());
-      h_M->col(i).tail<3>() = scale_ * (bl.basis_t * bl.x_t.head<3>());
+      h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.basis_f * bl.x_f.head<3>());
+      h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.basis_t * bl.x_t.head<3>());
     }
   }
 }
@@ -725,16 +758,30 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
   }
   int iterations = 0;
   if (use_warm) {
-    // Previous solution (rescaled to this σ) blended with this problem's cold start point.
+    // Previous solution (rescaled to this σ) blended with this problem's cold start point;
+    // the slacks are recomputed from the new data (s = h − G x, so the cone rows of the
+    // primal residual vanish) and s and z are moved a margin τ into their cones along e. The
+    // previous optimum is strictly complementary but sits on the cone boundaries (s ∘ z ≈ 0
+    // with one factor ≈ 0); the margin re-centres each pair at μ ≈ τ ‖·‖, far below the cold
+    // start's μ ≈ 1, so the run starts well centred close to the new optimum.
     const double theta = settings.warm_blend;
+    const double tau = settings.warm_margin;
     const double rescale = prev_scale_ / scale_;
     y_ = (1.0 - theta) * (untransform_ * prev_y_) + theta * y0_;
     for (Block& bl : blocks_) {
       bl.x_f = (1.0 - theta) * rescale * bl.prev_x_f + theta * bl.x_f0;
       bl.x_t = (1.0 - theta) * rescale * bl.prev_x_t + theta * bl.x_t0;
       for (int k = 0; k < kCones; ++k) {
-        bl.s[k] = (1.0 - theta) * rescale * bl.prev_s[k] + theta * bl.s0[k];
+        if (!bl.present[k]) {
+          bl.s[k].setZero();
+          bl.z[k].setZero();
+          continue;
+        }
+        const Vector4 gx = k < 4 ? Vector4(bl.g_f[k] * bl.x_f) : Vector4(bl.g_t[k - 4] * bl.x_t);
+        bl.s[k] = bl.h_cone[k] - gx;
         bl.z[k] = (1.0 - theta) * bl.prev_z[k] + theta * bl.z0[k];
+        bl.s[k](0) += std::max(0.0, tau + ConeShift(bl.s[k]));
+        bl.z[k](0) += std::max(0.0, tau + ConeShift(bl.z[k]));
       }
     }
     res = Run(settings);

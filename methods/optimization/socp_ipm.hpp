@@ -39,12 +39,17 @@ struct SocpIpmSettings {
   double w = 0.5;                     ///< force/torque weighting in [0, 1) [Donner2018 eq. 17]
   int max_iterations = 60;            ///< iteration limit of one (cold or warm) run
   double feasibility_tolerance = 1e-10;  ///< relative primal and dual residual at exit
-  double gap_tolerance = 1e-10;          ///< relative duality gap at exit
+  double gap_tolerance = 1e-13;          ///< relative duality gap at exit
   int refinement_steps = 2;              ///< iterative-refinement passes per KKT solve
-  double warm_blend = 0.1;  ///< weight of the cold start point in a warm start (0: previous only)
+  double warm_blend = 0.0;  ///< weight of the cold start point in a warm start (0: previous only)
+  /// Depth (scaled units) by which a warm start moves s and z into their cones.
+  double warm_margin = 1e-3;
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
-  /// accepted if its residuals and gap are within this factor of the tolerances.
-  double acceptable_factor = 100.0;
+  /// accepted if its residuals and gap are within these. The gap target is far below them
+  /// because at a non-strictly complementary optimum (an active ball whose multiplier is zero,
+  /// e.g. [Erhart2015 eq. 24] plus a squeeze) the distance to the optimum is O(√gap).
+  double acceptable_feasibility = 1e-8;
+  double acceptable_gap = 1e-8;
 };
 
 /// Outcome of one solve.
@@ -98,6 +103,8 @@ class SocpIpm {
     // Problem data.
     Matrix3d basis_f;        // B_f
     Matrix3d basis_t;        // B_t (I or 0)
+    Vector3d off_f;          // fixed part of f_M,i (scaled): f_M,i = off_f + B_f z_f
+    Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
     Matrix45 g_f[4];         // G of K1, K2, B1, B2 on v_f
     Eigen::Matrix4d g_t[2];  // G of K3, B3 on v_t
     Vector4 h_cone[kCones];  // h of each cone

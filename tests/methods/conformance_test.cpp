@@ -94,8 +94,12 @@ TEST_P(ConformanceTest, EffectorPermutation) {
     if (dp.status != Status::kOk) continue;
     Wrenches expected(6, p.n());
     for (size_t k = 0; k < perm.size(); ++k) expected.col(static_cast<Eigen::Index>(k)) = dp.h_M.col(perm[k]);
-    // Sums are accumulated in another order: a few ulps of the wrench scale.
-    EXPECT_LT(testing::RelativeDifference(dq.h_M, expected, testing::WrenchScale(p)), 1e-9)
+    // Sums are accumulated in another order: a few ulps of the wrench scale. An iterative
+    // method stops at its certified tolerance instead (opt: duality gap ≤ 1e-8 relative
+    // accepted); at a non-strictly complementary optimum the iterate is O(√gap) from it, so
+    // 1e-6 as in the rotation test.
+    const double perm_tol = method->info().capabilities.iterative ? 1e-6 : 1e-9;
+    EXPECT_LT(testing::RelativeDifference(dq.h_M, expected, testing::WrenchScale(p)), perm_tol)
         << GetParam() << " on " << name;
   }
 }
