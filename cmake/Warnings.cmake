@@ -2,8 +2,9 @@
 add_library(wb_options INTERFACE)
 target_compile_options(wb_options INTERFACE -Wall -Wextra -Wpedantic -Wconversion
                        -Wno-sign-conversion -Wshadow -Wnon-virtual-dtor
-                       # GCC 12 reports false -Wrestrict positives inside std::string (GCC PR 105329).
-                       -Wno-restrict)
+                       # GCC 12 reports false -Wrestrict positives inside std::string (GCC PR 105329);
+                       # clang has no such warning.
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(WB_WERROR)
   target_compile_options(wb_options INTERFACE -Werror)
 endif()
