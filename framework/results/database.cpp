@@ -234,6 +234,38 @@ std::string ParamsJson(const std::map<std::string, std::string>& params) {
   return out + "}";
 }
 
+/// How to fix an SQLite error that comes from the environment (disk, permissions, locks), or ""
+/// when `code` is a programming or query error.
+std::string EnvironmentHint(int code) {
+  switch (code & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+      return "the disk may be full or a file size limit reached: free space or pass --db PATH "
+             "on another file system, then run the same command again; committed cells are kept";
+    case SQLITE_READONLY:
+    case SQLITE_PERM:
+    case SQLITE_CANTOPEN:
+      return "the database file or its directory is not writable: fix the permissions or pass "
+             "--db PATH";
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      return "another process held the database longer than the busy timeout; run the same "
+             "command again";
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return "the file is damaged or not a WrenchBench database; use a new --db file";
+    default:
+      return "";
+  }
+}
+
+/// "SQLite (FILE): message" for connection `db`.
+std::string SqliteMessage(sqlite3* db, const std::string& message) {
+  const char* file = sqlite3_db_filename(db, "main");
+  return std::string("SQLite (") + (file != nullptr && *file != '\0' ? file : ":memory:") +
+         "): " + message;
+}
+
 /// A prepared statement, finalised on destruction.
 class Statement {
  public:
@@ -281,7 +313,9 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw InputError(std::string("SQLite: ") + sqlite3_errmsg(db_), {}, sqlite3_sql(stmt_));
+    const std::string hint = EnvironmentHint(rc);
+    throw InputError(SqliteMessage(db_, sqlite3_errmsg(db_)), {},
+                     hint.empty() ? std::string(sqlite3_sql(stmt_)) : hint);
   }
   /// Steps to completion and resets for reuse.
   void Run() {
@@ -345,10 +379,12 @@ struct ResultsDb::Impl {
 
   void Exec(const char* sql) {
     char* error = nullptr;
-    if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &error);
+    if (rc != SQLITE_OK) {
       const std::string message = error != nullptr ? error : sqlite3_errmsg(db);
       sqlite3_free(error);
-      throw InputError("SQLite (" + path + "): " + message, {}, {});
+      throw InputError("SQLite (" + path + "): " + message, {},
+                       EnvironmentHint(sqlite3_extended_errcode(db)));
     }
   }
 
@@ -438,6 +474,12 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     throw InputError("cannot open the results database '" + path + "': " + message, {},
                      impl_->read_only ? "run `bench run FILE.toml` first, or pass --db PATH"
                                       : "check that the directory exists and is writable");
+  }
+  // A file the process may not write opens read-only without an error; say so before the
+  // first write fails.
+  if (!impl_->read_only && sqlite3_db_readonly(impl_->db, "main") == 1) {
+    throw InputError("the results database '" + path + "' is read-only", {},
+                     EnvironmentHint(SQLITE_READONLY));
   }
   sqlite3_busy_timeout(impl_->db, 60000);
   impl_->Exec("PRAGMA foreign_keys = ON");
