@@ -29,6 +29,6 @@ for target in decompose_json recording_csv grasp_description experiment_toml; do
   fi
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "build/fuzz/${target}.log" || true
   # Keep the corpus small: merge only inputs that add coverage.
-  "$exe" -merge=1 "$corpus" "$work" 2>/dev/null >/dev/null || true
+  "$exe" -merge=1 -artifact_prefix="${crashes}/" "$corpus" "$work" 2>/dev/null >/dev/null || true
 done
 exit $status

@@ -69,17 +69,27 @@ TEST(Beam2dVersusOpt, EqualsOptNearWEqualOneOnEveryCase) {
     // Lexicographic objectives [Donner2018 eq. 17 as w → 1]: Σ|t_M,i| first, then Σ‖f_M,i‖.
     const double t_beam = SumTorqueNorms(d_beam.h_M), t_opt = SumTorqueNorms(d_opt.h_M);
     const double f_beam = SumForceNorms(d_beam.h_M), f_opt = SumForceNorms(d_opt.h_M);
-    // beam2d is never worse than opt at opt's own objective J(s = 0, w = 0.999999) (beam2d is the
-    // w → 1 limit, which differs from the w = 0.999999 optimum by O(1 − w) in J's units; 1e-9 of
-    // the scale covers that and opt's 1e-8 certificate slack on (18)–(21) times 1 − w).
-    const CostWeights weights{0, 0.999999};
+    // With T = Σ|t_M,i|, F = Σ‖f_M,i‖ and J_w = w T + (1 − w) F [Donner2018 eq. 17, s = 0]:
+    // beam2d minimises T, then F (the w → 1 limit), so T_beam ≤ T_opt, and for opt's optimum
+    // J_w(beam) − J_w(opt) = w (T_b − T_o) + (1 − w)(F_b − F_o) ≤ (1 − w) F_max, with
+    // F_max = Σ‖f_i‖ bounding any plausible F (ball (19)). Conversely opt is certified only to
+    // its gap (1e-8 of the scale), which in F weighs 1/(1 − w): F is determined by opt only to
+    // 1e-8 · scale / (1 − w) = 1e-2 · scale. These are the bounds asserted; equality of h_M to
+    // 1e-6 is counted and printed (it fails where the torque/force trade-off is flat).
+    const double w = 0.999999;
+    const CostWeights weights{0, w};
     const double j_beam = Cost(p.r, d_beam.h_M, weights);
     const double j_opt = Cost(p.r, d_opt.h_M, weights);
-    EXPECT_LE(j_beam, j_opt + 1e-9 * scale);
-    // Torque objective to 1e-6 of the scale; force objective to 1e-4: in J it weighs 1 − w =
-    // 1e-6, so opt's relative gap tolerance leaves it loose by up to ~3e-5 N (measured).
-    EXPECT_NEAR(t_beam, t_opt, 1e-6 * scale);
-    EXPECT_NEAR(f_beam, f_opt, 1e-4 * scale);
+    double f_max = 0.0;
+    for (Eigen::Index i = 0; i < p.n(); ++i) f_max += p.h.col(i).head<3>().norm();
+    const double certificate = 1e-8 * scale;
+    EXPECT_LE(j_beam, j_opt + (1 - w) * f_max + certificate);
+    EXPECT_GE(j_beam, j_opt - certificate) << "opt must not be beaten beyond its certificate";
+    // T_beam ≤ T_opt, to the 1e-6 of the scale (opt's balls hold only to its
+    // certificate, which lets its torques dip below the exact minimum by ~1e-6 here).
+    EXPECT_LE(t_beam, t_opt + 1e-6 * scale);
+    EXPECT_LE(t_opt - t_beam, (1 - w) / w * f_max + certificate / w);
+    EXPECT_NEAR(f_beam, f_opt, certificate / (1 - w));
     // h_M itself: manipulation forces are unique in every case; torques unless shared (then
     // only t_M,1 + t_M,2 is).
     const double df = (d_beam.h_M.topRows<3>() - d_opt.h_M.topRows<3>()).cwiseAbs().maxCoeff();
@@ -95,10 +105,8 @@ TEST(Beam2dVersusOpt, EqualsOptNearWEqualOneOnEveryCase) {
     within += rel <= 1e-6 ? 1 : 0;
     if (rel > 1e-6) {
       ++outside_by_case[static_cast<size_t>(c.force)];
-      // Outside 1e-6 only where opt's force objective is above beam2d's: the force term weighs
-      // 1 − w = 1e-6 in J, so opt's duality-gap tolerance leaves f_M loose along the flat
-      // direction of Σ‖f_M,i‖ on the line of optimal torque (see the report).
-      EXPECT_GE(j_opt, j_beam - 1e-12 * scale) << "h_M differs without opt being worse";
+      // Outside 1e-6: the force term weighs 1 − w = 1e-6 in J, so along the flat direction of
+      // the torque/force trade-off opt's answer is determined only to the bounds above.
     }
     EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d_beam));
   }
