@@ -74,11 +74,12 @@ struct RecordingParams {
   }
 };
 
-/// RecordingScene with the parameter list the runner records.
+/// The scene `recording`: replays a processed recording; its parameters (files, hashes) are
+/// what the runner records and keys the cells by.
 class AnalyzedRecordingScene final : public Scene {
  public:
   AnalyzedRecordingScene(std::shared_ptr<const ProcessedRecording> recording, RecordingParams params)
-      : Scene(RecordingScene::StaticInfo()), recording_(std::move(recording)), params_(std::move(params)) {}
+      : Scene(RecordingSceneInfo()), recording_(std::move(recording)), params_(std::move(params)) {}
   std::string scenario() const override {
     return std::filesystem::path(params_.file).filename().string();
   }
@@ -144,7 +145,7 @@ int RunAnalyze(const AnalyzeOptions& opt) {
 
   SceneCatalog scenes = BuiltinScenes();
   SceneEntry entry;
-  entry.info = RecordingScene::StaticInfo();
+  entry.info = RecordingSceneInfo();
   entry.describe = [] {
     RecordingParams p;
     return DescribeParams([&p](ParamVisitor& v) { p.Visit(v); });

@@ -427,10 +427,7 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
   return out;
 }
 
-RecordingScene::RecordingScene(ProcessedRecording recording, std::string name)
-    : Scene(StaticInfo()), recording_(std::move(recording)), name_(std::move(name)) {}
-
-SceneInfo RecordingScene::StaticInfo() {
+SceneInfo RecordingSceneInfo() {
   SceneInfo info;
   info.id = "recording";
   info.display_name = "Recorded sensor data";
@@ -438,15 +435,6 @@ SceneInfo RecordingScene::StaticInfo() {
   info.summary = "force/torque sensors and motion capture, transformed into the object frame";
   info.truth = "truth columns of the recording where present, else none";
   return info;
-}
-
-std::int64_t RecordingScene::Record(std::uint64_t /*seed*/, const SampleSink& sink) {
-  std::int64_t count = 0;
-  for (const auto& s : recording_.samples) {
-    ++count;
-    if (!sink(s)) break;
-  }
-  return count;
 }
 
 }  // namespace wb

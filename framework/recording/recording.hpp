@@ -78,21 +78,8 @@ struct ProcessedRecording {
 /// non-unit quaternions (|‖q‖ − 1| > 1e-3), too few motion samples, non-uniform motion rate.
 ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescription& desc);
 
-/// A scene that replays a processed recording (so the runner treats recordings like scenes).
-class RecordingScene final : public Scene {
- public:
-  /// Wraps `recording`; `name` is the scenario name (the recording's file name).
-  RecordingScene(ProcessedRecording recording, std::string name);
-  /// The recording's file name.
-  std::string scenario() const override { return name_; }
-  /// Streams the samples; the seed is ignored (a recording is what it is).
-  std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-  /// Static info.
-  static SceneInfo StaticInfo();
-
- private:
-  ProcessedRecording recording_;
-  std::string name_;
-};
+/// Static info of the scene `recording` under which `bench analyze` runs a recording (the
+/// scene itself, with the files' names and hashes as parameters, lives in analyze_command.cpp).
+SceneInfo RecordingSceneInfo();
 
 }  // namespace wb
