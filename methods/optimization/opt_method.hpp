@@ -37,7 +37,7 @@ class OptMethod final : public Method {
     double feasibility_tolerance = 1e-10;  ///< ipm relative residual tolerance
     double gap_tolerance = 1e-13;          ///< ipm relative duality-gap tolerance
     double warm_blend = 0.0;               ///< ipm warm start: weight of the cold start point
-    double warm_margin = 1e-3;             ///< ipm warm start: depth of s, z in their cones
+    double warm_margin = 1e-5;             ///< ipm warm start: depth of s, z in their cones
     double ipopt_smoothing = 1e-9;         ///< ipopt: ε of √(‖y‖² + ε²), relative to the wrench scale
     double ipopt_tolerance = 1e-11;        ///< ipopt: tol, constr_viol_tol, dual_inf_tol, compl_inf_tol
     double certificate_tolerance = 1e-8;   ///< relative violation of (18)–(21) accepted as ok

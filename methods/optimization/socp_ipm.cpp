@@ -339,29 +339,28 @@ bool SocpIpm::Factor() {
       ht.noalias() += (2.0 * ib2) * g * g.transpose();
       ht -= ib2 * bl.c_t[k];
     }
-    bl.llt_f.compute(hf);
-    if (bl.llt_f.info() != Eigen::Success) {
+    if (!bl.llt_f.Compute(hf)) {
       hf.diagonal().array() += 1e-14 * hf.diagonal().maxCoeff();
-      bl.llt_f.compute(hf);
-      if (bl.llt_f.info() != Eigen::Success) return false;
+      if (!bl.llt_f.Compute(hf)) return false;
     }
-    bl.llt_t.compute(ht);
-    if (bl.llt_t.info() != Eigen::Success) {
+    if (!bl.llt_t.Compute(ht)) {
       ht.diagonal().array() += 1e-14 * ht.diagonal().maxCoeff();
-      bl.llt_t.compute(ht);
-      if (bl.llt_t.info() != Eigen::Success) return false;
+      if (!bl.llt_t.Compute(ht)) return false;
     }
-    bl.hinv_af = bl.llt_f.solve(bl.a_f.transpose());
-    bl.hinv_at = bl.llt_t.solve(bl.a_t.transpose());
-    schur_.noalias() += bl.a_f * bl.hinv_af;
-    schur_.noalias() += bl.a_t * bl.hinv_at;
+    // With Y = L⁻¹ Aᵀ: A H⁻¹ Aᵀ = Yᵀ Y and H⁻¹ Aᵀ = L⁻ᵀ Y.
+    bl.hinv_af = bl.a_f.transpose();
+    bl.llt_f.ForwardInPlace(bl.hinv_af);
+    schur_.noalias() += bl.hinv_af.transpose() * bl.hinv_af;
+    bl.llt_f.BackwardInPlace(bl.hinv_af);
+    bl.hinv_at = bl.a_t.transpose();
+    bl.llt_t.ForwardInPlace(bl.hinv_at);
+    schur_.noalias() += bl.hinv_at.transpose() * bl.hinv_at;
+    bl.llt_t.BackwardInPlace(bl.hinv_at);
   }
   schur_.diagonal() += row_mask_;
-  schur_llt_.compute(schur_);
-  if (schur_llt_.info() != Eigen::Success) {
+  if (!schur_llt_.Compute(schur_)) {
     schur_.diagonal().array() += 1e-14 * schur_.diagonal().maxCoeff();
-    schur_llt_.compute(schur_);
-    if (schur_llt_.info() != Eigen::Success) return false;
+    if (!schur_llt_.Compute(schur_)) return false;
   }
   return true;
 }
@@ -389,13 +388,13 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
     rt = rt.cwiseProduct(Vector4::Ones() - bl.mask_t);
     Vector5& xf = correction ? bl.cx_f : bl.dx_f;
     Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf = bl.llt_f.solve(rf);
-    xt = bl.llt_t.solve(rt);
+    xf = bl.llt_f.Solve(rf);
+    xt = bl.llt_t.Solve(rt);
     rhs.noalias() += bl.a_f * xf;
     rhs.noalias() += bl.a_t * xt;
   }
   rhs = rhs.cwiseProduct(Vector6d::Ones() - row_mask_);
-  *dy = schur_llt_.solve(rhs);
+  *dy = schur_llt_.Solve(rhs);
   for (Block& bl : blocks_) {
     Vector5& xf = correction ? bl.cx_f : bl.dx_f;
     Vector4& xt = correction ? bl.cx_t : bl.dx_t;
@@ -413,6 +412,7 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
 
 void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   SolveReduced(false, by, dy);
+  if (refinement_steps <= 0) return;
   double rhs2 = by.squaredNorm();
   for (const Block& bl : blocks_) {
     rhs2 += bl.bx_f.squaredNorm() + bl.bx_t.squaredNorm();
@@ -422,7 +422,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   }
   rhs2 = std::max(rhs2, 1e-300);
   double prev_e2 = 0.0;
-  for (int step = 0; step < refinement_steps + 3; ++step) {
+  for (int step = 0; step < refinement_steps; ++step) {
     // Residual of the unreduced system.
     Vector6d ey = by;
     for (Block& bl : blocks_) {
@@ -453,12 +453,8 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
         if (bl.present[k]) e2 += ApplyWInv(bl.beta[k], bl.v[k], bl.ez[k]).squaredNorm();
       }
     }
-    // Stop when converged to round-off or no longer contracting; allow up to three extra
-    // passes beyond the requested number while it still contracts.
-    if (e2 <= 1e-30 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2) ||
-        (step >= refinement_steps && e2 <= 1e-26 * rhs2)) {
-      break;
-    }
+    // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
+    if (e2 <= 1e-26 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2)) break;
     prev_e2 = e2;
     Vector6d cy;
     SolveReduced(true, ey, &cy);
@@ -623,6 +619,13 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
         }
       }
     }
+    // Round-off floor: once an acceptable iterate exists, a step that does not improve on it
+    // means the directions are dominated by rounding error (the KKT system grows
+    // ill-conditioned as s ∘ z → 0); further steps only degrade the iterate.
+    if (best_acceptable && merit > best_merit) {
+      res.status = SocpStatus::kMaxIterations;
+      return finish(res);
+    }
     if (it >= settings.max_iterations) {
       res.status = SocpStatus::kMaxIterations;
       return finish(res);
@@ -643,8 +646,9 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
         bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
       }
     }
+    // The affine direction only sets the centring parameter: no refinement.
     Vector6d dy;
-    SolveKkt(-r_y_, &dy, settings.refinement_steps);
+    SolveKkt(-r_y_, &dy, 0);
     double alpha = 1.0;
     for (Block& bl : blocks_) {
       for (int k = 0; k < kCones; ++k) {
@@ -746,7 +750,6 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     return res;
   }
 
-  ColdStartPoint();
   bool use_warm = warm && have_previous_;
   if (use_warm) {
     for (const Block& bl : blocks_) {
@@ -755,6 +758,13 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
         break;
       }
     }
+  }
+  // The cold start point costs one factorisation and two KKT solves: computed only when a
+  // run starts from it or blends it in.
+  bool have_cold_start = false;
+  if (!use_warm || settings.warm_blend > 0.0) {
+    ColdStartPoint();
+    have_cold_start = true;
   }
   int iterations = 0;
   if (use_warm) {
@@ -767,10 +777,25 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     const double theta = settings.warm_blend;
     const double tau = settings.warm_margin;
     const double rescale = prev_scale_ / scale_;
-    y_ = (1.0 - theta) * (untransform_ * prev_y_) + theta * y0_;
+    y_ = untransform_ * prev_y_;
+    if (theta > 0.0) y_ = (1.0 - theta) * y_ + theta * y0_;
+    // The previous x violates this problem's equalities A x = b only by the change of b (and
+    // of A); since the kept rows of A are orthonormal, x + Aᵀ(b − A x) satisfies them.
+    Vector6d eq_residual = b_;
     for (Block& bl : blocks_) {
-      bl.x_f = (1.0 - theta) * rescale * bl.prev_x_f + theta * bl.x_f0;
-      bl.x_t = (1.0 - theta) * rescale * bl.prev_x_t + theta * bl.x_t0;
+      bl.x_f = rescale * bl.prev_x_f;
+      bl.x_t = rescale * bl.prev_x_t;
+      if (theta > 0.0) {
+        bl.x_f = (1.0 - theta) * bl.x_f + theta * bl.x_f0;
+        bl.x_t = (1.0 - theta) * bl.x_t + theta * bl.x_t0;
+      }
+      eq_residual.noalias() -= bl.a_f * bl.x_f;
+      eq_residual.noalias() -= bl.a_t * bl.x_t;
+    }
+    eq_residual = eq_residual.cwiseProduct(Vector6d::Ones() - row_mask_);
+    for (Block& bl : blocks_) {
+      bl.x_f.noalias() += bl.a_f.transpose() * eq_residual;
+      bl.x_t.noalias() += bl.a_t.transpose() * eq_residual;
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) {
           bl.s[k].setZero();
@@ -779,16 +804,18 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
         }
         const Vector4 gx = k < 4 ? Vector4(bl.g_f[k] * bl.x_f) : Vector4(bl.g_t[k - 4] * bl.x_t);
         bl.s[k] = bl.h_cone[k] - gx;
-        bl.z[k] = (1.0 - theta) * bl.prev_z[k] + theta * bl.z0[k];
+        bl.z[k] = bl.prev_z[k];
+        if (theta > 0.0) bl.z[k] = (1.0 - theta) * bl.z[k] + theta * bl.z0[k];
         bl.s[k](0) += std::max(0.0, tau + ConeShift(bl.s[k]));
         bl.z[k](0) += std::max(0.0, tau + ConeShift(bl.z[k]));
       }
     }
     res = Run(settings);
-    iterations = res.iterations;
     res.warm_started = true;
   }
   if (!use_warm || res.status != SocpStatus::kOptimal) {
+    iterations = use_warm ? res.iterations : 0;  // the failed warm run's share
+    if (!have_cold_start) ColdStartPoint();
     y_ = y0_;
     for (Block& bl : blocks_) {
       bl.x_f = bl.x_f0;
@@ -800,8 +827,8 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     }
     res = Run(settings);
     res.warm_started = false;
+    res.iterations += iterations;
   }
-  res.iterations += iterations;
   WriteSolution(r, h, false, h_M);
   if (res.status == SocpStatus::kOptimal) {
     prev_scale_ = scale_;

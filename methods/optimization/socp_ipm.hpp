@@ -23,13 +23,16 @@
 /// `coneqp` (linear cost) — Nesterov–Todd scaling, Mehrotra predictor–corrector, least-squares
 /// cold start. Each Newton step eliminates ds and dz per cone, solves one 5 × 5 and one 4 × 4
 /// Cholesky system per effector and one 6 × 6 Schur system for the grasp multipliers: O(n) per
-/// iteration. Every linear solve is followed by iterative refinement on the unreduced KKT
-/// system. All storage is sized by `Prepare(n)`; `Solve` does not allocate.
+/// iteration. The corrector's solve is followed by iterative refinement on the unreduced KKT
+/// system (the affine predictor only sets the centring parameter and is not refined). A run
+/// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
+/// that does not improve on the best iterate (the round-off floor). All storage is sized by
+/// `Prepare(n)`; `Solve` does not allocate.
 
-#include <Eigen/Cholesky>
 #include <vector>
 
 #include "framework/core/types.hpp"
+#include "methods/optimization/small_cholesky.hpp"
 
 namespace wb {
 
@@ -40,10 +43,10 @@ struct SocpIpmSettings {
   int max_iterations = 60;            ///< iteration limit of one (cold or warm) run
   double feasibility_tolerance = 1e-10;  ///< relative primal and dual residual at exit
   double gap_tolerance = 1e-13;          ///< relative duality gap at exit
-  int refinement_steps = 2;              ///< iterative-refinement passes per KKT solve
+  int refinement_steps = 2;  ///< refinement passes of the corrector solve (stop at 1e-13 rel.)
   double warm_blend = 0.0;  ///< weight of the cold start point in a warm start (0: previous only)
   /// Depth (scaled units) by which a warm start moves s and z into their cones.
-  double warm_margin = 1e-3;
+  double warm_margin = 1e-5;
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
   /// accepted if its residuals and gap are within these. The gap target is far below them
   /// because at a non-strictly complementary optimum (an active ball whose multiplier is zero,
@@ -125,8 +128,8 @@ class SocpIpm {
     double beta[kCones];
     Vector4 wbar[kCones], v[kCones], lambda[kCones];
     // Factorisations of H_f, H_t and H⁻¹ Aᵀ.
-    Eigen::LLT<Matrix5> llt_f;
-    Eigen::LLT<Eigen::Matrix4d> llt_t;
+    SmallCholesky<5> llt_f;
+    SmallCholesky<4> llt_t;
     Eigen::Matrix<double, 5, 6> hinv_af;  // H_f⁻¹ A_fᵀ
     Eigen::Matrix<double, 4, 6> hinv_at;  // H_t⁻¹ A_tᵀ
     // Work: residuals, directions, right-hand sides.
@@ -172,7 +175,7 @@ class SocpIpm {
   Vector6d b_ = Vector6d::Zero();  // transformed right-hand side
   Vector6d row_mask_ = Vector6d::Zero();
   Matrix6d schur_ = Matrix6d::Zero();
-  Eigen::LLT<Matrix6d> schur_llt_;
+  SmallCholesky<6> schur_llt_;
   Vector6d y_ = Vector6d::Zero(), y0_ = Vector6d::Zero(), prev_y_ = Vector6d::Zero();
   Vector6d r_y_ = Vector6d::Zero();
   Vector6d best_y_ = Vector6d::Zero();

@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// Cholesky factorisation of a small fixed-size symmetric positive definite matrix, fully
+/// unrolled at compile time. The interior-point solver factors one 5 × 5, one 4 × 4 and one
+/// 6 × 6 matrix per iteration and solves with matrix right-hand sides; Eigen's `LLT` routes
+/// matrix right-hand sides through its general blocked triangular solver, which costs more
+/// than the arithmetic at these sizes.
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace wb {
+
+/// A = L Lᵀ for a fixed-size N × N matrix (lower triangle of the argument read).
+template <int N>
+class SmallCholesky {
+ public:
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+
+  /// Factors `a`; returns false when a pivot is not positive and finite (A not numerically
+  /// positive definite). Does not allocate.
+  bool Compute(const Matrix& a) {
+    for (int j = 0; j < N; ++j) {
+      double d = a(j, j);
+      for (int k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
+      if (!(d > 0.0) || !std::isfinite(d)) return false;
+      const double ljj = std::sqrt(d);
+      inv_diag_(j) = 1.0 / ljj;
+      l_(j, j) = ljj;
+      for (int i = j + 1; i < N; ++i) {
+        double s = a(i, j);
+        for (int k = 0; k < j; ++k) s -= l_(i, k) * l_(j, k);
+        l_(i, j) = s * inv_diag_(j);
+      }
+    }
+    return true;
+  }
+
+  /// Solves L y = b in place (forward substitution) for every column of `x` (N × m).
+  template <typename Derived>
+  void ForwardInPlace(Eigen::MatrixBase<Derived>& x) const {
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      for (int i = 0; i < N; ++i) {
+        double s = x(i, c);
+        for (int k = 0; k < i; ++k) s -= l_(i, k) * x(k, c);
+        x(i, c) = s * inv_diag_(i);
+      }
+    }
+  }
+
+  /// Solves Lᵀ y = b in place (back substitution) for every column of `x` (N × m).
+  template <typename Derived>
+  void BackwardInPlace(Eigen::MatrixBase<Derived>& x) const {
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      for (int i = N - 1; i >= 0; --i) {
+        double s = x(i, c);
+        for (int k = i + 1; k < N; ++k) s -= l_(k, i) * x(k, c);
+        x(i, c) = s * inv_diag_(i);
+      }
+    }
+  }
+
+  /// Solves A x = b in place for every column of `x` (N × m).
+  template <typename Derived>
+  void SolveInPlace(Eigen::MatrixBase<Derived>& x) const {
+    ForwardInPlace(x);
+    BackwardInPlace(x);
+  }
+
+  /// Returns A⁻¹ b for a vector b.
+  Vector Solve(const Vector& b) const {
+    Vector x = b;
+    SolveInPlace(x);
+    return x;
+  }
+
+ private:
+  Matrix l_ = Matrix::Zero();
+  Vector inv_diag_ = Vector::Zero();
+};
+
+}  // namespace wb
