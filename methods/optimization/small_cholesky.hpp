@@ -68,6 +68,9 @@ class SmallCholesky {
     BackwardInPlace(x);
   }
 
+  /// Returns the factor L (zero above the diagonal).
+  Matrix MatrixL() const { return l_.template triangularView<Eigen::Lower>(); }
+
   /// Returns A⁻¹ b for a vector b.
   Vector Solve(const Vector& b) const {
     Vector x = b;

@@ -105,7 +105,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   degree_ = 0;
   free_variables_ = 0;
   Vector6d b_raw = Vector6d::Zero();
-  Matrix6d r_factor = Matrix6d::Zero();
+  Matrix6d gram = Matrix6d::Zero();  // A Aᵀ of the grasp equalities
   h_norm_ = 1.0;
   c_norm_ = 0.0;
   // Collapsed force and torque sums. The first three rows of (18) are Σ f_M,i = f_o, and on
@@ -224,7 +224,45 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     b_raw.head<3>() += a_free;
     b_raw.tail<3>() += ri.cross(a_free) + c_free;
 
-    // Incremental QR of Aᵀ: [R; A_iᵀ] = Q [R'; 0].
+    gram.noalias() += bl.a_f * bl.a_f.transpose();
+    gram.noalias() += bl.a_t * bl.a_t.transpose();
+  }
+  c_norm_ = std::max(1.0, std::sqrt(c_norm_));
+  if (!OrthonormalizeByCholesky(gram)) OrthonormalizeBySvd();
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    Block& bl = blocks_[static_cast<size_t>(i)];
+    const Matrix65 af = transform_ * bl.a_f;
+    const Matrix64 at = transform_ * bl.a_t;
+    bl.a_f = af;
+    bl.a_t = at;
+  }
+  b_.noalias() = transform_ * b_raw;
+  h_norm_ = std::max(h_norm_, b_.norm());
+  return true;
+}
+
+bool SocpIpm::OrthonormalizeByCholesky(const Matrix6d& gram) {
+  // A Aᵀ = L Lᵀ, T = L⁻¹: T A has orthonormal rows. Used only when A is well conditioned, so
+  // that squaring the condition number in A Aᵀ costs no accuracy that matters: the bound
+  // κ(A)² ≤ ‖L‖²_F ‖L⁻¹‖²_F < 1e10 keeps T accurate to ~1e-6 relative, and T only
+  // preconditions (T A x = T b is equivalent to A x = b for any invertible T).
+  SmallCholesky<6> chol;
+  if (!chol.Compute(gram)) return false;
+  Matrix6d l_inv = Matrix6d::Identity();
+  chol.ForwardInPlace(l_inv);
+  const Matrix6d l = chol.MatrixL();
+  if (!(l.squaredNorm() * l_inv.squaredNorm() < 1e10)) return false;
+  transform_ = l_inv;
+  untransform_ = l.transpose();
+  row_mask_.setZero();
+  rank_ = 6;
+  return true;
+}
+
+void SocpIpm::OrthonormalizeBySvd() {
+  // Incremental QR of Aᵀ over the effectors: [R; A_iᵀ] = Q [R'; 0].
+  Matrix6d r_factor = Matrix6d::Zero();
+  for (const Block& bl : blocks_) {
     Eigen::Matrix<double, 15, 6> stack;
     stack.topRows<6>() = r_factor;
     stack.middleRows<5>(6) = bl.a_f.transpose();
@@ -232,7 +270,6 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     Eigen::HouseholderQR<Eigen::Matrix<double, 15, 6>> qr(stack);
     r_factor = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
   }
-  c_norm_ = std::max(1.0, std::sqrt(c_norm_));
 
   // A = Rᵀ Qᵀ = V Σ Uᵀ Qᵀ with R = U Σ Vᵀ: replace A by T A, T = Σ⁻¹ Vᵀ on the numerically
   // nonzero singular values, so the kept equalities have orthonormal rows.
@@ -251,16 +288,6 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
       untransform_.row(j).setZero();
     }
   }
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    Block& bl = blocks_[static_cast<size_t>(i)];
-    const Matrix65 af = transform_ * bl.a_f;
-    const Matrix64 at = transform_ * bl.a_t;
-    bl.a_f = af;
-    bl.a_t = at;
-  }
-  b_.noalias() = transform_ * b_raw;
-  h_norm_ = std::max(h_norm_, b_.norm());
-  return true;
 }
 
 void SocpIpm::SetIdentityScaling() {
@@ -550,7 +577,19 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
   *dres = std::sqrt(rx2) / c_norm_;
 }
 
-SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
+void SocpIpm::StartFromColdPoint() {
+  y_ = y0_;
+  for (Block& bl : blocks_) {
+    bl.x_f = bl.x_f0;
+    bl.x_t = bl.x_t0;
+    for (int k = 0; k < kCones; ++k) {
+      bl.s[k] = bl.s0[k];
+      bl.z[k] = bl.z0[k];
+    }
+  }
+}
+
+SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
   SocpResult best;
   best.status = SocpStatus::kNumericalError;
   best.primal_residual = best.dual_residual = best.duality_gap =
@@ -683,7 +722,10 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings) {
         bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
       }
     }
-    SolveKkt(-r_y_, &dy, settings.refinement_steps);
+    // Rounding error in the direction matters near the optimum, where the scaled KKT system
+    // grows ill-conditioned; farther out the next iteration absorbs it.
+    const bool refine = refine_always || res.duality_gap < 1e-6;
+    SolveKkt(-r_y_, &dy, refine ? settings.refinement_steps : 0);
     double step = 1.0 / 0.99;
     for (Block& bl : blocks_) {
       for (int k = 0; k < kCones; ++k) {
@@ -810,24 +852,23 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
         bl.z[k](0) += std::max(0.0, tau + ConeShift(bl.z[k]));
       }
     }
-    res = Run(settings);
+    res = Run(settings, false);
     res.warm_started = true;
   }
   if (!use_warm || res.status != SocpStatus::kOptimal) {
     iterations = use_warm ? res.iterations : 0;  // the failed warm run's share
     if (!have_cold_start) ColdStartPoint();
-    y_ = y0_;
-    for (Block& bl : blocks_) {
-      bl.x_f = bl.x_f0;
-      bl.x_t = bl.x_t0;
-      for (int k = 0; k < kCones; ++k) {
-        bl.s[k] = bl.s0[k];
-        bl.z[k] = bl.z0[k];
-      }
+    // A cold run refines the corrector only near the optimum; if that fails, one more cold
+    // run refines every solve (the KKT system of badly scaled costs, e.g. w → 1, is
+    // ill-conditioned from the start).
+    for (const bool refine_always : {false, true}) {
+      StartFromColdPoint();
+      res = Run(settings, refine_always);
+      res.warm_started = false;
+      iterations += res.iterations;
+      if (res.status == SocpStatus::kOptimal) break;
     }
-    res = Run(settings);
-    res.warm_started = false;
-    res.iterations += iterations;
+    res.iterations = iterations;
   }
   WriteSolution(r, h, false, h_M);
   if (res.status == SocpStatus::kOptimal) {

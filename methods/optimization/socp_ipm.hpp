@@ -23,8 +23,9 @@
 /// `coneqp` (linear cost) — Nesterov–Todd scaling, Mehrotra predictor–corrector, least-squares
 /// cold start. Each Newton step eliminates ds and dz per cone, solves one 5 × 5 and one 4 × 4
 /// Cholesky system per effector and one 6 × 6 Schur system for the grasp multipliers: O(n) per
-/// iteration. The corrector's solve is followed by iterative refinement on the unreduced KKT
-/// system (the affine predictor only sets the centring parameter and is not refined). A run
+/// iteration. Near the optimum the corrector's solve is followed by iterative refinement on the
+/// unreduced KKT system (the affine predictor only sets the centring parameter and is never
+/// refined); a cold run that fails is repeated once with refinement in every iteration. A run
 /// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
 /// that does not improve on the best iterate (the round-off floor). All storage is sized by
 /// `Prepare(n)`; `Solve` does not allocate.
@@ -153,8 +154,16 @@ class SocpIpm {
 
   // Sets up the blocks; returns false when the input is unusable.
   bool Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings);
-  // One interior-point run from the current iterate.
-  SocpResult Run(const SocpIpmSettings& settings);
+  // Sets transform_ (T with orthonormal rows of T A), untransform_, row_mask_ and rank_ from
+  // A Aᵀ when A is well conditioned; returns false otherwise.
+  bool OrthonormalizeByCholesky(const Matrix6d& gram);
+  // The same by rank-revealing QR and SVD, dropping directions that A does not constrain.
+  void OrthonormalizeBySvd();
+  // One interior-point run from the current iterate; the corrector is refined in every
+  // iteration with `refine_always`, else once the relative gap is below 1e-6.
+  SocpResult Run(const SocpIpmSettings& settings, bool refine_always);
+  // Sets the iterate to the cold start point.
+  void StartFromColdPoint();
   void ColdStartPoint();
   void Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost);
   bool ComputeScaling();
