@@ -62,6 +62,17 @@ TEST(PointMassTest, WalkerTurningHasNoInternalWrench) {
   EXPECT_NEAR(dis.T_I, 0.0, kExact);
 }
 
+// Donner2018 Fig. 2 case (3) in units of 1e-13 N (optical-tweezer forces): "f_o ≈ 0" is relative
+// to the forces, so the answer is case (3)'s scaled, f_M,1 = f_o, f_I = ±1e-13 N.
+TEST(PointMassTest, TinyForcesAreNotNegligible) {
+  const double unit = 1e-13;
+  const Decomposition d = RunPm(testing::DonnerFig2(3 * unit, -unit));
+  ASSERT_EQ(d.status, Status::kOk);
+  EXPECT_NEAR(d.h_M(0, 0), 2 * unit, kExact * unit);
+  EXPECT_NEAR(d.h_M(0, 1), 0.0, kExact * unit);
+  EXPECT_NEAR(d.h_I(0, 0), unit, kExact * unit);
+}
+
 TEST(PointMassTest, PureSqueezeIsAllInternal) {
   const Decomposition d = RunPm(testing::DonnerFig2(5, -5));
   EXPECT_LT(d.h_M.norm(), kExact);
