@@ -10,8 +10,15 @@ namespace wb {
 namespace {
 
 /// Relative rank threshold (see the header): eigenvalues of K below this fraction of trace(K),
-/// and pivots of E below this fraction of the largest, count as zero.
+/// and pivots of E (of E Eᵀ for many effectors) below this fraction of the largest, count as zero.
 constexpr double kRankTolerance = 1e-10;
+/// Positions closer than this fraction of their magnitude cannot be told apart in double
+/// precision once the centroid is subtracted: ρ_i = r_i − c carries a rounding error of a few
+/// n·ε·max‖r_i‖ (ε = 2.2e-16), so lever arms below 1e-12 max‖r_i‖ are noise, not geometry.
+constexpr double kPositionResolution = 1e-12;
+/// From this many effectors on, the links outnumber the 3n force coordinates by far and the
+/// minimum-norm tensions come from the 3n × 3n matrix E Eᵀ instead of E (3n × n(n−1)/2).
+constexpr Eigen::Index kGramRouteEffectors = 8;
 
 /// Pseudo-inverse of the symmetric 3 × 3 lever matrix K and its null-space projector.
 struct LeverSolver {
@@ -20,19 +27,24 @@ struct LeverSolver {
   int rank = 0;
 };
 
-LeverSolver MakeLeverSolver(const Positions& rho) {
+/// K = Σ (‖ρ_i‖² I − ρ_i ρ_iᵀ) of the centred positions ρ; eigenvalues count when they exceed
+/// kRankTolerance trace(K) and the rounding noise n (kPositionResolution · max‖r_i‖)² of ρ.
+LeverSolver MakeLeverSolver(const Positions& rho, double position_magnitude) {
   Matrix3d k = Matrix3d::Zero();
   for (Eigen::Index i = 0; i < rho.cols(); ++i) {
     const Vector3d q = rho.col(i);
     k += q.squaredNorm() * Matrix3d::Identity() - q * q.transpose();
   }
   LeverSolver s;
-  const double trace = k.trace();
-  if (!(trace > 0.0)) return s;
+  const double noise = static_cast<double>(rho.cols()) *
+                       (kPositionResolution * position_magnitude) *
+                       (kPositionResolution * position_magnitude);
+  const double threshold = std::max(kRankTolerance * k.trace(), noise);
+  if (!(k.trace() > threshold)) return s;
   const Eigen::SelfAdjointEigenSolver<Matrix3d> es(k);
   for (int j = 0; j < 3; ++j) {
     const Vector3d v = es.eigenvectors().col(j);
-    if (es.eigenvalues()(j) > kRankTolerance * trace) {
+    if (es.eigenvalues()(j) > threshold) {
       s.k_pinv += v * v.transpose() / es.eigenvalues()(j);
       s.null_projector -= v * v.transpose();
       ++s.rank;
@@ -65,10 +77,14 @@ MethodInfo VirtualLinkageMethod::StaticInfo() {
 
 void VirtualLinkageMethod::DoPrepare(Eigen::Index n) {
   const Eigen::Index pairs = n * (n - 1) / 2;
-  links_.setZero(3 * n, pairs);
+  const bool gram = n >= kGramRouteEffectors;
+  links_.setZero(gram ? 0 : 3 * n, gram ? 0 : pairs);
+  gram_.setZero(gram ? 3 * n : 0, gram ? 3 * n : 0);
   f_null_.setZero(3 * n);
+  y_.setZero(gram ? 3 * n : 0);
   tension_.setZero(pairs);
-  cod_ = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(3 * n, pairs);
+  cod_ = gram ? Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(3 * n, 3 * n)
+              : Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(3 * n, pairs);
   cod_.setThreshold(kRankTolerance);
 }
 
@@ -81,7 +97,7 @@ void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
   }
   const Vector3d c = p.r.rowwise().mean();
   const Positions rho = p.r.colwise() - c;
-  const LeverSolver lever = MakeLeverSolver(rho);
+  const LeverSolver lever = MakeLeverSolver(rho, p.r.colwise().norm().maxCoeff());
   const Vector6d h_o = ObjectWrench(p.r, p.h);
   const Vector3d f_o = h_o.head<3>();
   const Vector3d t_c = h_o.tail<3>() - c.cross(f_o);  // resultant moment about c
@@ -115,31 +131,75 @@ void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
       max_length = std::max(max_length, (p.r.col(i) - p.r.col(j)).norm());
     }
   }
-  links_.setZero();
+  // Unit direction of link (i, j), zero when the effectors coincide (no tension).
   bool coincident_pair = false;
-  Eigen::Index k = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-      const Vector3d d = p.r.col(i) - p.r.col(j);
-      const double length = d.norm();
-      if (!(length > kRankTolerance * max_length)) {
-        coincident_pair = true;
-        continue;
-      }
-      links_.block<3, 1>(3 * i, k) = d / length;
-      links_.block<3, 1>(3 * j, k) = -d / length;
+  const auto link = [&](Eigen::Index i, Eigen::Index j) -> Vector3d {
+    const Vector3d d = p.r.col(i) - p.r.col(j);
+    const double length = d.norm();
+    if (!(length > kRankTolerance * max_length)) {
+      coincident_pair = true;
+      return Vector3d::Zero();
     }
-  }
+    return d / length;
+  };
   Eigen::Index link_rank = 0;
   double residual = 0.0;
-  if (max_length > 0.0) {
+  if (!(max_length > 0.0)) {
+    coincident_pair = true;
+    tension_.setZero();
+    residual = f_null_.norm();
+  } else if (n < kGramRouteEffectors) {
+    links_.setZero();
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        links_.block<3, 1>(3 * i, k) = e;
+        links_.block<3, 1>(3 * j, k) = -e;
+      }
+    }
     cod_.compute(links_);
     link_rank = cod_.rank();
     tension_ = cod_.solve(f_null_);
     residual = (links_ * tension_ - f_null_).norm();
   } else {
-    tension_.setZero();
-    residual = f_null_.norm();
+    // Many links: E⁺ = Eᵀ (E Eᵀ)⁺, so τ = Eᵀ y with y the minimum-norm least-squares solution of
+    // (E Eᵀ) y = f_null. E Eᵀ (3n × 3n) is assembled link by link without forming E, O(n²),
+    // and factorised in O(n³) instead of O(n⁴) for E. Its pivots are squares of E's singular
+    // values, so the 1e-10 threshold resolves those down to 1e-5 of the largest — the
+    // resolution of K's test above (also a square of lengths).
+    gram_.setZero();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        const Vector3d e = link(i, j);
+        const Matrix3d ee = e * e.transpose();
+        gram_.block<3, 3>(3 * i, 3 * i) += ee;
+        gram_.block<3, 3>(3 * j, 3 * j) += ee;
+        gram_.block<3, 3>(3 * i, 3 * j) -= ee;
+        gram_.block<3, 3>(3 * j, 3 * i) -= ee;
+      }
+    }
+    cod_.compute(gram_);
+    link_rank = cod_.rank();
+    y_ = cod_.solve(f_null_);
+    Eigen::VectorXd& reproduced = y_;  // reused for E τ once τ is known
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        tension_(k) = e.dot(y_.segment<3>(3 * i) - y_.segment<3>(3 * j));
+      }
+    }
+    reproduced = -f_null_;
+    k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        reproduced.segment<3>(3 * i) += tension_(k) * e;
+        reproduced.segment<3>(3 * j) -= tension_(k) * e;
+      }
+    }
+    residual = reproduced.norm();
   }
 
   // Auxiliary output (order documented in StaticInfo).

@@ -22,7 +22,9 @@
 ///    (non-collinear) and n = 4 (non-coplanar) E has full column rank 3n − 6 and the tensions are
 ///    unique. For n ≥ 5 there are n(n−1)/2 > 3n − 6 links: the tensions are the minimum-norm ones
 ///    (a statically indeterminate truss; Williams & Khatib choose a determinate set of links
-///    instead, which depends on the labelling).
+///    instead, which depends on the labelling). For n ≥ 8 the same τ is computed from the
+///    3n × 3n matrix E Eᵀ, τ = Eᵀ (E Eᵀ)⁺ f_null: O(n³) time and O(n²) memory instead of O(n⁴)
+///    and O(n³).
 ///
 /// n = 2 (one link): forces cannot produce a moment about the link axis e, so the axial resultant
 /// moment is shared equally as manipulation moments, t_M,i = ½ (t_o·e) e (minimum norm), and the
@@ -40,8 +42,10 @@
 /// - coincident effectors: no lever arms; the whole resultant moment is shared equally as
 ///   manipulation moments; links between coincident effectors carry no tension.
 /// The rank decisions use a relative threshold of 1e-10 (eigenvalues of K against its trace,
-/// pivots of E): the virtual linkage itself is discontinuous there (tensions and compensating
-/// forces grow like 1/distance from the degenerate configuration).
+/// pivots of E, or of E Eᵀ for n ≥ 8): the virtual linkage itself is discontinuous there
+/// (tensions and compensating forces grow like 1/distance from the degenerate configuration).
+/// Lever arms below 1e-12 of max‖r_i‖ are the rounding noise of subtracting the centroid and
+/// count as zero, so effectors that coincide away from the CoM are recognised as coincident.
 ///
 /// Auxiliary output (MethodInfo::auxiliary): n ≥ 3: tensions τ_ij in pair order (0,1), (0,2), …,
 /// (0,n−1), (1,2), …, (n−2,n−1), then ‖f_null − E τ‖ [N]; n = 2: [τ_01, twist, b_0 (3), b_1 (3)].
@@ -62,7 +66,7 @@
 
 namespace wb {
 
-/// Virtual-linkage decomposition. O(n³) in the tension fit (a small dense least squares).
+/// Virtual-linkage decomposition. O(n³) in the tension fit (a dense least squares).
 class VirtualLinkageMethod final : public Method {
  public:
   /// No parameters.
@@ -80,7 +84,9 @@ class VirtualLinkageMethod final : public Method {
   void DoDecompose(const Problem& p, Decomposition* out) override;
 
  private:
-  Eigen::MatrixXd links_;    // E, 3n × n(n−1)/2
+  Eigen::MatrixXd links_;    // E, 3n × n(n−1)/2 (fewer than 8 effectors)
+  Eigen::MatrixXd gram_;     // E Eᵀ, 3n × 3n (8 or more effectors)
+  Eigen::VectorXd y_;        // (E Eᵀ)⁺ f_null, then E τ − f_null (8 or more effectors)
   Eigen::VectorXd f_null_;   // (I − G_f† G_f) f, 3n
   Eigen::VectorXd tension_;  // τ
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;

@@ -183,9 +183,10 @@ void ExpectTensionsReproduceNullSpaceForces(const Problem& p, const Decompositio
 
 // n = 4 non-coplanar: 6 links = 3n − 6, unique tensions reproduce f_null exactly. n = 5, 6: more
 // links than 3n − 6 (minimum-norm tensions), still exact, and τ ∈ range(Eᵀ) (minimum norm).
+// n = 8, 12: the tensions come from E Eᵀ instead of E; same checks.
 TEST(VirtualLinkage, TensionsReproduceInternalForces) {
   std::mt19937_64 rng(kSeed + 1);
-  for (int n : {3, 4, 5, 6}) {
+  for (int n : {3, 4, 5, 6, 8, 12}) {
     for (int trial = 0; trial < 5; ++trial) {
       SCOPED_TRACE("seed " + std::to_string(kSeed + 1) + " n " + std::to_string(n));
       const Problem p = testing::RandomProblem(rng, n);
@@ -227,6 +228,24 @@ TEST(VirtualLinkage, DegenerateGeometryIsHandledAndReported) {
     EXPECT_NEAR(d.h_M.cwiseAbs().maxCoeff(), 0.0, kTol);
     EXPECT_NEAR(d.auxiliary.head(6).cwiseAbs().maxCoeff(), 0.0, kTol);
     EXPECT_NEAR(d.auxiliary(6), 2.0, kTol);
+  }
+  // Three effectors coinciding away from the CoM: their centroid differs from r_i by rounding
+  // (1 ulp), which must not be taken for lever arms.
+  {
+    const Vector3d c(0.3, -0.2, 0.1);
+    const Problem p =
+        testing::MakeProblem({c, c, c}, {Vector3d(1, 2, 0), Vector3d(-3, 0, 1), Vector3d(0, 1, 1)},
+                             {Vector3d(0, 0, 1), Vector3d(0.5, 0, 0), Vector3d::Zero()});
+    const Decomposition d = RunVl(p);
+    ASSERT_EQ(d.status, Status::kOk);
+    EXPECT_NE(d.message.find("coincide"), std::string::npos) << d.message;
+    const Vector6d h_o = ObjectWrench(p.r, p.h);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      EXPECT_LT((d.h_M.col(i).head<3>() - h_o.head<3>() / 3.0).norm(), kTol);
+      EXPECT_LT((d.h_M.col(i).tail<3>() - (h_o.tail<3>() - c.cross(h_o.head<3>())) / 3.0).norm(),
+                kTol);
+    }
+    EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
   }
   // Coincident effectors.
   {
