@@ -253,19 +253,34 @@ MethodInfo SchmidtsMethod::StaticInfo() {
   return info;
 }
 
-void SchmidtsMethod::DoDecompose(const Problem& p, Decomposition* out) {
-  const Eigen::Index n = p.n();
+void SchmidtsMethod::DoDecompose(const Problem& p_si, Decomposition* out) {
+  const Eigen::Index n = p_si.n();
+  // (18)–(21) are homogeneous in h and h_Iᵀh_I scales with its square, so the problem is solved
+  // for h / σ (σ = the largest |h| entry) and h_M scaled back: Ipopt's tolerances and the
+  // feasibility threshold below then mean the same at 1e-12 N as at 1e9 N. h = 0 leaves h_M = 0,
+  // the only point of the balls.
+  const double sigma = p_si.h.cwiseAbs().maxCoeff();
+  if (!(sigma > 0.0)) {
+    out->h_M.setZero();
+    return;
+  }
+  Problem p = p_si;
+  p.h /= sigma;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetNumericValue("tol", params_.tolerance);
   app->Options()->SetIntegerValue("max_iter", params_.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // No relaxation of (19)–(21): Ipopt's default relaxes g ≤ 0 to g ≤ 1e-8, an absolute amount
+  // of a squared quantity, i.e. a ball distance of 1e-8/‖x‖ — far beyond the 1e-7 accepted below
+  // for small balls. Unrelaxed, the interior-point iterates stay inside the balls.
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     return out->Fail(Status::kFailed, "schmidts: Ipopt could not be initialised");
   }
   std::mt19937_64 rng(static_cast<std::uint64_t>(params_.seed));
-  const double scale = std::max(1.0, p.h.cwiseAbs().maxCoeff());
+  const double scale = 1.0;  // max |h| entry of the scaled problem
   double best = -1.0;
   bool best_converged = false;
   int best_status = 0;
@@ -296,7 +311,7 @@ void SchmidtsMethod::DoDecompose(const Problem& p, Decomposition* out) {
       best_converged = converged;
       best_status = static_cast<int>(st);
       h_m = x;
-      out->primal_residual = violation;
+      out->primal_residual = violation;  // relative to σ
     }
   }
   out->iterations = total_iterations;
@@ -314,7 +329,7 @@ void SchmidtsMethod::DoDecompose(const Problem& p, Decomposition* out) {
   const Vector6d lambda =
       GraspGram(p.r).ldlt().solve(Vector6d(ObjectWrench(p.r, p.h) - ObjectWrench(p.r, h_m)));
   for (Eigen::Index i = 0; i < n; ++i) h_m.col(i) += GraspBlockTransposeTimes(p.r.col(i), lambda);
-  out->h_M = h_m;
+  out->h_M = sigma * h_m;
 }
 
 }  // namespace wb

@@ -16,12 +16,18 @@
 /// A zero applied component (f_i = 0 or t_i = 0) makes its ball a point: the variables are fixed
 /// at 0 by bounds instead of a degenerate constraint (SPEC §4); (20) is dropped when r_i = 0.
 ///
+/// Scaling: the problem is solved for h / σ, σ = max |h| entry, and h_M scaled back by σ; (18)–(21)
+/// are homogeneous and the objective scales with σ², so this changes nothing but makes Ipopt's
+/// absolute tolerances relative (without it a problem in nanonewtons found no feasible start).
+/// Ipopt's bound relaxation is off (bound_relax_factor = 0), so (19)–(21) hold at the returned
+/// point rather than to an absolute 1e-8 of their squared form.
+///
 /// Starts: start 0 is h_M = h/2 (the centres of the balls); start k ≥ 1 draws each x_M,i
 /// uniformly from its ball of (19)/(21) (std::mt19937_64 seeded with `seed`). Every start runs to
 /// Ipopt's tolerance; the feasible local optimum of largest h_Iᵀh_I is returned. Status ok when
 /// that start converged (Solve_Succeeded or Solved_To_Acceptable_Level), otherwise failed with
 /// Ipopt's status; `iterations` is the total over the starts, `primal_residual` the best start's
-/// largest constraint violation.
+/// largest constraint violation relative to σ (see Scaling).
 ///
 /// Deviation: Schmidts et al. maximise f_Iᵀ f_I with (19) only; the torque term t_Iᵀ t_I and
 /// (20)–(21) are Donner2018's extension ("maximization of internal wrench J = h_Iᵀ h_I ... subject

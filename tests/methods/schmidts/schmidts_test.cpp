@@ -88,5 +88,26 @@ TEST(Schmidts, GeneralProblemsAreFeasibleDecompositions) {
   }
 }
 
+// The problem is solved at unit magnitude (h / max|h|), so nanonewtons and meganewtons give the
+// unit answer scaled: same starts, same Ipopt path up to the rounding of the scaled input (the
+// local maximum found is the same; 1e-6 is far above that rounding and far below any other
+// local maximum's distance).
+TEST(Schmidts, TinyAndLargeWrenchesGiveTheScaledAnswer) {
+  const Problem unit = testing::MakeProblem({Vector3d(-0.5, 0, 0), Vector3d(0.5, 0, 0)},
+                                            {Vector3d(3, 1, 0), Vector3d(-1, 2, 0.5)},
+                                            {Vector3d(0, 0, 0.1), Vector3d(0.2, 0, 0)});
+  const Decomposition d_unit = RunSchmidts(unit, 2);
+  ASSERT_EQ(d_unit.status, Status::kOk) << d_unit.message;
+  for (double lambda : {1e-9, 1e6}) {
+    SCOPED_TRACE("h * " + std::to_string(lambda));
+    Problem p = unit;
+    p.h *= lambda;
+    const Decomposition d = RunSchmidts(p, 2);
+    ASSERT_EQ(d.status, Status::kOk) << d.message;
+    EXPECT_LT((d.h_M / lambda - d_unit.h_M).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), 1e-7 * p.h.cwiseAbs().maxCoeff());
+  }
+}
+
 }  // namespace
 }  // namespace wb
