@@ -16,7 +16,7 @@ void OptMethod::Params::Visit(ParamVisitor& v) {
          0.0, 1.0);
   v.Choice("backend", &backend,
            "solver: ipm (own structured interior-point method) or ipopt (smoothed NLP)",
-           "ipm,ipopt");
+           "ipm|ipopt");
   v.Integer("max_iterations", &max_iterations, "ipm iteration limit per run", 1, 1000);
   v.Real("feasibility_tolerance", &feasibility_tolerance,
          "ipm: relative primal and dual residual at convergence", "", 1e-15, 1e-3);

@@ -32,13 +32,8 @@ TEST(Beam2dVersusOpt, EqualsOptNearWEqualOneOnEveryCase) {
   values["w"] = ParseCommandLineValue("0.999999");
   std::unique_ptr<Method> opt = CreateMethod(BuiltinMethods(), "opt", values);
   // Reference when the default backend does not certify an instance (counted and printed).
-  // (Constructed directly: the catalogue's Choice parser splits on '|' while opt lists its
-  // backends comma-separated, so backend=ipopt is rejected through CreateMethod.)
-  OptMethod::Params ipopt_params;
-  ipopt_params.s = 0;
-  ipopt_params.w = 0.999999;
-  ipopt_params.backend = "ipopt";
-  auto opt_ipopt = std::make_unique<OptMethod>(ipopt_params);
+  values["backend"] = ParseCommandLineValue("ipopt");
+  std::unique_ptr<Method> opt_ipopt = CreateMethod(BuiltinMethods(), "opt", values);
   int ipm_failures = 0, both_failed = 0;
   Beam2dMethod beam{Beam2dMethod::Params{}};
   std::array<int, 3> torque_cases{};

@@ -12,6 +12,7 @@
 
 #include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
+#include "framework/params.hpp"
 #include "methods/optimization/opt_method.hpp"
 #include "methods/optimization/socp_ipm.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -203,7 +204,15 @@ Problem RandomInstance(std::mt19937_64& rng, int n) {
 //  * constraint violation: 1e-8 σ for both (Ipopt runs with constr_viol_tol 1e-11 in scaled
 //    units and bound_relax_factor 0).
 //  * ipm duality gap: 1e-8 relative (it stops at 1e-10).
-TEST(Opt, BackendsAgreeOnRandomInstances) {
+// The instances are split into shards (separate ctest entries, so they run in parallel); each
+// shard solves every instance k with k % kShards == shard by both backends. Under
+// AddressSanitizer (Ipopt is ~10x slower there) 300 instances and every 17th one is
+// cross-checked.
+constexpr int kShards = 4;
+class OptBackends : public ::testing::TestWithParam<int> {};
+
+TEST_P(OptBackends, AgreeOnRandomInstances) {
+  const int shard = GetParam();
   const std::uint64_t seed = 20180417;
   std::mt19937_64 rng(seed);
 #if defined(__SANITIZE_ADDRESS__)
@@ -211,7 +220,7 @@ TEST(Opt, BackendsAgreeOnRandomInstances) {
   const int kIpoptStride = 17;
 #else
   const int instances = 1000;
-  const int kIpoptStride = 17;
+  const int kIpoptStride = 1;
 #endif
   int ipm_iterations = 0;
   int max_iterations = 0;
@@ -223,6 +232,7 @@ TEST(Opt, BackendsAgreeOnRandomInstances) {
     const int s = (k / 9) % 2;
     const double w = std::array<double, 3>{0.001, 0.5, 0.999}[(k / 18) % 3];
     const Problem p = RandomInstance(rng, n);
+    if (k % kShards != shard) continue;
     const double sigma = Sigma(p);
     OptMethod ipm(MakeParams(s, w, "ipm"));
     Decomposition a;
@@ -257,13 +267,16 @@ TEST(Opt, BackendsAgreeOnRandomInstances) {
     worst_rel = std::max(worst_rel, rel);
     EXPECT_LE(rel, 1e-6) << "ipm " << ja << " ipopt " << jb;
   }
+  const int solved = (instances - shard + kShards - 1) / kShards;
   std::printf(
-      "seed %llu: %d instances (%d cross-checked with ipopt), ipm mean iterations %.2f, max %d, "
-      "worst cost diff %.3g\n",
-      static_cast<unsigned long long>(seed), instances, crossed,
-      static_cast<double>(ipm_iterations) / instances, max_iterations, worst_rel);
+      "seed %llu shard %d/%d: %d instances (%d cross-checked with ipopt), ipm mean iterations "
+      "%.2f, max %d, worst cost diff %.3g\n",
+      static_cast<unsigned long long>(seed), shard, kShards, solved, crossed,
+      static_cast<double>(ipm_iterations) / solved, max_iterations, worst_rel);
   EXPECT_LE(ipopt_failed, crossed / 20) << "ipopt failed on " << ipopt_failed << " of " << crossed;
 }
+
+INSTANTIATE_TEST_SUITE_P(Shards, OptBackends, ::testing::Range(0, kShards));
 
 TEST(Opt, HostileInputsYieldStatus) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -320,6 +333,16 @@ TEST(Opt, RejectsInvalidParameters) {
   EXPECT_THROW(OptMethod(MakeParams(0, -0.1)), InputError);
   EXPECT_THROW(OptMethod(MakeParams(0, 0.5, "cvx")), InputError);
   EXPECT_NO_THROW(OptMethod(MakeParams(1, 0.0)));
+  // Both backends are selectable through the parameter binding that the CLI and TOML use.
+  for (const char* backend : {"ipm", "ipopt"}) {
+    OptMethod::Params params;
+    IssueCollector issues;
+    ParamValues values;
+    values["backend"] = ParseCommandLineValue(backend);
+    ApplyParamValues(values, "", &issues, [&params](ParamVisitor& v) { params.Visit(v); });
+    EXPECT_TRUE(issues.empty()) << backend;
+    EXPECT_EQ(params.backend, backend);
+  }
 }
 
 // w = 0: the torque terms vanish (dual degenerate); the answer is still certified and costs
