@@ -58,6 +58,8 @@ class DonnerNlp final : public Ipopt::TNLP {
   int s = 0;
   double eps = 1e-9;
   Eigen::VectorXd x_opt;
+  Eigen::VectorXd lambda_opt;  // constraint multipliers at x_opt
+  bool warm = false;           // start from x_opt and lambda_opt (the previous stage)
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
   int iterations = 0;
   double dual_inf = 0.0;
@@ -109,8 +111,17 @@ class DonnerNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index, bool, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
+  bool get_starting_point(Index n, bool, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (warm && x_opt.size() == n && lambda_opt.size() == m) {
+      std::copy(x_opt.data(), x_opt.data() + n, x);
+      if (init_z) {  // no variable bounds: their multipliers are zero
+        std::fill(z_l, z_l + n, 0.0);
+        std::fill(z_u, z_u + n, 0.0);
+      }
+      if (init_lambda) std::copy(lambda_opt.data(), lambda_opt.data() + m, lambda);
+      return true;
+    }
     // Ball centres h/2: strictly inside (19)–(21).
     for (const Effector& e : eff) {
       for (int j = 0; j < e.k_f; ++j) x[e.offset + j] = e.basis_f.col(j).dot(0.5 * e.a);
@@ -280,12 +291,13 @@ class DonnerNlp final : public Ipopt::TNLP {
   }
 
   void finalize_solution(Ipopt::SolverReturn st, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
+                         const Number*, Index m, const Number*, const Number* lambda, Number,
                          const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     status = st;
     x_opt = Eigen::Map<const Eigen::VectorXd>(x, n);
-    if (ip_data != nullptr) iterations = ip_data->iter_count();
+    lambda_opt = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    if (ip_data != nullptr) iterations += ip_data->iter_count();
     if (ip_cq != nullptr) dual_inf = ip_cq->curr_dual_infeasibility(Ipopt::NORM_MAX);
   }
 };
@@ -317,7 +329,6 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
   Ipopt::SmartPtr<DonnerNlp> nlp = new DonnerNlp();
   nlp->w = settings.w;
   nlp->s = settings.s;
-  nlp->eps = settings.smoothing;
   nlp->eff.resize(static_cast<size_t>(n));
   int offset = 0;
   Vector6d b = Vector6d::Zero();
@@ -416,6 +427,12 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
     // Ipopt relaxes bounds by this (absolute, scaled units) amount; 1e-10 keeps the geometric
     // violation of (19)–(21) two orders below the 1e-8 certificate.
     impl_->app->Options()->SetNumericValue("bound_relax_factor", 1e-10);
+    // Warm stages of the ε continuation keep the previous point instead of pushing it 1e-3
+    // into the interior (Ipopt's default).
+    for (const char* option : {"warm_start_bound_push", "warm_start_slack_bound_push",
+                               "warm_start_mult_bound_push"}) {
+      impl_->app->Options()->SetNumericValue(option, 1e-9);
+    }
     if (impl_->app->Initialize() != Ipopt::Solve_Succeeded) {
       result.message = "Ipopt initialisation failed";
       return result;
@@ -427,7 +444,37 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
   options->SetNumericValue("dual_inf_tol", settings.tolerance);
   options->SetNumericValue("compl_inf_tol", settings.tolerance);
   options->SetIntegerValue("max_iter", settings.max_iterations);
-  const Ipopt::ApplicationReturnStatus st = impl_->app->OptimizeTNLP(nlp);
+  // Continuation in ε: with ε = 1e-9 the smoothed norms are nearly kinked and Ipopt from a
+  // cold start can use up its iteration limit. Each stage starts from the previous stage's
+  // primal and dual solution with a small barrier parameter; the last stage uses ε itself.
+  std::vector<double> stages;
+  for (const double eps : {1e-2, 1e-4, 1e-6, 1e-8}) {
+    if (eps > 10.0 * settings.smoothing) stages.push_back(eps);
+  }
+  stages.push_back(settings.smoothing);
+  nlp->iterations = 0;
+  Ipopt::ApplicationReturnStatus st = Ipopt::Internal_Error;
+  for (size_t k = 0; k < stages.size(); ++k) {
+    nlp->eps = stages[k];
+    nlp->warm = k > 0 && nlp->x_opt.size() == offset;
+    options->SetStringValue("warm_start_init_point", nlp->warm ? "yes" : "no");
+    options->SetNumericValue("mu_init", nlp->warm ? 1e-2 * stages[k] : 0.1);
+    st = impl_->app->OptimizeTNLP(nlp);
+  }
+  const auto succeeded = [](Ipopt::ApplicationReturnStatus status) {
+    // Search_Direction_Becomes_Too_Small and Solved_To_Acceptable_Level occur at the smoothed
+    // optimum when round-off stops progress; the point is returned and the caller certifies
+    // (18)–(21) independently, so they count as success here.
+    return status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level ||
+           status == Ipopt::Search_Direction_Becomes_Too_Small;
+  };
+  if (!succeeded(st) && stages.size() > 1) {
+    // A warm stage can stall where a cold start at the final ε does not: one cold solve.
+    nlp->warm = false;
+    options->SetStringValue("warm_start_init_point", "no");
+    options->SetNumericValue("mu_init", 0.1);
+    st = impl_->app->OptimizeTNLP(nlp);
+  }
   result.iterations = nlp->iterations;
   result.dual_residual = nlp->dual_inf;
   if (nlp->x_opt.size() != offset) {
@@ -439,11 +486,7 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
     h_M->col(i).head<3>() = sigma * nlp->Force(e, nlp->x_opt.data());
     h_M->col(i).tail<3>() = sigma * nlp->Torque(e, nlp->x_opt.data());
   }
-  // Search_Direction_Becomes_Too_Small and Solved_To_Acceptable_Level occur at the smoothed
-  // optimum when round-off stops progress; the point is returned and the caller certifies
-  // (18)–(21) independently, so they count as success here.
-  result.success = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
-                   st == Ipopt::Search_Direction_Becomes_Too_Small;
+  result.success = succeeded(st);
   if (!result.success) {
     result.message = "Ipopt status " + std::to_string(static_cast<int>(st));
   }

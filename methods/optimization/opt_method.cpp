@@ -17,6 +17,9 @@ void OptMethod::Params::Visit(ParamVisitor& v) {
   v.Choice("backend", &backend,
            "solver: ipm (own structured interior-point method) or ipopt (smoothed NLP)",
            "ipm|ipopt");
+  v.Choice("fallback", &fallback,
+           "what solves a sample the ipm backend fails on (rare numerical stalls): ipopt or none",
+           "ipopt|none");
   v.Integer("max_iterations", &max_iterations, "ipm iteration limit per run", 1, 1000);
   v.Real("feasibility_tolerance", &feasibility_tolerance,
          "ipm: relative primal and dual residual at convergence", "", 1e-15, 1e-3);
@@ -48,7 +51,8 @@ MethodInfo OptMethod::InfoFor(const Params& params) {
   info.summary =
       "minimum-norm manipulation wrench under the plausibility balls (19)-(21), solved as an SOCP";
   info.capabilities.iterative = true;
-  // The ipopt backend allocates inside Ipopt and is far too slow for per-sample use.
+  // The ipopt backend allocates inside Ipopt and is far too slow for per-sample use (the ipm
+  // allocates only in the rare ipopt fallback).
   info.capabilities.allocation_free = params.backend == "ipm";
   info.capabilities.time_series = params.backend == "ipm";
   info.invariance_note =
@@ -66,8 +70,13 @@ OptMethod::OptMethod(const Params& params) : Method(InfoFor(params)), params_(pa
     issues.Add("backend", "unknown backend '" + params_.backend + "'", "use ipm or ipopt");
   }
   if (params_.s != 0 && params_.s != 1) issues.Add("s", "s must be 0 or 1");
+  if (params_.fallback != "ipopt" && params_.fallback != "none") {
+    issues.Add("fallback", "unknown fallback '" + params_.fallback + "'", "use ipopt or none");
+  }
   issues.ThrowIfAny();
-  if (params_.backend == "ipopt") ipopt_ = std::make_unique<IpoptBackend>();
+  if (params_.backend == "ipopt" || params_.fallback == "ipopt") {
+    ipopt_ = std::make_unique<IpoptBackend>();
+  }
 }
 
 OptMethod::~OptMethod() = default;
@@ -91,52 +100,75 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
     return;
   }
 
-  if (params_.backend == "ipm") {
-    SocpIpmSettings settings;
-    settings.s = params_.s;
-    settings.w = params_.w;
-    settings.max_iterations = params_.max_iterations;
-    settings.feasibility_tolerance = params_.feasibility_tolerance;
-    settings.gap_tolerance = params_.gap_tolerance;
-    settings.warm_blend = params_.warm_blend;
-    settings.warm_margin = params_.warm_margin;
-    const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
-    out->iterations = res.iterations;
-    out->primal_residual = res.primal_residual;
-    out->dual_residual = res.dual_residual;
-    out->duality_gap = res.duality_gap;
-    if (res.status == SocpStatus::kMaxIterations) {
-      out->Fail(Status::kFailed, "ipm: iteration limit reached before the tolerances were met");
-      return;
+  bool used_ipopt = params_.backend == "ipopt";
+  if (!used_ipopt) {
+    if (!SolveWithIpm(p, out)) {
+      // The ipm stalls numerically on rare degenerate samples (both balls of an effector
+      // active with vanishing multipliers); Ipopt, independent of it, answers those, and the
+      // certificate below checks its answer like any other.
+      if (params_.fallback != "ipopt") return;
+      const int ipm_iterations = out->iterations;
+      used_ipopt = true;
+      if (!SolveWithIpopt(p, out)) return;
+      out->iterations += ipm_iterations;
     }
-    if (res.status == SocpStatus::kNumericalError) {
-      out->Fail(Status::kFailed, "ipm: numerical failure (loss of cone interior)");
-      return;
-    }
-  } else {
-    IpoptBackendSettings settings;
-    settings.s = params_.s;
-    settings.w = params_.w;
-    settings.smoothing = params_.ipopt_smoothing;
-    settings.tolerance = params_.ipopt_tolerance;
-    const IpoptBackendResult res = ipopt_->Solve(p.r, p.h, settings, &out->h_M);
-    out->iterations = res.iterations;
-    out->dual_residual = res.dual_residual;
-    out->duality_gap = 0.0;  // Ipopt reports no conic duality gap
-    if (!res.success) {
-      out->Fail(Status::kFailed, "ipopt: " + res.message);
-      return;
-    }
+  } else if (!SolveWithIpopt(p, out)) {
+    return;
   }
 
   // Independent certificate in SI units: (18) and (19)–(21) hold to the tolerance.
   const Vector6d eq_residual = ObjectWrench(p.r, out->h_M) - ObjectWrench(p.r, p.h);
   const double violation = PlausibilityViolation(p.r, p.h, out->h_M);
   const double worst = std::max(eq_residual.cwiseAbs().maxCoeff(), violation);
-  if (params_.backend == "ipopt") out->primal_residual = sigma > 0.0 ? worst / sigma : worst;
+  if (used_ipopt) out->primal_residual = sigma > 0.0 ? worst / sigma : worst;
   if (!(worst <= params_.certificate_tolerance * sigma)) {
     out->Fail(Status::kFailed, "solution violates (18)-(21) beyond certificate_tolerance");
   }
+}
+
+bool OptMethod::SolveWithIpm(const Problem& p, Decomposition* out) {
+  SocpIpmSettings settings;
+  settings.s = params_.s;
+  settings.w = params_.w;
+  settings.max_iterations = params_.max_iterations;
+  settings.feasibility_tolerance = params_.feasibility_tolerance;
+  settings.gap_tolerance = params_.gap_tolerance;
+  settings.warm_blend = params_.warm_blend;
+  settings.warm_margin = params_.warm_margin;
+  const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
+  out->iterations = res.iterations;
+  out->primal_residual = res.primal_residual;
+  out->dual_residual = res.dual_residual;
+  out->duality_gap = res.duality_gap;
+  if (res.status == SocpStatus::kMaxIterations) {
+    out->Fail(Status::kFailed, "ipm: iteration limit reached before the tolerances were met");
+    return false;
+  }
+  if (res.status == SocpStatus::kNumericalError) {
+    out->Fail(Status::kFailed, "ipm: numerical failure (loss of cone interior)");
+    return false;
+  }
+  return true;
+}
+
+bool OptMethod::SolveWithIpopt(const Problem& p, Decomposition* out) {
+  IpoptBackendSettings settings;
+  settings.s = params_.s;
+  settings.w = params_.w;
+  settings.smoothing = params_.ipopt_smoothing;
+  settings.tolerance = params_.ipopt_tolerance;
+  const IpoptBackendResult res = ipopt_->Solve(p.r, p.h, settings, &out->h_M);
+  out->iterations = res.iterations;
+  out->dual_residual = res.dual_residual;
+  out->duality_gap = 0.0;  // Ipopt reports no conic duality gap
+  if (!res.success) {
+    out->Fail(Status::kFailed, "ipopt: " + res.message);
+    return false;
+  }
+  // A fallback answer replaces the failed ipm run's status and message.
+  out->status = Status::kOk;
+  out->message.clear();
+  return true;
 }
 
 }  // namespace wb

@@ -33,6 +33,7 @@ class OptMethod final : public Method {
     int s = 0;                           ///< include ‖S(r_i) f_M,i‖ in J [Donner2018 eq. 17]
     double w = 0.5;                      ///< weighting in [0, 1) [Donner2018 eq. 17]
     std::string backend = "ipm";         ///< "ipm" or "ipopt"
+    std::string fallback = "ipopt";      ///< "ipopt" or "none": solves samples the ipm fails on
     int max_iterations = 60;             ///< ipm iteration limit per run
     double feasibility_tolerance = 1e-10;  ///< ipm relative residual tolerance
     double gap_tolerance = 1e-13;          ///< ipm relative duality-gap tolerance
@@ -60,6 +61,10 @@ class OptMethod final : public Method {
 
  private:
   static MethodInfo InfoFor(const Params& params);
+  // Each backend writes h_M and its certificate into `out`; false (with the reason in `out`)
+  // when it did not converge.
+  bool SolveWithIpm(const Problem& p, Decomposition* out);
+  bool SolveWithIpopt(const Problem& p, Decomposition* out);
   Params params_;
   bool warm_ = false;
   SocpIpm ipm_;

@@ -205,9 +205,10 @@ Problem RandomInstance(std::mt19937_64& rng, int n) {
 //    units and bound_relax_factor 0).
 //  * ipm duality gap: 1e-8 relative (it stops at 1e-10).
 // The instances are split into shards (separate ctest entries, so they run in parallel); each
-// shard solves every instance k with k % kShards == shard by both backends. Under
-// AddressSanitizer (Ipopt is ~10x slower there) 300 instances and every 17th one is
-// cross-checked.
+// shard solves every instance k with k % kShards == shard by both backends, and at least 250
+// per shard (1000 in all) must have an Ipopt reference that agrees: Ipopt itself hits its
+// iteration limit on ~1% of them (no reference), hence 1040 instances. Under AddressSanitizer
+// (Ipopt is ~10x slower there) 300 instances and every 17th one is cross-checked.
 constexpr int kShards = 4;
 class OptBackends : public ::testing::TestWithParam<int> {};
 
@@ -218,9 +219,11 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
 #if defined(__SANITIZE_ADDRESS__)
   const int instances = 300;
   const int kIpoptStride = 17;
+  const int min_agreeing = 0;
 #else
-  const int instances = 1000;
+  const int instances = 1040;
   const int kIpoptStride = 1;
+  const int min_agreeing = 250;
 #endif
   int ipm_iterations = 0;
   int max_iterations = 0;
@@ -274,6 +277,7 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
       static_cast<unsigned long long>(seed), shard, kShards, solved, crossed,
       static_cast<double>(ipm_iterations) / solved, max_iterations, worst_rel);
   EXPECT_LE(ipopt_failed, crossed / 20) << "ipopt failed on " << ipopt_failed << " of " << crossed;
+  EXPECT_GE(crossed - ipopt_failed, min_agreeing);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shards, OptBackends, ::testing::Range(0, kShards));
