@@ -120,6 +120,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   const bool torques_collapsed = forces_collapsed && SumCollapses(h.bottomRows<3>(), sigma);
   for (Eigen::Index i = 0; i < n_; ++i) {
     Block& bl = blocks_[static_cast<size_t>(i)];
+    bl.h_in = h.col(i);
     const Vector3d ri = r.col(i);
     const Vector3d a = h.col(i).head<3>() / sigma;
     const Vector3d c = h.col(i).tail<3>() / sigma;
@@ -817,7 +818,12 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     // with one factor ≈ 0); the margin re-centres each pair at μ ≈ τ ‖·‖, far below the cold
     // start's μ ≈ 1, so the run starts well centred close to the new optimum.
     const double theta = settings.warm_blend;
-    const double tau = settings.warm_margin;
+    // The previous optimum sits on cone boundaries; the farther the data moved, the farther
+    // the new optimum lies from it, and the deeper the start must be to stay centred.
+    double change = 0.0;
+    for (const Block& bl : blocks_) change = std::max(change, (bl.h_in - bl.prev_h).norm());
+    const double tau =
+        std::max(settings.warm_margin, settings.warm_margin_per_change * change / scale_);
     const double rescale = prev_scale_ / scale_;
     y_ = untransform_ * prev_y_;
     if (theta > 0.0) y_ = (1.0 - theta) * y_ + theta * y0_;
@@ -882,6 +888,7 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
         bl.prev_z[k] = bl.z[k];
       }
       bl.prev_structure = bl.structure;
+      bl.prev_h = bl.h_in;
     }
     have_previous_ = true;
   } else {

@@ -46,8 +46,11 @@ struct SocpIpmSettings {
   double gap_tolerance = 1e-13;          ///< relative duality gap at exit
   int refinement_steps = 2;  ///< refinement passes of the corrector solve (stop at 1e-13 rel.)
   double warm_blend = 0.0;  ///< weight of the cold start point in a warm start (0: previous only)
-  /// Depth (scaled units) by which a warm start moves s and z into their cones.
+  /// Least depth (scaled units) by which a warm start moves s and z into their cones; the
+  /// depth grows with the relative change of the data since the previous solution.
   double warm_margin = 1e-5;
+  /// Depth per unit relative change of the applied wrenches (max_i ‖Δh_i‖ / σ).
+  double warm_margin_per_change = 0.1;
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
   /// accepted if its residuals and gap are within these. The gap target is far below them
   /// because at a non-strictly complementary optimum (an active ball whose multiplier is zero,
@@ -150,6 +153,8 @@ class SocpIpm {
     Vector4 best_s[kCones], best_z[kCones];
     int structure = 0;  // bit code of masks and cones
     int prev_structure = -1;
+    Vector6d h_in = Vector6d::Zero();    // this solve's applied wrench (SI units)
+    Vector6d prev_h = Vector6d::Zero();  // the previous solution's applied wrench (SI units)
   };
 
   // Sets up the blocks; returns false when the input is unusable.
