@@ -21,12 +21,16 @@ TEST(RandomScene, CatalogueDeterminismAndRange) {
   auto a = MakeScene("random", {{"effectors_min", "2"}, {"effectors_max", "9"}});
   const auto sa = RecordAll(*a, kSeed), sb = RecordAll(*a, kSeed), sc = RecordAll(*a, kSeed + 1);
   ASSERT_EQ(sa.size(), 101u);  // 1 s at 0.01 s, both ends
+  // Eigen's == and != require equal sizes (an assertion in Debug, out-of-bounds reads without
+  // it), so n is compared first.
   for (std::size_t k = 0; k < sa.size(); ++k) {
+    ASSERT_EQ(sa[k].problem.n(), sb[k].problem.n());
     ASSERT_EQ(sa[k].problem.h, sb[k].problem.h);
     ASSERT_EQ(sa[k].problem.r, sb[k].problem.r);
     EXPECT_TRUE(std::isnan(sa[k].F_I_truth));
   }
-  EXPECT_NE(sa[0].problem.h, sc[0].problem.h);
+  // Another seed draws another problem: another n, or the same n with other wrenches.
+  EXPECT_TRUE(sa[0].problem.n() != sc[0].problem.n() || sa[0].problem.h != sc[0].problem.h);
   // n drawn within the range over seeds 1..40, both ends reached.
   int lo = 1000, hi = 0;
   auto short_run =
