@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Installs missing Debian packages, then builds Release and runs the whole test suite. This is
-# what CI runs. The same suite under AddressSanitizer + UndefinedBehaviorSanitizer is
-# `cmake --workflow --preset ci-sanitize` (build/debug); pass --sanitize to run it here too.
+# Installs missing Debian packages, then builds and runs the whole test suite twice: Release
+# (workflow `ci`, build/release) and then under AddressSanitizer + UndefinedBehaviorSanitizer
+# (workflow `ci-sanitize`, build/debug, LeakSanitizer suppressions in tests/lsan.supp). This is
+# what CI runs; it stops at the first stage that fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The former --sanitize flag is accepted and changes nothing: both stages always run.
+if [ "$#" -gt 1 ] || { [ "$#" -eq 1 ] && [ "$1" != "--sanitize" ]; }; then
+  echo "usage: scripts/test.sh   (no arguments; runs Release, then the sanitizer build)" >&2
+  exit 2
+fi
 scripts/setup.sh
 cmake --workflow --preset ci
-if [ "${1:-}" = "--sanitize" ]; then
-  cmake --workflow --preset ci-sanitize
-fi
+cmake --workflow --preset ci-sanitize

@@ -2,11 +2,20 @@
 # tests with CTest; every sub-folder with a CMakeLists.txt is added.
 include(GoogleTest)
 
+# Per-test timeout [s] (this property, not the test presets' timeout, applies to every test).
+# Under ASan+UBSan the slowest tests run 7-20x longer than in Release (minutes each on 2 cores),
+# so the sanitized build allows more; 20 min still bounds a hung test well inside CI's limit.
+if(WB_SANITIZE)
+  set(WB_TEST_TIMEOUT_S 1200)
+else()
+  set(WB_TEST_TIMEOUT_S 600)
+endif()
+
 function(wb_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE wb_test_support ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${WB_TEST_TIMEOUT_S})
 endfunction()
 
 add_subdirectory(support)
