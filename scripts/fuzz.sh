@@ -3,6 +3,9 @@
 # for a bounded time. New interesting inputs are merged into tests/fuzz/corpus/<target>/, which
 # the test suite replays in every build; crashes are written to build/fuzz/crashes/<target>/ —
 # fix them, then copy the reproducer into the corpus so it stays a regression test.
+# UBSan reports abort the run like ASan's (the build recovers from them by default, which would
+# only print them). The kept corpus takes only inputs that reach new edges (hit counts ignored);
+# the full working corpus, with hit-count coverage, stays in build/fuzz/corpus/<target>/.
 # Usage: scripts/fuzz.sh [seconds-per-target, default 120]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +16,7 @@ if ! command -v clang++-14 >/dev/null 2>&1; then
 fi
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:${UBSAN_OPTIONS}}"
 status=0
 for target in decompose_json recording_csv grasp_description experiment_toml; do
   exe="build/fuzz/tests/fuzz/fuzz_${target//_/}"
@@ -28,7 +32,8 @@ for target in decompose_json recording_csv grasp_description experiment_toml; do
     status=1
   fi
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "build/fuzz/${target}.log" || true
-  # Keep the corpus small: merge only inputs that add coverage.
-  "$exe" -merge=1 -artifact_prefix="${crashes}/" "$corpus" "$work" 2>/dev/null >/dev/null || true
+  # Keep the corpus small: merge only inputs that reach new edges.
+  "$exe" -merge=1 -use_counters=0 -artifact_prefix="${crashes}/" "$corpus" "$work" \
+    2>/dev/null >/dev/null || true
 done
 exit $status

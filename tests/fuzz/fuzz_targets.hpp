@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Fuzz targets for the three parsers (issue "Reliability"): each takes arbitrary bytes, must
+/// Fuzz targets for the four parsers (issue "Reliability"): each takes arbitrary bytes, must
 /// either reject them with InputError or accept them, and must never crash, hang or return a
 /// decomposition marked ok that breaks its invariants. The same functions run under libFuzzer
 /// (scripts/fuzz.sh) and, over the kept corpus and crash reproducers, as regression tests.
