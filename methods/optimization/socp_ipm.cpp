@@ -578,6 +578,22 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
   *dres = std::sqrt(rx2) / c_norm_;
 }
 
+double SocpIpm::SlackStepAndMaxStep(double cap) {
+  double step = cap;
+  for (Block& bl : blocks_) {
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
+      // complementarity row) so that solve errors never accumulate in the primal residual.
+      bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
+                                      : Vector4(bl.g_t[k - 4] * bl.dx_t));
+      step = SocMaxStep(bl.s[k], bl.ds[k], step);
+      step = SocMaxStep(bl.z[k], bl.dz[k], step);
+    }
+  }
+  return step;
+}
+
 void SocpIpm::StartFromColdPoint() {
   y_ = y0_;
   for (Block& bl : blocks_) {
@@ -689,18 +705,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     // The affine direction only sets the centring parameter: no refinement.
     Vector6d dy;
     SolveKkt(-r_y_, &dy, 0);
-    double alpha = 1.0;
-    for (Block& bl : blocks_) {
-      for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
-        // complementarity row) so that solve errors never accumulate in the primal residual.
-        bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
-                                        : Vector4(bl.g_t[k - 4] * bl.dx_t));
-        alpha = SocMaxStep(bl.s[k], bl.ds[k], alpha);
-        alpha = SocMaxStep(bl.z[k], bl.dz[k], alpha);
-      }
-    }
+    const double alpha = SlackStepAndMaxStep(1.0);
     double gap_aff = 0.0;
     for (Block& bl : blocks_) {
       for (int k = 0; k < kCones; ++k) {
@@ -727,18 +732,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     // grows ill-conditioned; farther out the next iteration absorbs it.
     const bool refine = refine_always || res.duality_gap < 1e-6;
     SolveKkt(-r_y_, &dy, refine ? settings.refinement_steps : 0);
-    double step = 1.0 / 0.99;
-    for (Block& bl : blocks_) {
-      for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
-        // complementarity row) so that solve errors never accumulate in the primal residual.
-        bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
-                                        : Vector4(bl.g_t[k - 4] * bl.dx_t));
-        step = SocMaxStep(bl.s[k], bl.ds[k], step);
-        step = SocMaxStep(bl.z[k], bl.dz[k], step);
-      }
-    }
+    double step = SlackStepAndMaxStep(1.0 / 0.99);
     step *= 0.99;
     if (!(step > 1e-14)) {
       res.status = SocpStatus::kNumericalError;

@@ -167,6 +167,9 @@ class SocpIpm {
   // One interior-point run from the current iterate; the corrector is refined in every
   // iteration with `refine_always`, else once the relative gap is below 1e-6.
   SocpResult Run(const SocpIpmSettings& settings, bool refine_always);
+  // Sets ds of every cone from the direction (dx, dz) and returns the largest step ≤ cap that
+  // keeps s + step ds and z + step dz in their cones.
+  double SlackStepAndMaxStep(double cap);
   // Sets the iterate to the cold start point.
   void StartFromColdPoint();
   void ColdStartPoint();
