@@ -26,6 +26,13 @@ constexpr double kZeroNorm = 1e-13;
 // structural zeros from genuine (if small) ones reliably.
 constexpr double kRankTolerance = 1e-12;
 
+// Cone k of an effector: its 3 × 3 map (0: B_f, 1: S(r̂) B_f, 2: B_t), its sign σ_k, and the
+// index of its epigraph variable in its block (−1: none). Cones 0–3 act on the force block.
+constexpr int kMapOf[SocpIpm::kCones] = {0, 1, 0, 1, 2, 2};
+constexpr double kSignOf[SocpIpm::kCones] = {-1.0, -1.0, 1.0, 1.0, -1.0, 1.0};
+constexpr int kEpigraphOf[SocpIpm::kCones] = {3, 4, -1, -1, 3, -1};
+constexpr bool OnForce(int k) { return k < 4; }
+
 // J x with J = diag(1, −1, −1, −1).
 inline Vector4 JTimes(const Vector4& x) { return Vector4(x(0), -x(1), -x(2), -x(3)); }
 inline double JDot(const Vector4& a, const Vector4& b) {
@@ -139,16 +146,19 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.off_f = f_fixed ? a : (line ? Vector3d(a - rhat * rhat.dot(a)) : Vector3d::Zero());
     bl.off_t = t_fixed ? c : Vector3d::Zero();
 
-    bl.basis_f.setZero();
+    Matrix3d& basis_f = bl.map[0];
+    Matrix3d& basis_t = bl.map[2];
+    basis_f.setZero();
     if (!f_fixed) {
       if (line) {
-        bl.basis_f.col(0) = rhat;
+        basis_f.col(0) = rhat;
       } else {
-        bl.basis_f.setIdentity();
+        basis_f.setIdentity();
       }
     }
-    bl.basis_t = t_fixed ? Matrix3d(Matrix3d::Zero()) : Matrix3d(Matrix3d::Identity());
-    const Matrix3d s_rhat_b = Skew(rhat) * bl.basis_f;
+    basis_t = t_fixed ? Matrix3d(Matrix3d::Zero()) : Matrix3d(Matrix3d::Identity());
+    bl.map[1] = Skew(rhat) * basis_f;
+    for (int j = 0; j < 3; ++j) bl.map_gram[j].noalias() = bl.map[j].transpose() * bl.map[j];
 
     bl.present[0] = !f_fixed;                                          // K1
     bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;              // K2
@@ -156,31 +166,18 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.present[3] = has_b2;                                            // B2
     bl.present[4] = w > 0.0 && !t_fixed;                               // K3
     bl.present[5] = !t_fixed;                                          // B3
-    for (auto& g : bl.g_f) g.setZero();
-    for (auto& g : bl.g_t) g.setZero();
+    // Cone rows s_k = h_k − G_k v (G_k from kMapOf, kSignOf, kEpigraphOf):
     for (auto& hc : bl.h_cone) hc.setZero();
-    // K1: s = (u₁, f_M) = h − G v_f with h = (0, off_f).
-    bl.g_f[0](0, 3) = -1.0;
-    bl.g_f[0].block<3, 3>(1, 0) = -bl.basis_f;
+    // K1: s = (u₁, f_M) with h = (0, off_f).
     bl.h_cone[0].tail<3>() = bl.off_f;
     // K2: s = (u₂, S(r̂) f_M).
-    bl.g_f[1](0, 4) = -1.0;
-    bl.g_f[1].block<3, 3>(1, 0) = -s_rhat_b;
     // B1: s = (‖f‖/2, f/2 − f_M) [Donner2018 eq. 19].
-    bl.g_f[2].block<3, 3>(1, 0) = bl.basis_f;
     bl.h_cone[2] << 0.5 * a.norm(), 0.5 * a - bl.off_f;
     // B2: s = (‖S(r̂) f‖/2, S(r̂) f/2 − S(r̂) f_M) [Donner2018 eq. 20 divided by ‖r_i‖].
-    bl.g_f[3].block<3, 3>(1, 0) = s_rhat_b;
     bl.h_cone[3] << 0.5 * bhat.norm(), 0.5 * bhat;
     // K3: s = (u₃, t_M).
-    bl.g_t[0](0, 3) = -1.0;
-    bl.g_t[0].block<3, 3>(1, 0) = -bl.basis_t;
     // B3: s = (‖t‖/2, t/2 − t_M) [Donner2018 eq. 21].
-    bl.g_t[1].block<3, 3>(1, 0) = bl.basis_t;
     bl.h_cone[5] << 0.5 * c.norm(), 0.5 * c;
-    const Eigen::Matrix4d jm = Vector4(1.0, -1.0, -1.0, -1.0).asDiagonal();
-    for (int k = 0; k < 4; ++k) bl.c_f[k].noalias() = bl.g_f[k].transpose() * jm * bl.g_f[k];
-    for (int k = 0; k < 2; ++k) bl.c_t[k].noalias() = bl.g_t[k].transpose() * jm * bl.g_t[k];
 
     // Cost [Donner2018 eq. 17]: (1−w) u₁ + s w ‖r_i‖ u₂ + w u₃.
     bl.cost_f.setZero();
@@ -194,8 +191,8 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.mask_t.setZero();
     int structure = 0;
     for (int j = 0; j < 3; ++j) {
-      if (bl.basis_f.col(j).squaredNorm() == 0.0) bl.mask_f(j) = 1.0;
-      if (bl.basis_t(j, j) == 0.0) bl.mask_t(j) = 1.0;
+      if (basis_f.col(j).squaredNorm() == 0.0) bl.mask_f(j) = 1.0;
+      if (basis_t(j, j) == 0.0) bl.mask_t(j) = 1.0;
     }
     if (!bl.present[0]) bl.mask_f(3) = 1.0;
     if (!bl.present[1]) bl.mask_f(4) = 1.0;
@@ -216,9 +213,9 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     // S(r_i) B_f z + B_t t.
     bl.a_f.setZero();
     bl.a_t.setZero();
-    bl.a_f.block<3, 3>(0, 0) = bl.basis_f;
-    bl.a_f.block<3, 3>(3, 0) = Skew(ri) * bl.basis_f;
-    bl.a_t.block<3, 3>(3, 0) = bl.basis_t;
+    bl.a_f.topRows<3>() = basis_f;
+    bl.a_f.bottomRows<3>() = Skew(ri) * basis_f;
+    bl.a_t.bottomRows<3>() = basis_t;
     // Right-hand side G h of the restricted data (feasible by h_M = projected h).
     const Vector3d a_free = a - bl.off_f;
     const Vector3d c_free = c - bl.off_t;
@@ -232,8 +229,8 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   if (!OrthonormalizeByCholesky(gram)) OrthonormalizeBySvd();
   for (Eigen::Index i = 0; i < n_; ++i) {
     Block& bl = blocks_[static_cast<size_t>(i)];
-    const Matrix65 af = transform_ * bl.a_f;
-    const Matrix64 at = transform_ * bl.a_t;
+    const Matrix63 af = transform_ * bl.a_f;
+    const Matrix63 at = transform_ * bl.a_t;
     bl.a_f = af;
     bl.a_t = at;
   }
@@ -264,11 +261,11 @@ void SocpIpm::OrthonormalizeBySvd() {
   // Incremental QR of Aᵀ over the effectors: [R; A_iᵀ] = Q [R'; 0].
   Matrix6d r_factor = Matrix6d::Zero();
   for (const Block& bl : blocks_) {
-    Eigen::Matrix<double, 15, 6> stack;
+    Eigen::Matrix<double, 12, 6> stack;
     stack.topRows<6>() = r_factor;
-    stack.middleRows<5>(6) = bl.a_f.transpose();
-    stack.bottomRows<4>() = bl.a_t.transpose();
-    Eigen::HouseholderQR<Eigen::Matrix<double, 15, 6>> qr(stack);
+    stack.middleRows<3>(6) = bl.a_f.transpose();
+    stack.bottomRows<3>() = bl.a_t.transpose();
+    Eigen::HouseholderQR<Eigen::Matrix<double, 12, 6>> qr(stack);
     r_factor = qr.matrixQR().topRows<6>().triangularView<Eigen::Upper>();
   }
 
@@ -346,26 +343,59 @@ inline Vector4 ApplyWInv2(double beta, const Vector4& wb, const Vector4& x) {
 }
 }  // namespace
 
+void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
+                           Vector4 out[kCones]) {
+  const Vector3d p[3] = {bl.map[0] * x_f.head<3>(), bl.map[1] * x_f.head<3>(),
+                         bl.map[2] * x_t.head<3>()};
+  for (int k = 0; k < kCones; ++k) {
+    if (!bl.present[k]) continue;
+    const int e = kEpigraphOf[k];
+    const double head = e < 0 ? 0.0 : (OnForce(k) ? x_f(e) : x_t(e));
+    out[k] << kSignOf[k] * head, kSignOf[k] * p[kMapOf[k]];
+  }
+}
+
+void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
+                                Vector4* x_t) {
+  Vector3d acc[3] = {Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero()};
+  for (int k = 0; k < kCones; ++k) {
+    if (!bl.present[k]) continue;
+    acc[kMapOf[k]] += kSignOf[k] * y[k].tail<3>();
+    const int e = kEpigraphOf[k];
+    if (e >= 0) (OnForce(k) ? (*x_f)(e) : (*x_t)(e)) += kSignOf[k] * y[k](0);
+  }
+  x_f->head<3>().noalias() += bl.map[0].transpose() * acc[0];
+  x_f->head<3>().noalias() += bl.map[1].transpose() * acc[1];
+  x_t->head<3>().noalias() += bl.map[2].transpose() * acc[2];
+}
+
 bool SocpIpm::Factor() {
-  // H_i = Σ_k G_kᵀ W_k⁻² G_k = Σ_k β_k⁻² (2 g_k g_kᵀ − G_kᵀ J G_k), g_k = G_kᵀ J w̄_k; absent
-  // variables get a unit diagonal (they appear nowhere, so their step is zero).
+  // H_i = Σ_k G_kᵀ W_k⁻² G_k with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with map M and
+  // m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the 3-vector; an epigraph variable u adds
+  // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
+  // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the 3-vector (positive definite: ‖m‖² ≤ w̄₀² − 1).
+  // Absent variables get a unit diagonal (they appear nowhere, so their step is zero).
   schur_.setZero();
   for (Block& bl : blocks_) {
-    Matrix5 hf = bl.mask_f.asDiagonal();
-    for (int k = 0; k < 4; ++k) {
+    Matrix3d hf = bl.mask_f.head<3>().asDiagonal();
+    Matrix3d ht = bl.mask_t.head<3>().asDiagonal();
+    for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
-      const Vector5 g = bl.g_f[k].transpose() * JTimes(bl.wbar[k]);
+      const Vector4& wb = bl.wbar[k];
+      const int j = kMapOf[k];
+      const Vector3d m = bl.map[j].transpose() * wb.tail<3>();
       const double ib2 = 1.0 / (bl.beta[k] * bl.beta[k]);
-      hf.noalias() += (2.0 * ib2) * g * g.transpose();
-      hf -= ib2 * bl.c_f[k];
-    }
-    Eigen::Matrix4d ht = bl.mask_t.asDiagonal();
-    for (int k = 0; k < 2; ++k) {
-      if (!bl.present[4 + k]) continue;
-      const Vector4 g = bl.g_t[k].transpose() * JTimes(bl.wbar[4 + k]);
-      const double ib2 = 1.0 / (bl.beta[4 + k] * bl.beta[4 + k]);
-      ht.noalias() += (2.0 * ib2) * g * g.transpose();
-      ht -= ib2 * bl.c_t[k];
+      Matrix3d& hk = OnForce(k) ? hf : ht;
+      if (kEpigraphOf[k] >= 0) {
+        const double huu = 2.0 * wb(0) * wb(0) - 1.0;
+        hk.noalias() += ib2 * bl.map_gram[j];
+        hk.noalias() -= (2.0 * ib2 / huu) * m * m.transpose();
+        bl.coupling[k] = (-2.0 * ib2 * wb(0)) * m;
+        bl.h_uu[k] = ib2 * huu;
+      } else {
+        hk.noalias() += ib2 * bl.map_gram[j];
+        hk.noalias() += (2.0 * ib2) * m * m.transpose();
+      }
     }
     if (!bl.llt_f.Compute(hf)) {
       hf.diagonal().array() += 1e-14 * hf.diagonal().maxCoeff();
@@ -375,7 +405,8 @@ bool SocpIpm::Factor() {
       ht.diagonal().array() += 1e-14 * ht.diagonal().maxCoeff();
       if (!bl.llt_t.Compute(ht)) return false;
     }
-    // With Y = L⁻¹ Aᵀ: A H⁻¹ Aᵀ = Yᵀ Y and H⁻¹ Aᵀ = L⁻ᵀ Y.
+    // With Y = L⁻¹ Aᵀ: A H⁻¹ Aᵀ = Yᵀ Y and H⁻¹ Aᵀ = L⁻ᵀ Y (A acts on the 3-vectors only, so
+    // the 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
     bl.hinv_af = bl.a_f.transpose();
     bl.llt_f.ForwardInPlace(bl.hinv_af);
     schur_.noalias() += bl.hinv_af.transpose() * bl.hinv_af;
@@ -396,44 +427,61 @@ bool SocpIpm::Factor() {
 void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
   // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
   // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
+  // H dx = r is solved by eliminating each epigraph variable u (u = (r_u − H_zuᵀ z) / H_uu).
   Vector6d rhs = -by;
+  Vector4 tmp[kCones];
   for (Block& bl : blocks_) {
-    const Vector5& bxf = correction ? bl.ex_f : bl.bx_f;
-    const Vector4& bxt = correction ? bl.ex_t : bl.bx_t;
-    Vector5 rf = bxf;
-    Vector4 rt = bxt;
-    for (int k = 0; k < 4; ++k) {
-      if (!bl.present[k]) continue;
-      const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
-      rf.noalias() += bl.g_f[k].transpose() * ApplyWInv2(bl.beta[k], bl.wbar[k], bz);
-    }
-    for (int k = 0; k < 2; ++k) {
-      if (!bl.present[4 + k]) continue;
-      const Vector4& bz = correction ? bl.ez[4 + k] : bl.bz[4 + k];
-      rt.noalias() += bl.g_t[k].transpose() * ApplyWInv2(bl.beta[4 + k], bl.wbar[4 + k], bz);
-    }
-    rf = rf.cwiseProduct(Vector5::Ones() - bl.mask_f);
-    rt = rt.cwiseProduct(Vector4::Ones() - bl.mask_t);
     Vector5& xf = correction ? bl.cx_f : bl.dx_f;
     Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf = bl.llt_f.Solve(rf);
-    xt = bl.llt_t.Solve(rt);
-    rhs.noalias() += bl.a_f * xf;
-    rhs.noalias() += bl.a_t * xt;
+    xf = correction ? bl.ex_f : bl.bx_f;
+    xt = correction ? bl.ex_t : bl.bx_t;
+    for (int k = 0; k < kCones; ++k) {
+      if (!bl.present[k]) continue;
+      tmp[k] = ApplyWInv2(bl.beta[k], bl.wbar[k], correction ? bl.ez[k] : bl.bz[k]);
+    }
+    AddConeTransposes(bl, tmp, &xf, &xt);
+    xf = xf.cwiseProduct(Vector5::Ones() - bl.mask_f);
+    xt = xt.cwiseProduct(Vector4::Ones() - bl.mask_t);
+    Vector3d rz = xf.head<3>();
+    Vector3d rt = xt.head<3>();
+    for (int k = 0; k < kCones; ++k) {
+      const int e = kEpigraphOf[k];
+      if (!bl.present[k] || e < 0) continue;
+      if (OnForce(k)) {
+        rz -= (xf(e) / bl.h_uu[k]) * bl.coupling[k];
+      } else {
+        rt -= (xt(e) / bl.h_uu[k]) * bl.coupling[k];
+      }
+    }
+    bl.llt_f.SolveInPlace(rz);
+    bl.llt_t.SolveInPlace(rt);
+    xf.head<3>() = rz;
+    xt.head<3>() = rt;
+    rhs.noalias() += bl.a_f * rz;
+    rhs.noalias() += bl.a_t * rt;
   }
   rhs = rhs.cwiseProduct(Vector6d::Ones() - row_mask_);
   *dy = schur_llt_.Solve(rhs);
   for (Block& bl : blocks_) {
     Vector5& xf = correction ? bl.cx_f : bl.dx_f;
     Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf.noalias() -= bl.hinv_af * *dy;
-    xt.noalias() -= bl.hinv_at * *dy;
+    xf.head<3>().noalias() -= bl.hinv_af * *dy;
+    xt.head<3>().noalias() -= bl.hinv_at * *dy;
+    for (int k = 0; k < kCones; ++k) {
+      const int e = kEpigraphOf[k];
+      if (!bl.present[k] || e < 0) continue;
+      if (OnForce(k)) {
+        xf(e) = (xf(e) - bl.coupling[k].dot(xf.head<3>())) / bl.h_uu[k];
+      } else {
+        xt(e) = (xt(e) - bl.coupling[k].dot(xt.head<3>())) / bl.h_uu[k];
+      }
+    }
+    ConeProducts(bl, xf, xt, tmp);
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
       const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
-      const Vector4 gx = k < 4 ? Vector4(bl.g_f[k] * xf) : Vector4(bl.g_t[k - 4] * xt);
       Vector4& dz = correction ? bl.cz[k] : bl.dz[k];
-      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], gx - bz);
+      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], tmp[k] - bz);
     }
   }
 }
@@ -450,27 +498,24 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   }
   rhs2 = std::max(rhs2, 1e-300);
   double prev_e2 = 0.0;
+  Vector4 gx[kCones], neg_dz[kCones];
   for (int step = 0; step < refinement_steps; ++step) {
     // Residual of the unreduced system.
     Vector6d ey = by;
     for (Block& bl : blocks_) {
       bl.ex_f = bl.bx_f;
       bl.ex_t = bl.bx_t;
-      bl.ex_f.noalias() -= bl.a_f.transpose() * *dy;
-      bl.ex_t.noalias() -= bl.a_t.transpose() * *dy;
-      ey.noalias() -= bl.a_f * bl.dx_f;
-      ey.noalias() -= bl.a_t * bl.dx_t;
+      bl.ex_f.head<3>().noalias() -= bl.a_f.transpose() * *dy;
+      bl.ex_t.head<3>().noalias() -= bl.a_t.transpose() * *dy;
+      ey.noalias() -= bl.a_f * bl.dx_f.head<3>();
+      ey.noalias() -= bl.a_t * bl.dx_t.head<3>();
+      ConeProducts(bl, bl.dx_f, bl.dx_t, gx);
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) continue;
-        if (k < 4) {
-          bl.ex_f.noalias() -= bl.g_f[k].transpose() * bl.dz[k];
-          bl.ez[k] = bl.bz[k] - bl.g_f[k] * bl.dx_f;
-        } else {
-          bl.ex_t.noalias() -= bl.g_t[k - 4].transpose() * bl.dz[k];
-          bl.ez[k] = bl.bz[k] - bl.g_t[k - 4] * bl.dx_t;
-        }
-        bl.ez[k] += ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
+        neg_dz[k] = -bl.dz[k];
+        bl.ez[k] = bl.bz[k] - gx[k] + ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
       }
+      AddConeTransposes(bl, neg_dz, &bl.ex_f, &bl.ex_t);
     }
     // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
     double e2 = ey.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm();
@@ -549,24 +594,20 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
   *gap = 0.0;
   *pcost = 0.0;
   *dcost = -b_.dot(y_);
+  Vector4 gx[kCones];
   for (Block& bl : blocks_) {
     bl.r_xf = bl.cost_f;
     bl.r_xt = bl.cost_t;
-    bl.r_xf.noalias() += bl.a_f.transpose() * y_;
-    bl.r_xt.noalias() += bl.a_t.transpose() * y_;
-    r_y_.noalias() += bl.a_f * bl.x_f;
-    r_y_.noalias() += bl.a_t * bl.x_t;
+    bl.r_xf.head<3>().noalias() += bl.a_f.transpose() * y_;
+    bl.r_xt.head<3>().noalias() += bl.a_t.transpose() * y_;
+    r_y_.noalias() += bl.a_f * bl.x_f.head<3>();
+    r_y_.noalias() += bl.a_t * bl.x_t.head<3>();
     *pcost += bl.cost_f.dot(bl.x_f) + bl.cost_t.dot(bl.x_t);
+    AddConeTransposes(bl, bl.z, &bl.r_xf, &bl.r_xt);
+    ConeProducts(bl, bl.x_f, bl.x_t, gx);
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
-      if (k < 4) {
-        bl.r_xf.noalias() += bl.g_f[k].transpose() * bl.z[k];
-        bl.r_z[k] = bl.g_f[k] * bl.x_f;
-      } else {
-        bl.r_xt.noalias() += bl.g_t[k - 4].transpose() * bl.z[k];
-        bl.r_z[k] = bl.g_t[k - 4] * bl.x_t;
-      }
-      bl.r_z[k] += bl.s[k] - bl.h_cone[k];
+      bl.r_z[k] = gx[k] + bl.s[k] - bl.h_cone[k];
       rz2 += bl.r_z[k].squaredNorm();
       *gap += bl.s[k].dot(bl.z[k]);
       *dcost -= bl.h_cone[k].dot(bl.z[k]);
@@ -580,13 +621,14 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
 
 double SocpIpm::SlackStepAndMaxStep(double cap) {
   double step = cap;
+  Vector4 gx[kCones];
   for (Block& bl : blocks_) {
+    ConeProducts(bl, bl.dx_f, bl.dx_t, gx);
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
-      bl.ds[k] = -bl.r_z[k] - (k < 4 ? Vector4(bl.g_f[k] * bl.dx_f)
-                                      : Vector4(bl.g_t[k - 4] * bl.dx_t));
+      bl.ds[k] = -bl.r_z[k] - gx[k];
       step = SocMaxStep(bl.s[k], bl.ds[k], step);
       step = SocMaxStep(bl.z[k], bl.dz[k], step);
     }
@@ -760,8 +802,8 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
       // The unique feasible point: h itself (its free parts are fixed by (18)).
       h_M->col(i) = h.col(i);
     } else {
-      h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.basis_f * bl.x_f.head<3>());
-      h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.basis_t * bl.x_t.head<3>());
+      h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.map[0] * bl.x_f.head<3>());
+      h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.map[2] * bl.x_t.head<3>());
     }
   }
 }
@@ -831,21 +873,22 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
         bl.x_f = (1.0 - theta) * bl.x_f + theta * bl.x_f0;
         bl.x_t = (1.0 - theta) * bl.x_t + theta * bl.x_t0;
       }
-      eq_residual.noalias() -= bl.a_f * bl.x_f;
-      eq_residual.noalias() -= bl.a_t * bl.x_t;
+      eq_residual.noalias() -= bl.a_f * bl.x_f.head<3>();
+      eq_residual.noalias() -= bl.a_t * bl.x_t.head<3>();
     }
     eq_residual = eq_residual.cwiseProduct(Vector6d::Ones() - row_mask_);
+    Vector4 gx[kCones];
     for (Block& bl : blocks_) {
-      bl.x_f.noalias() += bl.a_f.transpose() * eq_residual;
-      bl.x_t.noalias() += bl.a_t.transpose() * eq_residual;
+      bl.x_f.head<3>().noalias() += bl.a_f.transpose() * eq_residual;
+      bl.x_t.head<3>().noalias() += bl.a_t.transpose() * eq_residual;
+      ConeProducts(bl, bl.x_f, bl.x_t, gx);
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) {
           bl.s[k].setZero();
           bl.z[k].setZero();
           continue;
         }
-        const Vector4 gx = k < 4 ? Vector4(bl.g_f[k] * bl.x_f) : Vector4(bl.g_t[k - 4] * bl.x_t);
-        bl.s[k] = bl.h_cone[k] - gx;
+        bl.s[k] = bl.h_cone[k] - gx[k];
         bl.z[k] = bl.prev_z[k];
         if (theta > 0.0) bl.z[k] = (1.0 - theta) * bl.z[k] + theta * bl.z0[k];
         bl.s[k](0) += std::max(0.0, tau + ConeShift(bl.s[k]));

@@ -21,11 +21,12 @@
 ///
 /// Algorithm: infeasible-start primal-dual path following in the form of Vandenberghe's CVXOPT
 /// `coneqp` (linear cost) — Nesterov–Todd scaling, Mehrotra predictor–corrector, least-squares
-/// cold start. Each Newton step eliminates ds and dz per cone, solves one 5 × 5 and one 4 × 4
-/// Cholesky system per effector and one 6 × 6 Schur system for the grasp multipliers: O(n) per
-/// iteration. Near the optimum the corrector's solve is followed by iterative refinement on the
-/// unreduced KKT system (the affine predictor only sets the centring parameter and is never
-/// refined); a cold run that fails is repeated once with refinement in every iteration. A run
+/// cold start. Each Newton step eliminates ds and dz per cone and each epigraph variable u_k
+/// (a scalar coupled to one 3-vector), solves two 3 × 3 Cholesky systems per effector (force
+/// and torque) and one 6 × 6 Schur system for the grasp multipliers: O(n) per iteration. Near
+/// the optimum the corrector's solve is followed by iterative refinement on the unreduced KKT
+/// system (the affine predictor only sets the centring parameter and is never refined); a cold
+/// run that fails is repeated once with refinement in every iteration. A run
 /// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
 /// that does not improve on the best iterate (the round-off floor). All storage is sized by
 /// `Prepare(n)`; `Solve` does not allocate.
@@ -100,30 +101,27 @@ class SocpIpm {
  private:
   using Vector4 = Eigen::Vector4d;
   using Vector5 = Eigen::Matrix<double, 5, 1>;
-  using Matrix45 = Eigen::Matrix<double, 4, 5>;
-  using Matrix5 = Eigen::Matrix<double, 5, 5>;
-  using Matrix65 = Eigen::Matrix<double, 6, 5>;
-  using Matrix64 = Eigen::Matrix<double, 6, 4>;
+  using Matrix63 = Eigen::Matrix<double, 6, 3>;
+  using Matrix36 = Eigen::Matrix<double, 3, 6>;
 
-  // One effector's data, iterate and work space.
+  // One effector's data, iterate and work space. Every cone k reads its 4-vector as
+  //   G_k v = σ_k (v_e(k) or 0, M_map(k) v_head)    (σ_k = −1 for K1, K2, K3; +1 for the balls)
+  // with one of three 3 × 3 maps: B_f (K1, B1), S(r̂) B_f (K2, B2) and B_t (K3, B3); e(k) is
+  // the epigraph variable of K1, K2, K3. The Newton system is formed from these maps directly.
   struct Block {
     // Problem data.
-    Matrix3d basis_f;        // B_f
-    Matrix3d basis_t;        // B_t (I or 0)
+    Matrix3d map[3];         // B_f, S(r̂) B_f, B_t
+    Matrix3d map_gram[3];    // M_jᵀ M_j
     Vector3d off_f;          // fixed part of f_M,i (scaled): f_M,i = off_f + B_f z_f
     Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
-    Matrix45 g_f[4];         // G of K1, K2, B1, B2 on v_f
-    Eigen::Matrix4d g_t[2];  // G of K3, B3 on v_t
     Vector4 h_cone[kCones];  // h of each cone
     bool present[kCones];    // cone exists
-    Matrix5 c_f[4];          // G_kᵀ J G_k (constant)
-    Eigen::Matrix4d c_t[2];
     Vector5 mask_f;  // 1 where a force-block variable is absent
     Vector4 mask_t;
     Vector5 cost_f;
     Vector4 cost_t;
-    Matrix65 a_f;  // transformed grasp rows on v_f
-    Matrix64 a_t;  // transformed grasp rows on v_t
+    Matrix63 a_f;  // transformed grasp rows on z_f
+    Matrix63 a_t;  // transformed grasp rows on t
     // Iterate.
     Vector5 x_f;
     Vector4 x_t;
@@ -131,11 +129,15 @@ class SocpIpm {
     // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
     double beta[kCones];
     Vector4 wbar[kCones], v[kCones], lambda[kCones];
-    // Factorisations of H_f, H_t and H⁻¹ Aᵀ.
-    SmallCholesky<5> llt_f;
-    SmallCholesky<4> llt_t;
-    Eigen::Matrix<double, 5, 6> hinv_af;  // H_f⁻¹ A_fᵀ
-    Eigen::Matrix<double, 4, 6> hinv_at;  // H_t⁻¹ A_tᵀ
+    // Factorisations: the epigraph variable of cone k couples to the 3-vector by
+    // H_zu = coupling[k] with H_uu = h_uu[k]; llt_f, llt_t factor the 3 × 3 Schur complements
+    // of those scalars, and hinv_af, hinv_at are their inverses times A_fᵀ, A_tᵀ.
+    Vector3d coupling[kCones];
+    double h_uu[kCones];
+    SmallCholesky<3> llt_f;
+    SmallCholesky<3> llt_t;
+    Matrix36 hinv_af;
+    Matrix36 hinv_at;
     // Work: residuals, directions, right-hand sides.
     Vector5 r_xf, dx_f, bx_f, ex_f, cx_f;
     Vector4 r_xt, dx_t, bx_t, ex_t, cx_t;
@@ -156,6 +158,13 @@ class SocpIpm {
     Vector6d h_in = Vector6d::Zero();    // this solve's applied wrench (SI units)
     Vector6d prev_h = Vector6d::Zero();  // the previous solution's applied wrench (SI units)
   };
+
+  // G_k x for every present cone k of `bl` (x = (x_f, x_t)).
+  static void ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
+                           Vector4 out[kCones]);
+  // Adds Σ_k G_kᵀ y_k over the present cones of `bl` to (x_f, x_t).
+  static void AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
+                                Vector4* x_t);
 
   // Sets up the blocks; returns false when the input is unusable.
   bool Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings);
