@@ -76,19 +76,19 @@ bool SumCollapses(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic
 }  // namespace
 
 double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap) {
-  // Map x to the identity by the hyperbolic reflection that preserves the cone; the step to
-  // the boundary of e + α ρ is 1/(‖ρ₁‖ − ρ₀) (the construction of ECOS's conic line search).
-  const double xn2 = x(0) * x(0) - x.tail<3>().squaredNorm();
-  if (!(xn2 > 0.0) || !(x(0) > 0.0)) return 0.0;
-  const double xn = std::sqrt(xn2);
-  const Vector4 xb = x / xn;
-  const double xb_d = JDot(xb, d);
-  const double factor = (xb_d + d(0)) / (xb(0) + 1.0);
-  const Vector3d rho1 = (d.tail<3>() - factor * xb.tail<3>()) / xn;
-  const double rho0 = xb_d / xn;
-  const double denom = rho1.norm() - rho0;
-  if (!(denom > 0.0)) return cap;
-  return std::min(cap, 1.0 / denom);
+  // x + α d leaves Q⁴ at the smallest positive root of q(α) = a α² + 2 b α + c, the
+  // J-norm of x + α d (c > 0 inside; the path cannot reach the other nappe without passing
+  // the apex, where q = 0 too). Each root is taken in the form without cancellation.
+  const double c = JDot(x, x);
+  if (!(c > 0.0) || !(x(0) > 0.0)) return 0.0;
+  const double a = JDot(d, d);
+  const double b = JDot(x, d);
+  if (a >= 0.0 && b >= 0.0) return cap;  // q grows for α > 0
+  const double disc = b * b - a * c;
+  if (!(disc >= 0.0)) return cap;        // a > 0, b < 0 and no real root
+  const double root = std::sqrt(disc);
+  const double alpha = b < 0.0 ? c / (root - b) : (b + root) / (-a);
+  return std::min(cap, alpha);
 }
 
 void SocpIpm::Prepare(Eigen::Index n) {
@@ -343,7 +343,7 @@ inline Vector4 ApplyWInv2(double beta, const Vector4& wb, const Vector4& x) {
 }
 }  // namespace
 
-void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
+inline void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
                            Vector4 out[kCones]) {
   const Vector3d p[3] = {bl.map[0] * x_f.head<3>(), bl.map[1] * x_f.head<3>(),
                          bl.map[2] * x_t.head<3>()};
@@ -355,7 +355,7 @@ void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x
   }
 }
 
-void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
+inline void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
                                 Vector4* x_t) {
   Vector3d acc[3] = {Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero()};
   for (int k = 0; k < kCones; ++k) {
@@ -476,12 +476,13 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
         xt(e) = (xt(e) - bl.coupling[k].dot(xt.head<3>())) / bl.h_uu[k];
       }
     }
-    ConeProducts(bl, xf, xt, tmp);
+    Vector4* gx = correction ? bl.gcx : bl.gdx;
+    ConeProducts(bl, xf, xt, gx);
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
       const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
       Vector4& dz = correction ? bl.cz[k] : bl.dz[k];
-      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], tmp[k] - bz);
+      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], gx[k] - bz);
     }
   }
 }
@@ -498,7 +499,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   }
   rhs2 = std::max(rhs2, 1e-300);
   double prev_e2 = 0.0;
-  Vector4 gx[kCones], neg_dz[kCones];
+  Vector4 neg_dz[kCones];
   for (int step = 0; step < refinement_steps; ++step) {
     // Residual of the unreduced system.
     Vector6d ey = by;
@@ -509,11 +510,10 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       bl.ex_t.head<3>().noalias() -= bl.a_t.transpose() * *dy;
       ey.noalias() -= bl.a_f * bl.dx_f.head<3>();
       ey.noalias() -= bl.a_t * bl.dx_t.head<3>();
-      ConeProducts(bl, bl.dx_f, bl.dx_t, gx);
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) continue;
         neg_dz[k] = -bl.dz[k];
-        bl.ez[k] = bl.bz[k] - gx[k] + ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
+        bl.ez[k] = bl.bz[k] - bl.gdx[k] + ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
       }
       AddConeTransposes(bl, neg_dz, &bl.ex_f, &bl.ex_t);
     }
@@ -536,7 +536,9 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       bl.dx_f += bl.cx_f;
       bl.dx_t += bl.cx_t;
       for (int k = 0; k < kCones; ++k) {
-        if (bl.present[k]) bl.dz[k] += bl.cz[k];
+        if (!bl.present[k]) continue;
+        bl.dz[k] += bl.cz[k];
+        bl.gdx[k] += bl.gcx[k];
       }
     }
   }
@@ -621,14 +623,12 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
 
 double SocpIpm::SlackStepAndMaxStep(double cap) {
   double step = cap;
-  Vector4 gx[kCones];
   for (Block& bl : blocks_) {
-    ConeProducts(bl, bl.dx_f, bl.dx_t, gx);
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
-      bl.ds[k] = -bl.r_z[k] - gx[k];
+      bl.ds[k] = -bl.r_z[k] - bl.gdx[k];
       step = SocMaxStep(bl.s[k], bl.ds[k], step);
       step = SocMaxStep(bl.z[k], bl.dz[k], step);
     }

@@ -143,6 +143,7 @@ class SocpIpm {
     Vector4 r_xt, dx_t, bx_t, ex_t, cx_t;
     Vector4 r_z[kCones], ds[kCones], dz[kCones], bz[kCones], ez[kCones], cz[kCones], rs[kCones];
     Vector4 ds_a[kCones], dz_a[kCones];
+    Vector4 gdx[kCones], gcx[kCones];  // G_k dx and G_k cx of the last KKT solve
     // Cold start and previous solution (for warm start).
     Vector5 x_f0;
     Vector4 x_t0;
