@@ -475,6 +475,17 @@ struct ResultsDb::Impl {
   }
 };
 
+namespace {
+// Opens `target` (a path or a file: URI) with `flags` into *db, or throws InputError naming
+// the database `path`, SQLite's reason and `hint`.
+void OpenOrThrow(const std::string& path, const std::string& target, int flags,
+                 const std::string& hint, sqlite3** db) {
+  if (sqlite3_open_v2(target.c_str(), db, flags, nullptr) == SQLITE_OK) return;
+  const std::string message = *db != nullptr ? sqlite3_errmsg(*db) : "out of memory";
+  throw InputError("cannot open the results database '" + path + "': " + message, {}, hint);
+}
+}  // namespace
+
 ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->read_only = mode == Mode::kReadOnly;
@@ -485,13 +496,10 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
   }
   const int flags =
       impl_->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  if (sqlite3_open_v2(path.c_str(), &impl_->db, flags | SQLITE_OPEN_NOMUTEX, nullptr) !=
-      SQLITE_OK) {
-    const std::string message = impl_->db != nullptr ? sqlite3_errmsg(impl_->db) : "out of memory";
-    throw InputError("cannot open the results database '" + path + "': " + message, {},
-                     impl_->read_only ? "run `bench run FILE.toml` first, or pass --db PATH"
-                                      : "check that the directory exists and is writable");
-  }
+  OpenOrThrow(path, path, flags | SQLITE_OPEN_NOMUTEX,
+              impl_->read_only ? "run `bench run FILE.toml` first, or pass --db PATH"
+                               : "check that the directory exists and is writable",
+              &impl_->db);
   // A file the process may not write opens read-only without an error; say so before the
   // first write fails.
   if (!impl_->read_only && sqlite3_db_readonly(impl_->db, "main") == 1) {
@@ -506,15 +514,9 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     if (rc == SQLITE_CANTOPEN || (rc & 0xff) == SQLITE_READONLY) {
       sqlite3_close(impl_->db);
       impl_->db = nullptr;
-      const std::string uri = ImmutableUri(path);
-      if (sqlite3_open_v2(uri.c_str(), &impl_->db,
-                          SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX,
-                          nullptr) != SQLITE_OK) {
-        const std::string message =
-            impl_->db != nullptr ? sqlite3_errmsg(impl_->db) : "out of memory";
-        throw InputError("cannot open the results database '" + path + "': " + message, {},
-                         EnvironmentHint(rc));
-      }
+      OpenOrThrow(path, ImmutableUri(path),
+                  SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, EnvironmentHint(rc),
+                  &impl_->db);
     }
   }
   sqlite3_busy_timeout(impl_->db, 60000);
