@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
@@ -281,6 +282,72 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shards, OptBackends, ::testing::Range(0, kShards));
+
+// The ipm on its own, with the Ipopt fallback switched off: the tests above accept a fallback
+// answer, so a change that makes the ipm fail on some instances would pass them unnoticed
+// (only slower). Two seeded families are solved cold and then warm along a 0.1 % drift:
+//  * the planar two-effector problems of beam2d_benchmark (seed 20181017, positions in
+//    [−1, 1]², forces ~ N(0, 3 N), torques about z ~ N(0, 1 N m)) at s = 0, w = 0.999999, the
+//    badly scaled near-pTtTC cost on which an earlier rewrite of the Newton assembly lost the
+//    cone interior on one instance;
+//  * 540 instances of the distribution (RandomInstance: exact zeros, 0.01–100 N) for
+//    every n = 2…10, s ∈ {0, 1} and w ∈ {0.001, 0.5, 0.999, 0.999999}.
+// Each answer must carry the ipm's own certificate (gap, residuals ≤ 1e-8) and satisfy
+// (18)–(21) to 1e-8 σ.
+TEST(Opt, IpmAloneSolvesSeededFamilies) {
+  struct Case {
+    Problem p;
+    int s;
+    double w;
+  };
+  std::vector<Case> cases;
+  std::mt19937_64 planar_rng(20181017);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int k = 0; k < 256; ++k) {
+    Problem p;
+    p.Resize(2);
+    for (int i = 0; i < 2; ++i) {
+      p.r(0, i) = uni(planar_rng);
+      p.r(1, i) = uni(planar_rng);
+      p.h(0, i) = 3.0 * unit(planar_rng);
+      p.h(1, i) = 3.0 * unit(planar_rng);
+      p.h(5, i) = unit(planar_rng);
+    }
+    cases.push_back({p, 0, 0.999999});
+  }
+  std::mt19937_64 rng(20261217);
+  for (int k = 0; k < 540; ++k) {
+    const int n = 2 + k % 9;
+    const int s = (k / 9) % 2;
+    const double w = std::array<double, 4>{0.001, 0.5, 0.999, 0.999999}[(k / 18) % 4];
+    cases.push_back({RandomInstance(rng, n), s, w});
+  }
+  int iterations = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    OptMethod::Params params = MakeParams(c.s, c.w, "ipm");
+    params.fallback = "none";
+    OptMethod m(params);
+    m.SetWarmStart(true);
+    Decomposition d;
+    for (int step = 0; step < 2; ++step) {
+      Problem p = c.p;
+      p.h *= 1.0 + 1e-3 * step;
+      m.Decompose(p, &d);
+      SCOPED_TRACE(::testing::Message() << "case " << k << " n=" << p.n() << " s=" << c.s
+                                        << " w=" << c.w << " step " << step);
+      ASSERT_EQ(d.status, Status::kOk) << d.message;
+      EXPECT_LE(d.duality_gap, 1e-8);
+      EXPECT_LE(d.primal_residual, 1e-8);
+      EXPECT_LE(d.dual_residual, 1e-8);
+      EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), 1e-8 * std::max(Sigma(p), 1e-300));
+      EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
+      iterations += d.iterations;
+    }
+  }
+  std::printf("%zu cases, cold then warm: %d ipm iterations\n", cases.size(), iterations);
+}
 
 TEST(Opt, HostileInputsYieldStatus) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
