@@ -1,10 +1,10 @@
 #pragma once
 /// \file
 /// Cholesky factorisation of a small fixed-size symmetric positive definite matrix, fully
-/// unrolled at compile time. The interior-point solver factors one 5 × 5, one 4 × 4 and one
-/// 6 × 6 matrix per iteration and solves with matrix right-hand sides; Eigen's `LLT` routes
-/// matrix right-hand sides through its general blocked triangular solver, which costs more
-/// than the arithmetic at these sizes.
+/// unrolled at compile time. The interior-point solver factors two 3 × 3 matrices per effector
+/// and one 6 × 6 matrix per iteration and solves with matrix right-hand sides; Eigen's `LLT`
+/// routes matrix right-hand sides through its general blocked triangular solver, which costs
+/// more than the arithmetic at these sizes.
 
 #include <Eigen/Core>
 #include <cmath>
