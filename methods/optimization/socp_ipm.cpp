@@ -312,13 +312,13 @@ bool SocpIpm::ComputeScaling() {
       if (!(ss > 0.0) || !(zz > 0.0) || !(s(0) > 0.0) || !(z(0) > 0.0)) return false;
       const double sn = std::sqrt(ss);
       const double zn = std::sqrt(zz);
-      const Vector4 sb = s / sn;
-      const Vector4 zb = z / zn;
+      const Vector4 sb = s * (1.0 / sn);
+      const Vector4 zb = z * (1.0 / zn);
       const double gamma = std::sqrt(0.5 * (1.0 + sb.dot(zb)));
-      Vector4 wb = (sb + JTimes(zb)) / (2.0 * gamma);
+      Vector4 wb = (sb + JTimes(zb)) * (0.5 / gamma);
       bl.wbar[k] = wb;
       bl.beta[k] = std::sqrt(sn / zn);
-      bl.v[k] = (wb + Vector4(1.0, 0.0, 0.0, 0.0)) / std::sqrt(2.0 * (wb(0) + 1.0));
+      bl.v[k] = (wb + Vector4(1.0, 0.0, 0.0, 0.0)) * (1.0 / std::sqrt(2.0 * (wb(0) + 1.0)));
       bl.lambda[k] = bl.beta[k] * (2.0 * bl.v[k] * bl.v[k].dot(z) - JTimes(z));
     }
   }
@@ -369,6 +369,15 @@ inline void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones],
   x_t->head<3>().noalias() += bl.map[2].transpose() * acc[2];
 }
 
+namespace {
+// Adds the lower triangle of Yᵀ Y to *s (SmallCholesky reads only the lower triangle).
+inline void AddLowerGram(const Eigen::Matrix<double, 3, 6>& y, Matrix6d* s) {
+  for (int j = 0; j < 6; ++j) {
+    for (int i = j; i < 6; ++i) (*s)(i, j) += y.col(i).dot(y.col(j));
+  }
+}
+}  // namespace
+
 bool SocpIpm::Factor() {
   // H_i = Σ_k G_kᵀ W_k⁻² G_k with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with map M and
   // m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the 3-vector; an epigraph variable u adds
@@ -409,11 +418,11 @@ bool SocpIpm::Factor() {
     // the 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
     bl.hinv_af = bl.a_f.transpose();
     bl.llt_f.ForwardInPlace(bl.hinv_af);
-    schur_.noalias() += bl.hinv_af.transpose() * bl.hinv_af;
+    AddLowerGram(bl.hinv_af, &schur_);
     bl.llt_f.BackwardInPlace(bl.hinv_af);
     bl.hinv_at = bl.a_t.transpose();
     bl.llt_t.ForwardInPlace(bl.hinv_at);
-    schur_.noalias() += bl.hinv_at.transpose() * bl.hinv_at;
+    AddLowerGram(bl.hinv_at, &schur_);
     bl.llt_t.BackwardInPlace(bl.hinv_at);
   }
   schur_.diagonal() += row_mask_;
@@ -753,8 +762,9 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) continue;
         gap_aff += (bl.s[k] + alpha * bl.ds[k]).dot(bl.z[k] + alpha * bl.dz[k]);
-        bl.ds_a[k] = ApplyWInv(bl.beta[k], bl.v[k], bl.ds[k]);
+        // W⁻¹ ds_a = −λ − W dz_a: the complementarity row of the affine system.
         bl.dz_a[k] = ApplyW(bl.beta[k], bl.v[k], bl.dz[k]);
+        bl.ds_a[k] = -bl.lambda[k] - bl.dz_a[k];
       }
     }
     const double ratio = std::clamp(gap_aff / gap, 0.0, 1.0);
