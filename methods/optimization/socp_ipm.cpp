@@ -75,12 +75,9 @@ bool SumCollapses(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic
 
 }  // namespace
 
-double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap) {
-  // x + α d leaves Q⁴ at the smallest positive root of q(α) = a α² + 2 b α + c, the
-  // J-norm of x + α d (c > 0 inside; the path cannot reach the other nappe without passing
-  // the apex, where q = 0 too). Each root is taken in the form without cancellation.
-  const double c = JDot(x, x);
-  if (!(c > 0.0) || !(x(0) > 0.0)) return 0.0;
+namespace {
+// SocMaxStep for x in the interior with c = xᵀ J x known.
+inline double SocMaxStepKnown(const Vector4& x, double c, const Vector4& d, double cap) {
   const double a = JDot(d, d);
   const double b = JDot(x, d);
   if (a >= 0.0 && b >= 0.0) return cap;  // q grows for α > 0
@@ -89,6 +86,16 @@ double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap
   const double root = std::sqrt(disc);
   const double alpha = b < 0.0 ? c / (root - b) : (b + root) / (-a);
   return std::min(cap, alpha);
+}
+}  // namespace
+
+double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap) {
+  // x + α d leaves Q⁴ at the smallest positive root of q(α) = a α² + 2 b α + c, the
+  // J-norm of x + α d (c > 0 inside; the path cannot reach the other nappe without passing
+  // the apex, where q = 0 too). Each root is taken in the form without cancellation.
+  const double c = JDot(x, x);
+  if (!(c > 0.0) || !(x(0) > 0.0)) return 0.0;
+  return SocMaxStepKnown(x, c, d, cap);
 }
 
 void SocpIpm::Prepare(Eigen::Index n) {
@@ -159,6 +166,9 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     basis_t = t_fixed ? Matrix3d(Matrix3d::Zero()) : Matrix3d(Matrix3d::Identity());
     bl.map[1] = Skew(rhat) * basis_f;
     for (int j = 0; j < 3; ++j) bl.map_gram[j].noalias() = bl.map[j].transpose() * bl.map[j];
+    bl.map_identity[0] = !f_fixed && !line;
+    bl.map_identity[1] = false;
+    bl.map_identity[2] = !t_fixed;
 
     bl.present[0] = !f_fixed;                                          // K1
     bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;              // K2
@@ -292,6 +302,7 @@ void SocpIpm::SetIdentityScaling() {
   for (Block& bl : blocks_) {
     for (int k = 0; k < kCones; ++k) {
       bl.beta[k] = 1.0;
+      bl.inv_beta[k] = 1.0;
       bl.wbar[k] = Vector4(1.0, 0.0, 0.0, 0.0);
       bl.v[k] = bl.wbar[k];
       bl.lambda[k] = bl.z[k];
@@ -310,6 +321,8 @@ bool SocpIpm::ComputeScaling() {
       const double ss = JDot(s, s);
       const double zz = JDot(z, z);
       if (!(ss > 0.0) || !(zz > 0.0) || !(s(0) > 0.0) || !(z(0) > 0.0)) return false;
+      bl.s_jnorm2[k] = ss;
+      bl.z_jnorm2[k] = zz;
       const double sn = std::sqrt(ss);
       const double zn = std::sqrt(zz);
       const Vector4 sb = s * (1.0 / sn);
@@ -318,6 +331,7 @@ bool SocpIpm::ComputeScaling() {
       Vector4 wb = (sb + JTimes(zb)) * (0.5 / gamma);
       bl.wbar[k] = wb;
       bl.beta[k] = std::sqrt(sn / zn);
+      bl.inv_beta[k] = 1.0 / bl.beta[k];
       bl.v[k] = (wb + Vector4(1.0, 0.0, 0.0, 0.0)) * (1.0 / std::sqrt(2.0 * (wb(0) + 1.0)));
       bl.lambda[k] = bl.beta[k] * (2.0 * bl.v[k] * bl.v[k].dot(z) - JTimes(z));
     }
@@ -326,27 +340,30 @@ bool SocpIpm::ComputeScaling() {
 }
 
 namespace {
-// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J).
+// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
+// 1/β (stored with the scaling, so that no solve divides).
 inline Vector4 ApplyW(double beta, const Vector4& v, const Vector4& x) {
   return beta * (2.0 * v.dot(x) * v - JTimes(x));
 }
-inline Vector4 ApplyWInv(double beta, const Vector4& v, const Vector4& x) {
+inline Vector4 ApplyWInv(double inv_beta, const Vector4& v, const Vector4& x) {
   const Vector4 jv = JTimes(v);
-  return (2.0 * jv.dot(x) * jv - JTimes(x)) / beta;
+  return inv_beta * (2.0 * jv.dot(x) * jv - JTimes(x));
 }
 inline Vector4 ApplyW2(double beta, const Vector4& wb, const Vector4& x) {
   return beta * beta * (2.0 * wb.dot(x) * wb - JTimes(x));
 }
-inline Vector4 ApplyWInv2(double beta, const Vector4& wb, const Vector4& x) {
+inline Vector4 ApplyWInv2(double inv_beta, const Vector4& wb, const Vector4& x) {
   const Vector4 jw = JTimes(wb);
-  return (2.0 * jw.dot(x) * jw - JTimes(x)) / (beta * beta);
+  return (inv_beta * inv_beta) * (2.0 * jw.dot(x) * jw - JTimes(x));
 }
 }  // namespace
 
 inline void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
                            Vector4 out[kCones]) {
-  const Vector3d p[3] = {bl.map[0] * x_f.head<3>(), bl.map[1] * x_f.head<3>(),
-                         bl.map[2] * x_t.head<3>()};
+  const Vector3d p[3] = {
+      bl.map_identity[0] ? Vector3d(x_f.head<3>()) : Vector3d(bl.map[0] * x_f.head<3>()),
+      bl.map[1] * x_f.head<3>(),
+      bl.map_identity[2] ? Vector3d(x_t.head<3>()) : Vector3d(bl.map[2] * x_t.head<3>())};
   for (int k = 0; k < kCones; ++k) {
     if (!bl.present[k]) continue;
     const int e = kEpigraphOf[k];
@@ -364,12 +381,27 @@ inline void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones],
     const int e = kEpigraphOf[k];
     if (e >= 0) (OnForce(k) ? (*x_f)(e) : (*x_t)(e)) += kSignOf[k] * y[k](0);
   }
-  x_f->head<3>().noalias() += bl.map[0].transpose() * acc[0];
+  if (bl.map_identity[0]) {
+    x_f->head<3>() += acc[0];
+  } else {
+    x_f->head<3>().noalias() += bl.map[0].transpose() * acc[0];
+  }
   x_f->head<3>().noalias() += bl.map[1].transpose() * acc[1];
-  x_t->head<3>().noalias() += bl.map[2].transpose() * acc[2];
+  if (bl.map_identity[2]) {
+    x_t->head<3>() += acc[2];
+  } else {
+    x_t->head<3>().noalias() += bl.map[2].transpose() * acc[2];
+  }
 }
 
 namespace {
+// Adds the lower triangle of c m mᵀ to *h.
+inline void AddLowerRank1(double c, const Vector3d& m, Matrix3d* h) {
+  for (int j = 0; j < 3; ++j) {
+    const double cm = c * m(j);
+    for (int i = j; i < 3; ++i) (*h)(i, j) += cm * m(i);
+  }
+}
 // Adds the lower triangle of Yᵀ Y to *s (SmallCholesky reads only the lower triangle).
 inline void AddLowerGram(const Eigen::Matrix<double, 3, 6>& y, Matrix6d* s) {
   for (int j = 0; j < 6; ++j) {
@@ -388,22 +420,30 @@ bool SocpIpm::Factor() {
   for (Block& bl : blocks_) {
     Matrix3d hf = bl.mask_f.head<3>().asDiagonal();
     Matrix3d ht = bl.mask_t.head<3>().asDiagonal();
+    double gram_weight[3] = {0.0, 0.0, 0.0};  // Σ β⁻² of the cones on each map
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
       const Vector4& wb = bl.wbar[k];
       const int j = kMapOf[k];
-      const Vector3d m = bl.map[j].transpose() * wb.tail<3>();
-      const double ib2 = 1.0 / (bl.beta[k] * bl.beta[k]);
-      Matrix3d& hk = OnForce(k) ? hf : ht;
+      const Vector3d m = bl.map_identity[j] ? Vector3d(wb.tail<3>())
+                                            : Vector3d(bl.map[j].transpose() * wb.tail<3>());
+      const double ib2 = bl.inv_beta[k] * bl.inv_beta[k];
+      gram_weight[j] += ib2;
+      double weight = 2.0 * ib2;
       if (kEpigraphOf[k] >= 0) {
         const double huu = 2.0 * wb(0) * wb(0) - 1.0;
-        hk.noalias() += ib2 * bl.map_gram[j];
-        hk.noalias() -= (2.0 * ib2 / huu) * m * m.transpose();
+        weight = -2.0 * ib2 / huu;
         bl.coupling[k] = (-2.0 * ib2 * wb(0)) * m;
         bl.h_uu[k] = ib2 * huu;
-      } else {
-        hk.noalias() += ib2 * bl.map_gram[j];
-        hk.noalias() += (2.0 * ib2) * m * m.transpose();
+      }
+      AddLowerRank1(weight, m, OnForce(k) ? &hf : &ht);
+    }
+    for (int j = 0; j < 3; ++j) {
+      Matrix3d& hj = j < 2 ? hf : ht;
+      if (bl.map_identity[j]) {
+        hj.diagonal().array() += gram_weight[j];
+      } else if (gram_weight[j] != 0.0) {
+        hj.noalias() += gram_weight[j] * bl.map_gram[j];
       }
     }
     if (!bl.llt_f.Compute(hf)) {
@@ -446,7 +486,7 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
     xt = correction ? bl.ex_t : bl.bx_t;
     for (int k = 0; k < kCones; ++k) {
       if (!bl.present[k]) continue;
-      tmp[k] = ApplyWInv2(bl.beta[k], bl.wbar[k], correction ? bl.ez[k] : bl.bz[k]);
+      tmp[k] = ApplyWInv2(bl.inv_beta[k], bl.wbar[k], correction ? bl.ez[k] : bl.bz[k]);
     }
     AddConeTransposes(bl, tmp, &xf, &xt);
     xf = xf.cwiseProduct(Vector5::Ones() - bl.mask_f);
@@ -491,7 +531,7 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
       if (!bl.present[k]) continue;
       const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
       Vector4& dz = correction ? bl.cz[k] : bl.dz[k];
-      dz = ApplyWInv2(bl.beta[k], bl.wbar[k], gx[k] - bz);
+      dz = ApplyWInv2(bl.inv_beta[k], bl.wbar[k], gx[k] - bz);
     }
   }
 }
@@ -503,7 +543,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   for (const Block& bl : blocks_) {
     rhs2 += bl.bx_f.squaredNorm() + bl.bx_t.squaredNorm();
     for (int k = 0; k < kCones; ++k) {
-      if (bl.present[k]) rhs2 += ApplyWInv(bl.beta[k], bl.v[k], bl.bz[k]).squaredNorm();
+      if (bl.present[k]) rhs2 += ApplyWInv(bl.inv_beta[k], bl.v[k], bl.bz[k]).squaredNorm();
     }
   }
   rhs2 = std::max(rhs2, 1e-300);
@@ -532,7 +572,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       e2 += bl.ex_f.cwiseProduct(Vector5::Ones() - bl.mask_f).squaredNorm() +
             bl.ex_t.cwiseProduct(Vector4::Ones() - bl.mask_t).squaredNorm();
       for (int k = 0; k < kCones; ++k) {
-        if (bl.present[k]) e2 += ApplyWInv(bl.beta[k], bl.v[k], bl.ez[k]).squaredNorm();
+        if (bl.present[k]) e2 += ApplyWInv(bl.inv_beta[k], bl.v[k], bl.ez[k]).squaredNorm();
       }
     }
     // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
@@ -638,8 +678,8 @@ double SocpIpm::SlackStepAndMaxStep(double cap) {
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
       bl.ds[k] = -bl.r_z[k] - bl.gdx[k];
-      step = SocMaxStep(bl.s[k], bl.ds[k], step);
-      step = SocMaxStep(bl.z[k], bl.dz[k], step);
+      step = SocMaxStepKnown(bl.s[k], bl.s_jnorm2[k], bl.ds[k], step);
+      step = SocMaxStepKnown(bl.z[k], bl.z_jnorm2[k], bl.dz[k], step);
     }
   }
   return step;

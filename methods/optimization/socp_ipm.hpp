@@ -112,6 +112,7 @@ class SocpIpm {
     // Problem data.
     Matrix3d map[3];         // B_f, S(r̂) B_f, B_t
     Matrix3d map_gram[3];    // M_jᵀ M_j
+    bool map_identity[3];    // M_j = I (then products with it are skipped)
     Vector3d off_f;          // fixed part of f_M,i (scaled): f_M,i = off_f + B_f z_f
     Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
     Vector4 h_cone[kCones];  // h of each cone
@@ -127,7 +128,8 @@ class SocpIpm {
     Vector4 x_t;
     Vector4 s[kCones], z[kCones];
     // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
-    double beta[kCones];
+    double beta[kCones], inv_beta[kCones];
+    double s_jnorm2[kCones], z_jnorm2[kCones];  // sᵀJs, zᵀJz of the scaled iterate
     Vector4 wbar[kCones], v[kCones], lambda[kCones];
     // Factorisations: the epigraph variable of cone k couples to the 3-vector by
     // H_zu = coupling[k] with H_uu = h_uu[k]; llt_f, llt_t factor the 3 × 3 Schur complements
@@ -178,7 +180,8 @@ class SocpIpm {
   // iteration with `refine_always`, else once the relative gap is below 1e-6.
   SocpResult Run(const SocpIpmSettings& settings, bool refine_always);
   // Sets ds of every cone from the direction (dx, dz) and returns the largest step ≤ cap that
-  // keeps s + step ds and z + step dz in their cones.
+  // keeps s + step ds and z + step dz in their cones (with the J-norms of s and z stored by
+  // ComputeScaling, so only between it and the next update of the iterate).
   double SlackStepAndMaxStep(double cap);
   // Sets the iterate to the cold start point.
   void StartFromColdPoint();
