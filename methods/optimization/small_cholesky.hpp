@@ -61,6 +61,25 @@ class SmallCholesky {
     }
   }
 
+  /// Replaces the rows of `z` (m × N) by the solution of Z Lᵀ = B (Z = B L⁻ᵀ), one column
+  /// operation at a time (contiguous for column-major `z`).
+  template <typename Derived>
+  void RightForwardInPlace(Eigen::MatrixBase<Derived>& z) const {
+    for (int j = 0; j < N; ++j) {
+      for (int k = 0; k < j; ++k) z.col(j) -= l_(j, k) * z.col(k);
+      z.col(j) *= inv_diag_(j);
+    }
+  }
+
+  /// Replaces the rows of `z` (m × N) by the solution of W L = Z (W = Z L⁻¹).
+  template <typename Derived>
+  void RightBackwardInPlace(Eigen::MatrixBase<Derived>& z) const {
+    for (int j = N - 1; j >= 0; --j) {
+      for (int k = j + 1; k < N; ++k) z.col(j) -= l_(k, j) * z.col(k);
+      z.col(j) *= inv_diag_(j);
+    }
+  }
+
   /// Solves A x = b in place for every column of `x` (N × m).
   template <typename Derived>
   void SolveInPlace(Eigen::MatrixBase<Derived>& x) const {

@@ -402,12 +402,6 @@ inline void AddLowerRank1(double c, const Vector3d& m, Matrix3d* h) {
     for (int i = j; i < 3; ++i) (*h)(i, j) += cm * m(i);
   }
 }
-// Adds the lower triangle of Yᵀ Y to *s (SmallCholesky reads only the lower triangle).
-inline void AddLowerGram(const Eigen::Matrix<double, 3, 6>& y, Matrix6d* s) {
-  for (int j = 0; j < 6; ++j) {
-    for (int i = j; i < 6; ++i) (*s)(i, j) += y.col(i).dot(y.col(j));
-  }
-}
 }  // namespace
 
 bool SocpIpm::Factor() {
@@ -454,16 +448,16 @@ bool SocpIpm::Factor() {
       ht.diagonal().array() += 1e-14 * ht.diagonal().maxCoeff();
       if (!bl.llt_t.Compute(ht)) return false;
     }
-    // With Y = L⁻¹ Aᵀ: A H⁻¹ Aᵀ = Yᵀ Y and H⁻¹ Aᵀ = L⁻ᵀ Y (A acts on the 3-vectors only, so
-    // the 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
-    bl.hinv_af = bl.a_f.transpose();
-    bl.llt_f.ForwardInPlace(bl.hinv_af);
-    AddLowerGram(bl.hinv_af, &schur_);
-    bl.llt_f.BackwardInPlace(bl.hinv_af);
-    bl.hinv_at = bl.a_t.transpose();
-    bl.llt_t.ForwardInPlace(bl.hinv_at);
-    AddLowerGram(bl.hinv_at, &schur_);
-    bl.llt_t.BackwardInPlace(bl.hinv_at);
+    // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the 3-vectors only, so the
+    // 3 × 3 Schur complements are the 3-vector blocks of H⁻¹); Z's columns are contiguous.
+    bl.a_hinv_f = bl.a_f;
+    bl.llt_f.RightForwardInPlace(bl.a_hinv_f);
+    schur_.noalias() += bl.a_hinv_f * bl.a_hinv_f.transpose();
+    bl.llt_f.RightBackwardInPlace(bl.a_hinv_f);
+    bl.a_hinv_t = bl.a_t;
+    bl.llt_t.RightForwardInPlace(bl.a_hinv_t);
+    schur_.noalias() += bl.a_hinv_t * bl.a_hinv_t.transpose();
+    bl.llt_t.RightBackwardInPlace(bl.a_hinv_t);
   }
   schur_.diagonal() += row_mask_;
   if (!schur_llt_.Compute(schur_)) {
@@ -514,8 +508,8 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
   for (Block& bl : blocks_) {
     Vector5& xf = correction ? bl.cx_f : bl.dx_f;
     Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf.head<3>().noalias() -= bl.hinv_af * *dy;
-    xt.head<3>().noalias() -= bl.hinv_at * *dy;
+    xf.head<3>().noalias() -= bl.a_hinv_f.transpose() * *dy;
+    xt.head<3>().noalias() -= bl.a_hinv_t.transpose() * *dy;
     for (int k = 0; k < kCones; ++k) {
       const int e = kEpigraphOf[k];
       if (!bl.present[k] || e < 0) continue;

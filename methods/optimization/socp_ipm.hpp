@@ -102,7 +102,6 @@ class SocpIpm {
   using Vector4 = Eigen::Vector4d;
   using Vector5 = Eigen::Matrix<double, 5, 1>;
   using Matrix63 = Eigen::Matrix<double, 6, 3>;
-  using Matrix36 = Eigen::Matrix<double, 3, 6>;
 
   // One effector's data, iterate and work space. Every cone k reads its 4-vector as
   //   G_k v = σ_k (v_e(k) or 0, M_map(k) v_head)    (σ_k = −1 for K1, K2, K3; +1 for the balls)
@@ -133,13 +132,13 @@ class SocpIpm {
     Vector4 wbar[kCones], v[kCones], lambda[kCones];
     // Factorisations: the epigraph variable of cone k couples to the 3-vector by
     // H_zu = coupling[k] with H_uu = h_uu[k]; llt_f, llt_t factor the 3 × 3 Schur complements
-    // of those scalars, and hinv_af, hinv_at are their inverses times A_fᵀ, A_tᵀ.
+    // of those scalars, and a_hinv_f, a_hinv_t are A_f, A_t times their inverses.
     Vector3d coupling[kCones];
     double h_uu[kCones];
     SmallCholesky<3> llt_f;
     SmallCholesky<3> llt_t;
-    Matrix36 hinv_af;
-    Matrix36 hinv_at;
+    Matrix63 a_hinv_f;
+    Matrix63 a_hinv_t;
     // Work: residuals, directions, right-hand sides.
     Vector5 r_xf, dx_f, bx_f, ex_f, cx_f;
     Vector4 r_xt, dx_t, bx_t, ex_t, cx_t;
