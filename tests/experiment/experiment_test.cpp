@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <random>
 #include <set>
 
 #include "framework/experiment/hash.hpp"
@@ -44,6 +45,29 @@ TEST(Sha256, KnownVectors) {
   EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  // FIPS 180-4 example: one million 'a' (15 625 whole blocks, then a padding-only block).
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(Sha256HexPortable(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+// Sha256Hex (the SHA-extension path where the CPU has it) against the portable implementation
+// on seeded random data of every length from 0 to 300 bytes (each padding case: tails of 0–63
+// bytes, with and without an extra length block) and a few long inputs.
+TEST(Sha256, MatchesThePortableImplementation) {
+  std::mt19937_64 rng(180);  // seed 180
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::string data;
+  for (int length = 0; length <= 300; ++length) {
+    ASSERT_EQ(Sha256Hex(data), Sha256HexPortable(data)) << "length " << length;
+    data.push_back(static_cast<char>(byte(rng)));
+  }
+  for (const std::size_t length : {4096U, 65537U, 1000003U}) {
+    std::string big(length, '\0');
+    for (char& c : big) c = static_cast<char>(byte(rng));
+    EXPECT_EQ(Sha256Hex(big), Sha256HexPortable(big)) << "length " << length;
+  }
 }
 
 TEST(ParseExperiment, ReadsEverySection) {
