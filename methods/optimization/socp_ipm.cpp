@@ -425,10 +425,10 @@ bool SocpIpm::Factor() {
       gram_weight[j] += ib2;
       double weight = 2.0 * ib2;
       if (kEpigraphOf[k] >= 0) {
-        const double huu = 2.0 * wb(0) * wb(0) - 1.0;
-        weight = -2.0 * ib2 / huu;
-        bl.coupling[k] = (-2.0 * ib2 * wb(0)) * m;
-        bl.h_uu[k] = ib2 * huu;
+        const double inv_huu = 1.0 / (2.0 * wb(0) * wb(0) - 1.0);
+        weight = -2.0 * ib2 * inv_huu;
+        bl.coupling[k] = (-2.0 * wb(0) * inv_huu) * m;       // H_zu / H_uu
+        bl.inv_h_uu[k] = bl.beta[k] * bl.beta[k] * inv_huu;  // 1 / H_uu
       }
       AddLowerRank1(weight, m, OnForce(k) ? &hf : &ht);
     }
@@ -491,9 +491,9 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
       const int e = kEpigraphOf[k];
       if (!bl.present[k] || e < 0) continue;
       if (OnForce(k)) {
-        rz -= (xf(e) / bl.h_uu[k]) * bl.coupling[k];
+        rz -= xf(e) * bl.coupling[k];
       } else {
-        rt -= (xt(e) / bl.h_uu[k]) * bl.coupling[k];
+        rt -= xt(e) * bl.coupling[k];
       }
     }
     bl.llt_f.SolveInPlace(rz);
@@ -514,9 +514,9 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
       const int e = kEpigraphOf[k];
       if (!bl.present[k] || e < 0) continue;
       if (OnForce(k)) {
-        xf(e) = (xf(e) - bl.coupling[k].dot(xf.head<3>())) / bl.h_uu[k];
+        xf(e) = xf(e) * bl.inv_h_uu[k] - bl.coupling[k].dot(xf.head<3>());
       } else {
-        xt(e) = (xt(e) - bl.coupling[k].dot(xt.head<3>())) / bl.h_uu[k];
+        xt(e) = xt(e) * bl.inv_h_uu[k] - bl.coupling[k].dot(xt.head<3>());
       }
     }
     Vector4* gx = correction ? bl.gcx : bl.gdx;

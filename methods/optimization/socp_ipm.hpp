@@ -130,11 +130,12 @@ class SocpIpm {
     double beta[kCones], inv_beta[kCones];
     double s_jnorm2[kCones], z_jnorm2[kCones];  // sᵀJs, zᵀJz of the scaled iterate
     Vector4 wbar[kCones], v[kCones], lambda[kCones];
-    // Factorisations: the epigraph variable of cone k couples to the 3-vector by
-    // H_zu = coupling[k] with H_uu = h_uu[k]; llt_f, llt_t factor the 3 × 3 Schur complements
-    // of those scalars, and a_hinv_f, a_hinv_t are A_f, A_t times their inverses.
+    // Factorisations: the epigraph variable of cone k couples to the 3-vector by H_zu, with
+    // H_zu / H_uu = coupling[k] and 1 / H_uu = inv_h_uu[k]; llt_f, llt_t factor the 3 × 3
+    // Schur complements of those scalars, and a_hinv_f, a_hinv_t are A_f, A_t times their
+    // inverses.
     Vector3d coupling[kCones];
-    double h_uu[kCones];
+    double inv_h_uu[kCones];
     SmallCholesky<3> llt_f;
     SmallCholesky<3> llt_t;
     Matrix63 a_hinv_f;
