@@ -34,10 +34,10 @@ constexpr int kEpigraphOf[SocpIpm::kCones] = {3, 4, -1, -1, 3, -1};
 constexpr bool OnForce(int k) { return k < 4; }
 
 // J x with J = diag(1, −1, −1, −1).
-inline Vector4 JTimes(const Vector4& x) { return Vector4(x(0), -x(1), -x(2), -x(3)); }
-inline double JDot(const Vector4& a, const Vector4& b) {
-  return a(0) * b(0) - a.tail<3>().dot(b.tail<3>());
-}
+// (A product with a constant sign vector: two packet multiplications, no lane shuffles.)
+const Vector4 kJDiagonal(1.0, -1.0, -1.0, -1.0);
+inline Vector4 JTimes(const Vector4& x) { return x.cwiseProduct(kJDiagonal); }
+inline double JDot(const Vector4& a, const Vector4& b) { return a.dot(JTimes(b)); }
 // Jordan product x ∘ y = (xᵀy, x₀ y₁ + y₀ x₁).
 inline Vector4 JordanProduct(const Vector4& x, const Vector4& y) {
   Vector4 out;
@@ -346,15 +346,14 @@ inline Vector4 ApplyW(double beta, const Vector4& v, const Vector4& x) {
   return beta * (2.0 * v.dot(x) * v - JTimes(x));
 }
 inline Vector4 ApplyWInv(double inv_beta, const Vector4& v, const Vector4& x) {
-  const Vector4 jv = JTimes(v);
-  return inv_beta * (2.0 * jv.dot(x) * jv - JTimes(x));
+  // W⁻¹ = β⁻¹ (2 J v vᵀ J − J) = β⁻¹ J (2 v vᵀ J − I).
+  return inv_beta * JTimes(2.0 * JDot(v, x) * v - x);
 }
 inline Vector4 ApplyW2(double beta, const Vector4& wb, const Vector4& x) {
   return beta * beta * (2.0 * wb.dot(x) * wb - JTimes(x));
 }
 inline Vector4 ApplyWInv2(double inv_beta, const Vector4& wb, const Vector4& x) {
-  const Vector4 jw = JTimes(wb);
-  return (inv_beta * inv_beta) * (2.0 * jw.dot(x) * jw - JTimes(x));
+  return (inv_beta * inv_beta) * JTimes(2.0 * JDot(wb, x) * wb - x);
 }
 }  // namespace
 
@@ -808,9 +807,9 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     for (Block& bl : blocks_) {
       for (int k = 0; k < kCones; ++k) {
         if (!bl.present[k]) continue;
-        const Vector4 target = -JordanProduct(bl.lambda[k], bl.lambda[k]) -
-                               JordanProduct(bl.ds_a[k], bl.dz_a[k]) + sigma * mu * e;
-        bl.rs[k] = JordanSolve(bl.lambda[k], target);
+        // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve.
+        const Vector4 target = sigma * mu * e - JordanProduct(bl.ds_a[k], bl.dz_a[k]);
+        bl.rs[k] = JordanSolve(bl.lambda[k], target) - bl.lambda[k];
         bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
       }
     }
