@@ -6,11 +6,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <vector>
 
 #include "framework/catalog.hpp"
 #include "methods/beam2d/beam2d.hpp"
+#include "tests/support/canonical_problems.hpp"
 
 namespace wb {
 namespace {
@@ -20,25 +20,7 @@ constexpr int kProblems = 256;
 
 /// Planar problems: positions in [−1, 1]², forces ~ N(0, 3 N), torques about z ~ N(0, 1 N m).
 const std::vector<Problem>& Problems() {
-  static const std::vector<Problem> problems = [] {
-    std::mt19937_64 rng(kSeed);
-    std::normal_distribution<double> unit(0.0, 1.0);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    std::vector<Problem> out;
-    for (int k = 0; k < kProblems; ++k) {
-      Problem p;
-      p.Resize(2);
-      for (int i = 0; i < 2; ++i) {
-        p.r(0, i) = uni(rng);
-        p.r(1, i) = uni(rng);
-        p.h(0, i) = 3.0 * unit(rng);
-        p.h(1, i) = 3.0 * unit(rng);
-        p.h(5, i) = unit(rng);
-      }
-      out.push_back(p);
-    }
-    return out;
-  }();
+  static const std::vector<Problem> problems = testing::PlanarTwoEffectorProblems(kSeed, kProblems);
   return problems;
 }
 

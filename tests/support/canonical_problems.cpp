@@ -27,6 +27,26 @@ Problem ErhartFig4(double L, const Vector3d& f1, const Vector3d& t1, const Vecto
   return MakeProblem({Vector3d(-L, 0, 0), Vector3d(L, 0, 0)}, {f1, f2}, {t1, t2});
 }
 
+std::vector<Problem> PlanarTwoEffectorProblems(std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<Problem> out;
+  for (int k = 0; k < count; ++k) {
+    Problem p;
+    p.Resize(2);
+    for (int i = 0; i < 2; ++i) {
+      p.r(0, i) = uni(rng);
+      p.r(1, i) = uni(rng);
+      p.h(0, i) = 3.0 * unit(rng);
+      p.h(1, i) = 3.0 * unit(rng);
+      p.h(5, i) = unit(rng);
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
 Problem RandomProblem(std::mt19937_64& rng, int n, bool centroid_at_com) {
   std::uniform_real_distribution<double> pos(-0.5, 0.5);
   std::normal_distribution<double> force(0.0, 10.0);

@@ -35,6 +35,10 @@ Problem ErhartFig4(double L, const Vector3d& f1, const Vector3d& t1, const Vecto
 /// torques ~ N(0, 1 N m). With `centroid_at_com`, positions are shifted so Σ r_i = 0.
 Problem RandomProblem(std::mt19937_64& rng, int n, bool centroid_at_com = false);
 
+/// `count` planar two-effector problems from `seed`: positions uniform in [−1, 1]², forces
+/// ~ N(0, 3 N) in x/y, torques about z ~ N(0, 1 N m) (the set of beam2d_benchmark).
+std::vector<Problem> PlanarTwoEffectorProblems(std::uint64_t seed, int count);
+
 /// Adds random positive-definite inertias, commanded accelerations and a twist.
 void AddRandomDynamics(std::mt19937_64& rng, Problem* p);
 

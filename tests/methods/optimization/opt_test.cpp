@@ -286,10 +286,9 @@ INSTANTIATE_TEST_SUITE_P(Shards, OptBackends, ::testing::Range(0, kShards));
 // The ipm on its own, with the Ipopt fallback switched off: the tests above accept a fallback
 // answer, so a change that makes the ipm fail on some instances would pass them unnoticed
 // (only slower). Two seeded families are solved cold and then warm along a 0.1 % drift:
-//  * the planar two-effector problems of beam2d_benchmark (seed 20181017, positions in
-//    [−1, 1]², forces ~ N(0, 3 N), torques about z ~ N(0, 1 N m)) at s = 0, w = 0.999999, the
-//    badly scaled near-pTtTC cost on which an earlier rewrite of the Newton assembly lost the
-//    cone interior on one instance;
+//  * the planar two-effector problems of beam2d_benchmark (PlanarTwoEffectorProblems, seed
+//    20181017) at s = 0, w = 0.999999, the badly scaled near-pTtTC cost on which an earlier
+//    rewrite of the Newton assembly lost the cone interior on one instance;
 //  * 540 instances of the distribution (RandomInstance: exact zeros, 0.01–100 N) for
 //    every n = 2…10, s ∈ {0, 1} and w ∈ {0.001, 0.5, 0.999, 0.999999}.
 // Each answer must carry the ipm's own certificate (gap, residuals ≤ 1e-8) and satisfy
@@ -301,19 +300,7 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
     double w;
   };
   std::vector<Case> cases;
-  std::mt19937_64 planar_rng(20181017);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  for (int k = 0; k < 256; ++k) {
-    Problem p;
-    p.Resize(2);
-    for (int i = 0; i < 2; ++i) {
-      p.r(0, i) = uni(planar_rng);
-      p.r(1, i) = uni(planar_rng);
-      p.h(0, i) = 3.0 * unit(planar_rng);
-      p.h(1, i) = 3.0 * unit(planar_rng);
-      p.h(5, i) = unit(planar_rng);
-    }
+  for (const Problem& p : testing::PlanarTwoEffectorProblems(20181017, 256)) {
     cases.push_back({p, 0, 0.999999});
   }
   std::mt19937_64 rng(20261217);
