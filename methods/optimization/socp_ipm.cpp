@@ -9,7 +9,6 @@
 
 #include "framework/core/skew.hpp"
 
-
 namespace wb {
 namespace {
 
@@ -73,16 +72,13 @@ bool SumCollapses(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic
   return true;
 }
 
-}  // namespace
-
-namespace {
 // SocMaxStep for x in the interior with c = xᵀ J x known.
 inline double SocMaxStepKnown(const Vector4& x, double c, const Vector4& d, double cap) {
   const double a = JDot(d, d);
   const double b = JDot(x, d);
   if (a >= 0.0 && b >= 0.0) return cap;  // q grows for α > 0
   const double disc = b * b - a * c;
-  if (!(disc >= 0.0)) return cap;        // a > 0, b < 0 and no real root
+  if (!(disc >= 0.0)) return cap;  // a > 0, b < 0 and no real root
   const double root = std::sqrt(disc);
   const double alpha = b < 0.0 ? c / (root - b) : (b + root) / (-a);
   return std::min(cap, alpha);
@@ -170,12 +166,12 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.map_identity[1] = false;
     bl.map_identity[2] = !t_fixed;
 
-    bl.present[0] = !f_fixed;                                          // K1
-    bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;              // K2
-    bl.present[2] = !f_fixed;                                          // B1
-    bl.present[3] = has_b2;                                            // B2
-    bl.present[4] = w > 0.0 && !t_fixed;                               // K3
-    bl.present[5] = !t_fixed;                                          // B3
+    bl.present[0] = !f_fixed;                              // K1
+    bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;  // K2
+    bl.present[2] = !f_fixed;                              // B1
+    bl.present[3] = has_b2;                                // B2
+    bl.present[4] = w > 0.0 && !t_fixed;                   // K3
+    bl.present[5] = !t_fixed;                              // B3
     // Cone rows s_k = h_k − G_k v (G_k from kMapOf, kSignOf, kEpigraphOf):
     for (auto& hc : bl.h_cone) hc.setZero();
     // K1: s = (u₁, f_M) with h = (0, off_f).
@@ -358,7 +354,7 @@ inline Vector4 ApplyWInv2(double inv_beta, const Vector4& wb, const Vector4& x) 
 }  // namespace
 
 inline void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
-                           Vector4 out[kCones]) {
+                                  Vector4 out[kCones]) {
   const Vector3d p[3] = {
       bl.map_identity[0] ? Vector3d(x_f.head<3>()) : Vector3d(bl.map[0] * x_f.head<3>()),
       bl.map[1] * x_f.head<3>(),
@@ -372,7 +368,7 @@ inline void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vec
 }
 
 inline void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
-                                Vector4* x_t) {
+                                       Vector4* x_t) {
   Vector3d acc[3] = {Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero()};
   for (int k = 0; k < kCones; ++k) {
     if (!bl.present[k]) continue;
@@ -631,8 +627,7 @@ void SocpIpm::ColdStartPoint() {
   }
 }
 
-void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost,
-                        double* dcost) {
+void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost) {
   r_y_ = -b_;
   double rx2 = 0.0, rz2 = 0.0;
   *gap = 0.0;
@@ -742,9 +737,9 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     const bool acceptable = pres <= settings.acceptable_feasibility &&
                             dres <= settings.acceptable_feasibility &&
                             res.duality_gap <= settings.acceptable_gap;
-    const double merit = std::max({pres / settings.feasibility_tolerance,
-                                   dres / settings.feasibility_tolerance,
-                                   res.duality_gap / settings.gap_tolerance});
+    const double merit =
+        std::max({pres / settings.feasibility_tolerance, dres / settings.feasibility_tolerance,
+                  res.duality_gap / settings.gap_tolerance});
     if ((acceptable && !best_acceptable) || (acceptable == best_acceptable && merit < best_merit)) {
       best_acceptable = acceptable;
       best_merit = merit;

@@ -40,13 +40,13 @@ namespace wb {
 
 /// Settings of the interior-point solver.
 struct SocpIpmSettings {
-  int s = 0;                          ///< includes ‖S(r_i) f_M,i‖ in the cost [Donner2018 eq. 17]
-  double w = 0.5;                     ///< force/torque weighting in [0, 1) [Donner2018 eq. 17]
-  int max_iterations = 60;            ///< iteration limit of one (cold or warm) run
+  int s = 0;                ///< includes ‖S(r_i) f_M,i‖ in the cost [Donner2018 eq. 17]
+  double w = 0.5;           ///< force/torque weighting in [0, 1) [Donner2018 eq. 17]
+  int max_iterations = 60;  ///< iteration limit of one (cold or warm) run
   double feasibility_tolerance = 1e-10;  ///< relative primal and dual residual at exit
   double gap_tolerance = 1e-13;          ///< relative duality gap at exit
   int refinement_steps = 2;  ///< refinement passes of the corrector solve (stop at 1e-13 rel.)
-  double warm_blend = 0.0;  ///< weight of the cold start point in a warm start (0: previous only)
+  double warm_blend = 0.0;   ///< weight of the cold start point in a warm start (0: previous only)
   /// Least depth (scaled units) by which a warm start moves s and z into their cones; the
   /// depth grows with the relative change of the data since the previous solution.
   double warm_margin = 1e-5;
@@ -72,11 +72,11 @@ struct SocpResult {
   SocpStatus status = SocpStatus::kNumericalError;
   int iterations = 0;            ///< total interior-point iterations (warm + cold restart)
   double primal_residual = 0.0;  ///< max(‖Ax − b‖, ‖Gx + s − h‖) / max(1, ‖b‖, ‖h‖)
-  double dual_residual = 0.0;    ///< ‖Gᵀz + Aᵀy + c‖ / max(1, ‖c‖)
-  double duality_gap = 0.0;      ///< sᵀz / max(1, |cᵀx|)
-  double cost = 0.0;             ///< cᵀx in scaled units
-  bool warm_started = false;     ///< the accepted run started from the previous solution
-  bool trivial = false;          ///< the feasible set was a single point (no iterations)
+  double dual_residual = 0.0;  ///< ‖Gᵀz + Aᵀy + c‖ / max(1, ‖c‖)
+  double duality_gap = 0.0;    ///< sᵀz / max(1, |cᵀx|)
+  double cost = 0.0;           ///< cᵀx in scaled units
+  bool warm_started = false;   ///< the accepted run started from the previous solution
+  bool trivial = false;        ///< the feasible set was a single point (no iterations)
 };
 
 /// The structured interior-point solver for Donner2018 eq. 17–21.
@@ -116,7 +116,7 @@ class SocpIpm {
     Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
     Vector4 h_cone[kCones];  // h of each cone
     bool present[kCones];    // cone exists
-    Vector5 mask_f;  // 1 where a force-block variable is absent
+    Vector5 mask_f;          // 1 where a force-block variable is absent
     Vector4 mask_t;
     Vector5 cost_f;
     Vector4 cost_t;
@@ -209,7 +209,7 @@ class SocpIpm {
   Vector6d y_ = Vector6d::Zero(), y0_ = Vector6d::Zero(), prev_y_ = Vector6d::Zero();
   Vector6d r_y_ = Vector6d::Zero();
   Vector6d best_y_ = Vector6d::Zero();
-  Matrix6d transform_ = Matrix6d::Identity();  // T with Ã = T A
+  Matrix6d transform_ = Matrix6d::Identity();    // T with Ã = T A
   Matrix6d untransform_ = Matrix6d::Identity();  // maps original-coordinate y to transformed
   double prev_scale_ = 1.0;
   bool have_previous_ = false;

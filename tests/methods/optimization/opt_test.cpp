@@ -241,8 +241,8 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
     OptMethod ipm(MakeParams(s, w, "ipm"));
     Decomposition a;
     ipm.Decompose(p, &a);
-    SCOPED_TRACE(::testing::Message() << "seed " << seed << " instance " << k << " n=" << n
-                                      << " s=" << s << " w=" << w);
+    SCOPED_TRACE(::testing::Message()
+                 << "seed " << seed << " instance " << k << " n=" << n << " s=" << s << " w=" << w);
     ASSERT_EQ(a.status, Status::kOk) << a.message;
     EXPECT_LE(a.duality_gap, 1e-8);
     EXPECT_LE(a.primal_residual, 1e-8);
@@ -378,8 +378,8 @@ TEST(Opt, HostileInputsYieldStatus) {
 
 TEST(Opt, AllZeroAndSingleEffectorAreExact) {
   OptMethod m(MakeParams(0, 0.5));
-  const Problem one = MakeProblem({Vector3d(0.1, 0.2, 0.3)}, {Vector3d(1, 2, 3)},
-                                  {Vector3d(0.1, -0.2, 0.3)});
+  const Problem one =
+      MakeProblem({Vector3d(0.1, 0.2, 0.3)}, {Vector3d(1, 2, 3)}, {Vector3d(0.1, -0.2, 0.3)});
   Decomposition d;
   m.Decompose(one, &d);
   ExpectCertified(one, d);
@@ -472,8 +472,7 @@ TEST(Opt, WarmStartAlongSeries) {
       cold_it += a.iterations;
       warm_it += b.iterations;
     }
-    std::printf("n=%d: mean iterations cold %.2f warm %.2f\n", n, cold_it / 200.0,
-                warm_it / 200.0);
+    std::printf("n=%d: mean iterations cold %.2f warm %.2f\n", n, cold_it / 200.0, warm_it / 200.0);
     // Known gap: the blended warm start does not yet save iterations (the warm run often stalls
     // and falls back to a cold restart), so only its certified correctness is asserted here.
     if (warm_it >= cold_it) std::printf("n=%d: warm start did not reduce iterations\n", n);
