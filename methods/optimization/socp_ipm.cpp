@@ -25,35 +25,20 @@ constexpr double kZeroNorm = 1e-13;
 // structural zeros from genuine (if small) ones reliably.
 constexpr double kRankTolerance = 1e-12;
 
-// Cone k of an effector: its 3 × 3 map (0: B_f, 1: S(r̂) B_f, 2: B_t), its sign σ_k, and the
-// index of its epigraph variable in its block (−1: none). Cones 0–3 act on the force block.
+// Cone k of an effector: its 3 × 3 map (0: B_f, 1: S(r̂) B_f, 2: B_t), its sign σ_k, the
+// offset of the head it reads in the pack's variables (0: force, 3: torque), and its epigraph
+// variable as an index among u₁, u₂, u₃ (−1: none; the variable is 6 + that index).
 constexpr int kMapOf[SocpIpm::kCones] = {0, 1, 0, 1, 2, 2};
 constexpr double kSignOf[SocpIpm::kCones] = {-1.0, -1.0, 1.0, 1.0, -1.0, 1.0};
-constexpr int kEpigraphOf[SocpIpm::kCones] = {3, 4, -1, -1, 3, -1};
-constexpr bool OnForce(int k) { return k < 4; }
+constexpr int kHeadOf[SocpIpm::kCones] = {0, 0, 0, 0, 3, 3};
+constexpr int kEpigraphOf[SocpIpm::kCones] = {0, 1, -1, -1, 2, -1};
+// Index of entry (i, j), i ≥ j, of a lower triangle stored row by row (00, 10, 11, 20, ...).
+constexpr int Lower(int i, int j) { return i * (i + 1) / 2 + j; }
 
-// J x with J = diag(1, −1, −1, −1).
-// (A product with a constant sign vector: two packet multiplications, no lane shuffles.)
-const Vector4 kJDiagonal(1.0, -1.0, -1.0, -1.0);
-inline Vector4 JTimes(const Vector4& x) { return x.cwiseProduct(kJDiagonal); }
-inline double JDot(const Vector4& a, const Vector4& b) { return a.dot(JTimes(b)); }
-// Jordan product x ∘ y = (xᵀy, x₀ y₁ + y₀ x₁).
-inline Vector4 JordanProduct(const Vector4& x, const Vector4& y) {
-  Vector4 out;
-  out(0) = x.dot(y);
-  out.tail<3>() = x(0) * y.tail<3>() + y(0) * x.tail<3>();
-  return out;
+// J-inner product xᵀ J y with J = diag(1, −1, −1, −1).
+inline double JDot(const Vector4& a, const Vector4& b) {
+  return a(0) * b(0) - a.tail<3>().dot(b.tail<3>());
 }
-// u with λ ∘ u = v (λ in the interior).
-inline Vector4 JordanSolve(const Vector4& lambda, const Vector4& v) {
-  const double det = lambda(0) * lambda(0) - lambda.tail<3>().squaredNorm();
-  Vector4 u;
-  u(0) = (lambda(0) * v(0) - lambda.tail<3>().dot(v.tail<3>())) / det;
-  u.tail<3>() = (v.tail<3>() - u(0) * lambda.tail<3>()) / lambda(0);
-  return u;
-}
-// Distance of x outside the cone along e: inf{α : x + α e ∈ Q} (negative inside).
-inline double ConeShift(const Vector4& x) { return x.tail<3>().norm() - x(0); }
 
 // True when every column y_i of `v` (3 × n) is a nonnegative multiple of d = Σ y_i/‖Σ y_i‖ up
 // to a perpendicular component of kZeroNorm σ, and Σ y_i ≠ 0 relative to σ.
@@ -95,7 +80,11 @@ double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap
 }
 
 void SocpIpm::Prepare(Eigen::Index n) {
-  blocks_.assign(static_cast<size_t>(n), Block{});
+  // Constructed in place (value-initialised: the packs start at zero).
+  blocks_.clear();
+  blocks_.resize(static_cast<size_t>(n));
+  lanes_.clear();
+  lanes_.resize(static_cast<size_t>((n + lanes::kWidth - 1) / lanes::kWidth));
   n_ = n;
   have_previous_ = false;
 }
@@ -161,10 +150,6 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     }
     basis_t = t_fixed ? Matrix3d(Matrix3d::Zero()) : Matrix3d(Matrix3d::Identity());
     bl.map[1] = Skew(rhat) * basis_f;
-    for (int j = 0; j < 3; ++j) bl.map_gram[j].noalias() = bl.map[j].transpose() * bl.map[j];
-    bl.map_identity[0] = !f_fixed && !line;
-    bl.map_identity[1] = false;
-    bl.map_identity[2] = !t_fixed;
 
     bl.present[0] = !f_fixed;                              // K1
     bl.present[1] = settings.s != 0 && w > 0.0 && has_b2;  // K2
@@ -294,14 +279,179 @@ void SocpIpm::OrthonormalizeBySvd() {
   }
 }
 
+namespace {
+using lanes::Mask;
+using lanes::Pack;
+using lanes::Splat;
+
+inline Pack Dot4(const Pack* a, const Pack* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+// xᵀ J y.
+inline Pack JDot4(const Pack* a, const Pack* b) {
+  return a[0] * b[0] - (a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+}
+// Distance of x outside the cone along e: inf{α : x + α e ∈ Q} (negative inside).
+inline Pack ConeShift(const Pack* x) {
+  return lanes::Sqrt(x[1] * x[1] + x[2] * x[2] + x[3] * x[3]) - x[0];
+}
+
+// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
+// 1/β (stored with the scaling, so that no solve divides). `out` may alias `x`.
+inline void ApplyW(Pack beta, const Pack* v, const Pack* x, Pack* out) {
+  const Pack t = 2.0 * Dot4(v, x);
+  out[0] = beta * (t * v[0] - x[0]);
+  for (int c = 1; c < 4; ++c) out[c] = beta * (t * v[c] + x[c]);
+}
+inline void ApplyWInv(Pack inv_beta, const Pack* v, const Pack* x, Pack* out) {
+  // W⁻¹ = β⁻¹ (2 J v vᵀ J − J) = β⁻¹ J (2 v vᵀ J − I).
+  const Pack t = 2.0 * JDot4(v, x);
+  out[0] = inv_beta * (t * v[0] - x[0]);
+  for (int c = 1; c < 4; ++c) out[c] = inv_beta * (x[c] - t * v[c]);
+}
+inline void ApplyW2(Pack beta, const Pack* wb, const Pack* x, Pack* out) {
+  const Pack b2 = beta * beta;
+  const Pack t = 2.0 * Dot4(wb, x);
+  out[0] = b2 * (t * wb[0] - x[0]);
+  for (int c = 1; c < 4; ++c) out[c] = b2 * (t * wb[c] + x[c]);
+}
+inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x, Pack* out) {
+  const Pack ib2 = inv_beta * inv_beta;
+  const Pack t = 2.0 * JDot4(wb, x);
+  out[0] = ib2 * (t * wb[0] - x[0]);
+  for (int c = 1; c < 4; ++c) out[c] = ib2 * (x[c] - t * wb[c]);
+}
+
+// SocMaxStep lane by lane, for x in the interior with c = xᵀ J x known: the smallest of `cap`
+// and the step at which x + α d leaves the cone.
+inline Pack SocMaxStepLanes(const Pack* x, Pack c, const Pack* d, Pack cap) {
+  const Pack zero = Splat(0.0);
+  const Pack a = JDot4(d, d);
+  const Pack b = JDot4(x, d);
+  const Pack disc = b * b - a * c;
+  const Pack root = lanes::Sqrt(lanes::Max(disc, zero));
+  const Pack alpha = lanes::Select(b < zero, c / (root - b), (b + root) / (-a));
+  // q grows for α > 0, or a > 0, b < 0 and no real root: no limit.
+  const Mask unlimited = ((a >= zero) & (b >= zero)) | ~(disc >= zero);
+  return lanes::Select(unlimited, cap, lanes::Min(cap, alpha));
+}
+
+// Lane-wise Cholesky factor of the 3 × 3 lower triangle h (00, 10, 11, 20, 21, 22) into l (same
+// layout) and the inverse diagonal; returns the lanes whose pivots were positive and finite.
+inline Mask Cholesky3(const Pack* h, Pack* l, Pack* inv_d) {
+  const Pack zero = Splat(0.0);
+  const Pack inf = Splat(std::numeric_limits<double>::infinity());
+  const Pack d0 = h[0];
+  l[0] = lanes::Sqrt(d0);
+  inv_d[0] = 1.0 / l[0];
+  l[1] = h[1] * inv_d[0];
+  l[3] = h[3] * inv_d[0];
+  const Pack d1 = h[2] - l[1] * l[1];
+  l[2] = lanes::Sqrt(d1);
+  inv_d[1] = 1.0 / l[2];
+  l[4] = (h[4] - l[3] * l[1]) * inv_d[1];
+  const Pack d2 = h[5] - l[3] * l[3] - l[4] * l[4];
+  l[5] = lanes::Sqrt(d2);
+  inv_d[2] = 1.0 / l[5];
+  return (d0 > zero) & (d0 < inf) & (d1 > zero) & (d1 < inf) & (d2 > zero) & (d2 < inf);
+}
+
+// Factors h lane-wise; a lane that fails is retried with 1e-14 of its largest diagonal entry
+// added to its diagonal. Returns false when a lane still fails.
+inline bool FactorLanes3(Pack* h, Pack* l, Pack* inv_d) {
+  const Mask ok = Cholesky3(h, l, inv_d);
+  if (lanes::All(ok)) return true;
+  const Pack shift =
+      lanes::Select(ok, Splat(0.0), 1e-14 * lanes::Max(lanes::Max(h[0], h[2]), h[5]));
+  h[0] += shift;
+  h[2] += shift;
+  h[5] += shift;
+  return lanes::All(Cholesky3(h, l, inv_d));
+}
+
+// Solves L Lᵀ x = r in place (l, inv_d from Cholesky3).
+inline void Solve3(const Pack* l, const Pack* inv_d, Pack* r) {
+  const Pack y0 = r[0] * inv_d[0];
+  const Pack y1 = (r[1] - l[1] * y0) * inv_d[1];
+  const Pack y2 = (r[2] - l[3] * y0 - l[4] * y1) * inv_d[2];
+  r[2] = y2 * inv_d[2];
+  r[1] = (y1 - l[4] * r[2]) * inv_d[1];
+  r[0] = (y0 - l[1] * r[1] - l[3] * r[2]) * inv_d[0];
+}
+}  // namespace
+
+void SocpIpm::PackLanes() {
+  const int width = lanes::kWidth;
+  for (size_t p = 0; p < lanes_.size(); ++p) {
+    Lanes& ln = lanes_[p];
+    for (int l = 0; l < width; ++l) {
+      const size_t i = p * width + static_cast<size_t>(l);
+      if (i >= blocks_.size()) {
+        // Padding: every cone and variable absent.
+        for (auto& mj : ln.map)
+          for (auto& row : mj)
+            for (Pack& x : row) x[l] = 0.0;
+        for (auto& gj : ln.gram)
+          for (Pack& x : gj) x[l] = 0.0;
+        for (int k = 0; k < kCones; ++k) {
+          ln.present[k][l] = 0.0;
+          ln.sign[k][l] = 0.0;
+          for (int c = 0; c < 4; ++c) ln.h_cone[k][c][l] = c == 0 ? 1.0 : 0.0;
+        }
+        for (Pack& x : ln.keep) x[l] = 0.0;
+        for (Pack& x : ln.cost_u) x[l] = 0.0;
+        for (auto& row : ln.a)
+          for (Pack& x : row) x[l] = 0.0;
+        continue;
+      }
+      const Block& bl = blocks_[i];
+      for (int j = 0; j < 3; ++j) {
+        const Matrix3d gram = bl.map[j].transpose() * bl.map[j];
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) ln.map[j][r][c][l] = bl.map[j](r, c);
+          for (int c = 0; c <= r; ++c) ln.gram[j][Lower(r, c)][l] = gram(r, c);
+        }
+      }
+      for (int k = 0; k < kCones; ++k) {
+        ln.present[k][l] = bl.present[k] ? 1.0 : 0.0;
+        ln.sign[k][l] = bl.present[k] ? kSignOf[k] : 0.0;
+        for (int c = 0; c < 4; ++c) {
+          ln.h_cone[k][c][l] = bl.present[k] ? bl.h_cone[k](c) : (c == 0 ? 1.0 : 0.0);
+        }
+      }
+      for (int c = 0; c < 3; ++c) {
+        ln.keep[c][l] = 1.0 - bl.mask_f(c);
+        ln.keep[3 + c][l] = 1.0 - bl.mask_t(c);
+      }
+      ln.keep[6][l] = 1.0 - bl.mask_f(3);
+      ln.keep[7][l] = 1.0 - bl.mask_f(4);
+      ln.keep[8][l] = 1.0 - bl.mask_t(3);
+      ln.cost_u[0][l] = bl.cost_f(3);
+      ln.cost_u[1][l] = bl.cost_f(4);
+      ln.cost_u[2][l] = bl.cost_t(3);
+      for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 3; ++c) {
+          ln.a[r][c][l] = bl.a_f(r, c);
+          ln.a[r][3 + c][l] = bl.a_t(r, c);
+        }
+      }
+    }
+  }
+}
+
 void SocpIpm::SetIdentityScaling() {
-  for (Block& bl : blocks_) {
+  const Pack one = Splat(1.0), zero = Splat(0.0);
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      bl.beta[k] = 1.0;
-      bl.inv_beta[k] = 1.0;
-      bl.wbar[k] = Vector4(1.0, 0.0, 0.0, 0.0);
-      bl.v[k] = bl.wbar[k];
-      bl.lambda[k] = bl.z[k];
+      ln.beta[k] = one;
+      ln.inv_beta[k] = one;
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        ln.wbar.c[k][c] = c == 0 ? one : zero;
+        ln.v.c[k][c] = ln.wbar.c[k][c];
+        ln.lambda.c[k][c] = ln.z.c[k][c];
+      }
     }
   }
 }
@@ -309,95 +459,88 @@ void SocpIpm::SetIdentityScaling() {
 bool SocpIpm::ComputeScaling() {
   // Nesterov–Todd scaling of each cone (Vandenberghe, "The CVXOPT linear and quadratic cone
   // program solvers", Sec. 4): W = β (2 v vᵀ − J), W z = W⁻¹ s = λ.
-  for (Block& bl : blocks_) {
+  const Pack zero = Splat(0.0);
+  for (Lanes& ln : lanes_) {
+    Mask ok = zero == zero;
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      const Vector4& s = bl.s[k];
-      const Vector4& z = bl.z[k];
-      const double ss = JDot(s, s);
-      const double zz = JDot(z, z);
-      if (!(ss > 0.0) || !(zz > 0.0) || !(s(0) > 0.0) || !(z(0) > 0.0)) return false;
-      bl.s_jnorm2[k] = ss;
-      bl.z_jnorm2[k] = zz;
-      const double sn = std::sqrt(ss);
-      const double zn = std::sqrt(zz);
-      const Vector4 sb = s * (1.0 / sn);
-      const Vector4 zb = z * (1.0 / zn);
-      const double gamma = std::sqrt(0.5 * (1.0 + sb.dot(zb)));
-      Vector4 wb = (sb + JTimes(zb)) * (0.5 / gamma);
-      bl.wbar[k] = wb;
-      bl.beta[k] = std::sqrt(sn / zn);
-      bl.inv_beta[k] = 1.0 / bl.beta[k];
-      bl.v[k] = (wb + Vector4(1.0, 0.0, 0.0, 0.0)) * (1.0 / std::sqrt(2.0 * (wb(0) + 1.0)));
-      bl.lambda[k] = bl.beta[k] * (2.0 * bl.v[k] * bl.v[k].dot(z) - JTimes(z));
+      const Pack* s = ln.s.c[k];
+      const Pack* z = ln.z.c[k];
+      const Pack ss = JDot4(s, s);
+      const Pack zz = JDot4(z, z);
+      ok &= (ss > zero) & (zz > zero) & (s[0] > zero) & (z[0] > zero);
+      ln.s_jnorm2[k] = ss;
+      ln.z_jnorm2[k] = zz;
+      const Pack sn = lanes::Sqrt(ss);
+      const Pack zn = lanes::Sqrt(zz);
+      const Pack inv_sn = 1.0 / sn;
+      const Pack inv_zn = 1.0 / zn;
+      Pack sb[4], zb[4];
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        sb[c] = s[c] * inv_sn;
+        zb[c] = z[c] * inv_zn;
+      }
+      const Pack gamma = lanes::Sqrt(0.5 * (1.0 + Dot4(sb, zb)));
+      const Pack half_inv_gamma = 0.5 / gamma;
+      Pack* wb = ln.wbar.c[k];
+      wb[0] = (sb[0] + zb[0]) * half_inv_gamma;
+      #pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) wb[c] = (sb[c] - zb[c]) * half_inv_gamma;
+      ln.beta[k] = lanes::Sqrt(sn / zn);
+      ln.inv_beta[k] = 1.0 / ln.beta[k];
+      const Pack inv_norm = 1.0 / lanes::Sqrt(2.0 * (wb[0] + 1.0));
+      Pack* v = ln.v.c[k];
+      v[0] = (wb[0] + 1.0) * inv_norm;
+      #pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) v[c] = wb[c] * inv_norm;
+      ApplyW(ln.beta[k], v, z, ln.lambda.c[k]);
     }
+    if (!lanes::All(ok)) return false;
   }
   return true;
 }
 
-namespace {
-// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
-// 1/β (stored with the scaling, so that no solve divides).
-inline Vector4 ApplyW(double beta, const Vector4& v, const Vector4& x) {
-  return beta * (2.0 * v.dot(x) * v - JTimes(x));
-}
-inline Vector4 ApplyWInv(double inv_beta, const Vector4& v, const Vector4& x) {
-  // W⁻¹ = β⁻¹ (2 J v vᵀ J − J) = β⁻¹ J (2 v vᵀ J − I).
-  return inv_beta * JTimes(2.0 * JDot(v, x) * v - x);
-}
-inline Vector4 ApplyW2(double beta, const Vector4& wb, const Vector4& x) {
-  return beta * beta * (2.0 * wb.dot(x) * wb - JTimes(x));
-}
-inline Vector4 ApplyWInv2(double inv_beta, const Vector4& wb, const Vector4& x) {
-  return (inv_beta * inv_beta) * JTimes(2.0 * JDot(wb, x) * wb - x);
-}
-}  // namespace
-
-inline void SocpIpm::ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
-                                  Vector4 out[kCones]) {
-  const Vector3d p[3] = {
-      bl.map_identity[0] ? Vector3d(x_f.head<3>()) : Vector3d(bl.map[0] * x_f.head<3>()),
-      bl.map[1] * x_f.head<3>(),
-      bl.map_identity[2] ? Vector3d(x_t.head<3>()) : Vector3d(bl.map[2] * x_t.head<3>())};
-  for (int k = 0; k < kCones; ++k) {
-    if (!bl.present[k]) continue;
-    const int e = kEpigraphOf[k];
-    const double head = e < 0 ? 0.0 : (OnForce(k) ? x_f(e) : x_t(e));
-    out[k] << kSignOf[k] * head, kSignOf[k] * p[kMapOf[k]];
-  }
-}
-
-inline void SocpIpm::AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
-                                       Vector4* x_t) {
-  Vector3d acc[3] = {Vector3d::Zero(), Vector3d::Zero(), Vector3d::Zero()};
-  for (int k = 0; k < kCones; ++k) {
-    if (!bl.present[k]) continue;
-    acc[kMapOf[k]] += kSignOf[k] * y[k].tail<3>();
-    const int e = kEpigraphOf[k];
-    if (e >= 0) (OnForce(k) ? (*x_f)(e) : (*x_t)(e)) += kSignOf[k] * y[k](0);
-  }
-  if (bl.map_identity[0]) {
-    x_f->head<3>() += acc[0];
-  } else {
-    x_f->head<3>().noalias() += bl.map[0].transpose() * acc[0];
-  }
-  x_f->head<3>().noalias() += bl.map[1].transpose() * acc[1];
-  if (bl.map_identity[2]) {
-    x_t->head<3>() += acc[2];
-  } else {
-    x_t->head<3>().noalias() += bl.map[2].transpose() * acc[2];
-  }
-}
-
-namespace {
-// Adds the lower triangle of c m mᵀ to *h.
-inline void AddLowerRank1(double c, const Vector3d& m, Matrix3d* h) {
+inline void SocpIpm::ConeProducts(const Lanes& ln, const Vars& x, Cones* out) {
+  Pack p[3][3];
   for (int j = 0; j < 3; ++j) {
-    const double cm = c * m(j);
-    for (int i = j; i < 3; ++i) (*h)(i, j) += cm * m(i);
+    const Pack* head = x.v + (j < 2 ? 0 : 3);
+    #pragma GCC unroll 16
+    for (int r = 0; r < 3; ++r) {
+      p[j][r] = ln.map[j][r][0] * head[0] + ln.map[j][r][1] * head[1] + ln.map[j][r][2] * head[2];
+    }
+  }
+  #pragma GCC unroll 16
+  for (int k = 0; k < kCones; ++k) {
+    const int e = kEpigraphOf[k];
+    out->c[k][0] = e < 0 ? Splat(0.0) : ln.sign[k] * x.v[6 + e];
+    #pragma GCC unroll 16
+    for (int r = 0; r < 3; ++r) out->c[k][1 + r] = ln.sign[k] * p[kMapOf[k]][r];
   }
 }
-}  // namespace
+
+inline void SocpIpm::AddConeTransposes(const Lanes& ln, const Cones& y, Vars* x) {
+  Pack acc[3][3] = {};
+  #pragma GCC unroll 16
+  for (int k = 0; k < kCones; ++k) {
+    const int j = kMapOf[k];
+    #pragma GCC unroll 16
+    for (int r = 0; r < 3; ++r) acc[j][r] += ln.sign[k] * y.c[k][1 + r];
+    const int e = kEpigraphOf[k];
+    if (e >= 0) x->v[6 + e] += ln.sign[k] * y.c[k][0];
+  }
+  #pragma GCC unroll 16
+  for (int c = 0; c < 3; ++c) {
+    Pack f = x->v[c], t = x->v[3 + c];
+    #pragma GCC unroll 16
+    for (int r = 0; r < 3; ++r) {
+      f += ln.map[0][r][c] * acc[0][r] + ln.map[1][r][c] * acc[1][r];
+      t += ln.map[2][r][c] * acc[2][r];
+    }
+    x->v[c] = f;
+    x->v[3 + c] = t;
+  }
+}
 
 bool SocpIpm::Factor() {
   // H_i = Σ_k G_kᵀ W_k⁻² G_k with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with map M and
@@ -405,54 +548,87 @@ bool SocpIpm::Factor() {
   // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
   // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the 3-vector (positive definite: ‖m‖² ≤ w̄₀² − 1).
   // Absent variables get a unit diagonal (they appear nowhere, so their step is zero).
-  schur_.setZero();
-  for (Block& bl : blocks_) {
-    Matrix3d hf = bl.mask_f.head<3>().asDiagonal();
-    Matrix3d ht = bl.mask_t.head<3>().asDiagonal();
-    double gram_weight[3] = {0.0, 0.0, 0.0};  // Σ β⁻² of the cones on each map
+  const Pack one = Splat(1.0), zero = Splat(0.0);
+  Pack schur[21];
+  for (Pack& x : schur) x = zero;
+  for (Lanes& ln : lanes_) {
+    Pack hf[6] = {one - ln.keep[0], zero, one - ln.keep[1], zero, zero, one - ln.keep[2]};
+    Pack ht[6] = {one - ln.keep[3], zero, one - ln.keep[4], zero, zero, one - ln.keep[5]};
+    Pack gram_weight[3] = {zero, zero, zero};  // Σ β⁻² of the cones on each map
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      const Vector4& wb = bl.wbar[k];
       const int j = kMapOf[k];
-      const Vector3d m = bl.map_identity[j] ? Vector3d(wb.tail<3>())
-                                            : Vector3d(bl.map[j].transpose() * wb.tail<3>());
-      const double ib2 = bl.inv_beta[k] * bl.inv_beta[k];
-      gram_weight[j] += ib2;
-      double weight = 2.0 * ib2;
-      if (kEpigraphOf[k] >= 0) {
-        const double inv_huu = 1.0 / (2.0 * wb(0) * wb(0) - 1.0);
-        weight = -2.0 * ib2 * inv_huu;
-        bl.coupling[k] = (-2.0 * wb(0) * inv_huu) * m;       // H_zu / H_uu
-        bl.inv_h_uu[k] = bl.beta[k] * bl.beta[k] * inv_huu;  // 1 / H_uu
+      const Pack* wb = ln.wbar.c[k];
+      Pack m[3];
+      #pragma GCC unroll 16
+      for (int r = 0; r < 3; ++r) {
+        m[r] = ln.map[j][0][r] * wb[1] + ln.map[j][1][r] * wb[2] + ln.map[j][2][r] * wb[3];
       }
-      AddLowerRank1(weight, m, OnForce(k) ? &hf : &ht);
+      const Pack ib2 = ln.inv_beta[k] * ln.inv_beta[k] * ln.present[k];
+      gram_weight[j] += ib2;
+      Pack weight = 2.0 * ib2;
+      const int e = kEpigraphOf[k];
+      if (e >= 0) {
+        const Pack inv_huu = 1.0 / (2.0 * wb[0] * wb[0] - 1.0);
+        weight = -2.0 * ib2 * inv_huu;
+        const Pack c = -2.0 * wb[0] * inv_huu;
+        #pragma GCC unroll 16
+        for (int r = 0; r < 3; ++r) ln.coupling[e][r] = c * m[r];  // H_zu / H_uu
+        ln.inv_h_uu[e] = ln.beta[k] * ln.beta[k] * inv_huu;      // 1 / H_uu
+      }
+      Pack* h = kHeadOf[k] == 0 ? hf : ht;
+      #pragma GCC unroll 16
+      for (int c = 0; c < 3; ++c) {
+        const Pack wm = weight * m[c];
+        for (int r = c; r < 3; ++r) h[Lower(r, c)] += wm * m[r];
+      }
     }
     for (int j = 0; j < 3; ++j) {
-      Matrix3d& hj = j < 2 ? hf : ht;
-      if (bl.map_identity[j]) {
-        hj.diagonal().array() += gram_weight[j];
-      } else if (gram_weight[j] != 0.0) {
-        hj.noalias() += gram_weight[j] * bl.map_gram[j];
-      }
+      Pack* h = j < 2 ? hf : ht;
+      #pragma GCC unroll 16
+      for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.gram[j][q];
     }
-    if (!bl.llt_f.Compute(hf)) {
-      hf.diagonal().array() += 1e-14 * hf.diagonal().maxCoeff();
-      if (!bl.llt_f.Compute(hf)) return false;
-    }
-    if (!bl.llt_t.Compute(ht)) {
-      ht.diagonal().array() += 1e-14 * ht.diagonal().maxCoeff();
-      if (!bl.llt_t.Compute(ht)) return false;
+    if (!FactorLanes3(hf, ln.l_f, ln.inv_d_f) || !FactorLanes3(ht, ln.l_t, ln.inv_d_t)) {
+      return false;
     }
     // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the 3-vectors only, so the
-    // 3 × 3 Schur complements are the 3-vector blocks of H⁻¹); Z's columns are contiguous.
-    bl.a_hinv_f = bl.a_f;
-    bl.llt_f.RightForwardInPlace(bl.a_hinv_f);
-    schur_.noalias() += bl.a_hinv_f * bl.a_hinv_f.transpose();
-    bl.llt_f.RightBackwardInPlace(bl.a_hinv_f);
-    bl.a_hinv_t = bl.a_t;
-    bl.llt_t.RightForwardInPlace(bl.a_hinv_t);
-    schur_.noalias() += bl.a_hinv_t * bl.a_hinv_t.transpose();
-    bl.llt_t.RightBackwardInPlace(bl.a_hinv_t);
+    // 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
+    Pack zr[6][6];
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      #pragma GCC unroll 16
+      for (int half = 0; half < 2; ++half) {
+        const Pack* l = half == 0 ? ln.l_f : ln.l_t;
+        const Pack* id = half == 0 ? ln.inv_d_f : ln.inv_d_t;
+        const Pack* a = ln.a[r] + 3 * half;
+        Pack* z = zr[r] + 3 * half;
+        z[0] = a[0] * id[0];
+        z[1] = (a[1] - l[1] * z[0]) * id[1];
+        z[2] = (a[2] - l[3] * z[0] - l[4] * z[1]) * id[2];
+        Pack* w = ln.a_hinv[r] + 3 * half;
+        w[2] = z[2] * id[2];
+        w[1] = (z[1] - l[4] * w[2]) * id[1];
+        w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
+      }
+    }
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      #pragma GCC unroll 16
+      for (int c = 0; c <= r; ++c) {
+        Pack acc = zr[r][0] * zr[c][0];
+        #pragma GCC unroll 16
+        for (int q = 1; q < 6; ++q) acc += zr[r][q] * zr[c][q];
+        schur[Lower(r, c)] += acc;
+      }
+    }
+  }
+  #pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) {
+    #pragma GCC unroll 16
+    for (int c = 0; c <= r; ++c) {
+      schur_(r, c) = lanes::Sum(schur[Lower(r, c)]);
+      schur_(c, r) = schur_(r, c);
+    }
   }
   schur_.diagonal() += row_mask_;
   if (!schur_llt_.Compute(schur_)) {
@@ -466,61 +642,68 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
   // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
   // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
   // H dx = r is solved by eliminating each epigraph variable u (u = (r_u − H_zuᵀ z) / H_uu).
-  Vector6d rhs = -by;
-  Vector4 tmp[kCones];
-  for (Block& bl : blocks_) {
-    Vector5& xf = correction ? bl.cx_f : bl.dx_f;
-    Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf = correction ? bl.ex_f : bl.bx_f;
-    xt = correction ? bl.ex_t : bl.bx_t;
-    for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      tmp[k] = ApplyWInv2(bl.inv_beta[k], bl.wbar[k], correction ? bl.ez[k] : bl.bz[k]);
+  const Pack zero = Splat(0.0);
+  Pack rhs[6] = {zero, zero, zero, zero, zero, zero};
+  Cones tmp;
+  for (Lanes& ln : lanes_) {
+    Vars& x = correction ? ln.cx : ln.dx;
+    const Cones& bz = correction ? ln.ez : ln.bz;
+    x = correction ? ln.ex : ln.bx;
+    #pragma GCC unroll 16
+    for (int k = 0; k < kCones; ++k) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
+    AddConeTransposes(ln, tmp, &x);
+    #pragma GCC unroll 16
+    for (int q = 0; q < 9; ++q) x.v[q] *= ln.keep[q];
+    Pack* rz = x.v;
+    Pack* rt = x.v + 3;
+    #pragma GCC unroll 16
+    for (int c = 0; c < 3; ++c) {
+      rz[c] -= x.v[6] * ln.coupling[0][c] + x.v[7] * ln.coupling[1][c];
+      rt[c] -= x.v[8] * ln.coupling[2][c];
     }
-    AddConeTransposes(bl, tmp, &xf, &xt);
-    xf = xf.cwiseProduct(Vector5::Ones() - bl.mask_f);
-    xt = xt.cwiseProduct(Vector4::Ones() - bl.mask_t);
-    Vector3d rz = xf.head<3>();
-    Vector3d rt = xt.head<3>();
-    for (int k = 0; k < kCones; ++k) {
-      const int e = kEpigraphOf[k];
-      if (!bl.present[k] || e < 0) continue;
-      if (OnForce(k)) {
-        rz -= xf(e) * bl.coupling[k];
-      } else {
-        rt -= xt(e) * bl.coupling[k];
-      }
+    Solve3(ln.l_f, ln.inv_d_f, rz);
+    Solve3(ln.l_t, ln.inv_d_t, rt);
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      Pack acc = ln.a[r][0] * x.v[0];
+      #pragma GCC unroll 16
+      for (int c = 1; c < 6; ++c) acc += ln.a[r][c] * x.v[c];
+      rhs[r] += acc;
     }
-    bl.llt_f.SolveInPlace(rz);
-    bl.llt_t.SolveInPlace(rt);
-    xf.head<3>() = rz;
-    xt.head<3>() = rt;
-    rhs.noalias() += bl.a_f * rz;
-    rhs.noalias() += bl.a_t * rt;
   }
-  rhs = rhs.cwiseProduct(Vector6d::Ones() - row_mask_);
-  *dy = schur_llt_.Solve(rhs);
-  for (Block& bl : blocks_) {
-    Vector5& xf = correction ? bl.cx_f : bl.dx_f;
-    Vector4& xt = correction ? bl.cx_t : bl.dx_t;
-    xf.head<3>().noalias() -= bl.a_hinv_f.transpose() * *dy;
-    xt.head<3>().noalias() -= bl.a_hinv_t.transpose() * *dy;
-    for (int k = 0; k < kCones; ++k) {
-      const int e = kEpigraphOf[k];
-      if (!bl.present[k] || e < 0) continue;
-      if (OnForce(k)) {
-        xf(e) = xf(e) * bl.inv_h_uu[k] - bl.coupling[k].dot(xf.head<3>());
-      } else {
-        xt(e) = xt(e) * bl.inv_h_uu[k] - bl.coupling[k].dot(xt.head<3>());
-      }
+  Vector6d total;
+  #pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) total(r) = (lanes::Sum(rhs[r]) - by(r)) * (1.0 - row_mask_(r));
+  *dy = schur_llt_.Solve(total);
+  Pack dyp[6];
+  #pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) dyp[r] = Splat((*dy)(r));
+  for (Lanes& ln : lanes_) {
+    Vars& x = correction ? ln.cx : ln.dx;
+    const Cones& bz = correction ? ln.ez : ln.bz;
+    Cones& dz = correction ? ln.cz : ln.dz;
+    Cones& gx = correction ? ln.gcx : ln.gdx;
+    #pragma GCC unroll 16
+    for (int c = 0; c < 6; ++c) {
+      Pack acc = ln.a_hinv[0][c] * dyp[0];
+      #pragma GCC unroll 16
+      for (int r = 1; r < 6; ++r) acc += ln.a_hinv[r][c] * dyp[r];
+      x.v[c] -= acc;
     }
-    Vector4* gx = correction ? bl.gcx : bl.gdx;
-    ConeProducts(bl, xf, xt, gx);
+    #pragma GCC unroll 16
+    for (int e = 0; e < 3; ++e) {
+      const Pack* head = x.v + (e < 2 ? 0 : 3);
+      x.v[6 + e] = x.v[6 + e] * ln.inv_h_uu[e] -
+                   (ln.coupling[e][0] * head[0] + ln.coupling[e][1] * head[1] +
+                    ln.coupling[e][2] * head[2]);
+    }
+    ConeProducts(ln, x, &gx);
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      const Vector4& bz = correction ? bl.ez[k] : bl.bz[k];
-      Vector4& dz = correction ? bl.cz[k] : bl.dz[k];
-      dz = ApplyWInv2(bl.inv_beta[k], bl.wbar[k], gx[k] - bz);
+      Pack d[4];
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) d[c] = gx.c[k][c] - bz.c[k][c];
+      ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], d, dz.c[k]);
     }
   }
 }
@@ -528,55 +711,88 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
 void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   SolveReduced(false, by, dy);
   if (refinement_steps <= 0) return;
-  double rhs2 = by.squaredNorm();
-  for (const Block& bl : blocks_) {
-    rhs2 += bl.bx_f.squaredNorm() + bl.bx_t.squaredNorm();
+  const Pack zero = Splat(0.0);
+  Pack acc = zero;
+  Pack t[4];
+  for (const Lanes& ln : lanes_) {
+    for (const Pack& b : ln.bx.v) acc += b * b;
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (bl.present[k]) rhs2 += ApplyWInv(bl.inv_beta[k], bl.v[k], bl.bz[k]).squaredNorm();
+      ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.bz.c[k], t);
+      acc += Dot4(t, t);
     }
   }
-  rhs2 = std::max(rhs2, 1e-300);
+  const double rhs2 = std::max(by.squaredNorm() + lanes::Sum(acc), 1e-300);
   double prev_e2 = 0.0;
-  Vector4 neg_dz[kCones];
+  Cones neg_dz;
   for (int step = 0; step < refinement_steps; ++step) {
     // Residual of the unreduced system.
-    Vector6d ey = by;
-    for (Block& bl : blocks_) {
-      bl.ex_f = bl.bx_f;
-      bl.ex_t = bl.bx_t;
-      bl.ex_f.head<3>().noalias() -= bl.a_f.transpose() * *dy;
-      bl.ex_t.head<3>().noalias() -= bl.a_t.transpose() * *dy;
-      ey.noalias() -= bl.a_f * bl.dx_f.head<3>();
-      ey.noalias() -= bl.a_t * bl.dx_t.head<3>();
-      for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        neg_dz[k] = -bl.dz[k];
-        bl.ez[k] = bl.bz[k] - bl.gdx[k] + ApplyW2(bl.beta[k], bl.wbar[k], bl.dz[k]);
-      }
-      AddConeTransposes(bl, neg_dz, &bl.ex_f, &bl.ex_t);
+    Pack dyp[6], ey[6];
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      dyp[r] = Splat((*dy)(r));
+      ey[r] = zero;
     }
-    // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
-    double e2 = ey.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm();
-    for (Block& bl : blocks_) {
-      e2 += bl.ex_f.cwiseProduct(Vector5::Ones() - bl.mask_f).squaredNorm() +
-            bl.ex_t.cwiseProduct(Vector4::Ones() - bl.mask_t).squaredNorm();
+    Pack e2p = zero;
+    for (Lanes& ln : lanes_) {
+      ln.ex = ln.bx;
+      #pragma GCC unroll 16
+      for (int c = 0; c < 6; ++c) {
+        Pack a = ln.a[0][c] * dyp[0];
+        #pragma GCC unroll 16
+        for (int r = 1; r < 6; ++r) a += ln.a[r][c] * dyp[r];
+        ln.ex.v[c] -= a;
+      }
+      #pragma GCC unroll 16
+      for (int r = 0; r < 6; ++r) {
+        Pack a = ln.a[r][0] * ln.dx.v[0];
+        #pragma GCC unroll 16
+        for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.dx.v[c];
+        ey[r] += a;
+      }
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (bl.present[k]) e2 += ApplyWInv(bl.inv_beta[k], bl.v[k], bl.ez[k]).squaredNorm();
+        Pack w2dz[4];
+        ApplyW2(ln.beta[k], ln.wbar.c[k], ln.dz.c[k], w2dz);
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          neg_dz.c[k][c] = -ln.dz.c[k][c];
+          ln.ez.c[k][c] = ln.bz.c[k][c] - ln.gdx.c[k][c] + w2dz[c];
+        }
+      }
+      AddConeTransposes(ln, neg_dz, &ln.ex);
+      // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
+      #pragma GCC unroll 16
+      for (int q = 0; q < 9; ++q) {
+        const Pack e = ln.ex.v[q] * ln.keep[q];
+        e2p += e * e;
+      }
+      #pragma GCC unroll 16
+      for (int k = 0; k < kCones; ++k) {
+        ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.ez.c[k], t);
+        e2p += Dot4(t, t);
       }
     }
+    Vector6d eyv;
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) eyv(r) = by(r) - lanes::Sum(ey[r]);
+    const double e2 = eyv.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm() + lanes::Sum(e2p);
     // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
     if (e2 <= 1e-26 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2)) break;
     prev_e2 = e2;
     Vector6d cy;
-    SolveReduced(true, ey, &cy);
+    SolveReduced(true, eyv, &cy);
     *dy += cy;
-    for (Block& bl : blocks_) {
-      bl.dx_f += bl.cx_f;
-      bl.dx_t += bl.cx_t;
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
+      for (int q = 0; q < 9; ++q) ln.dx.v[q] += ln.cx.v[q];
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        bl.dz[k] += bl.cz[k];
-        bl.gdx[k] += bl.gcx[k];
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          ln.dz.c[k][c] += ln.cz.c[k][c];
+          ln.gdx.c[k][c] += ln.gcx.c[k][c];
+        }
       }
     }
   }
@@ -585,103 +801,138 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
 void SocpIpm::ColdStartPoint() {
   // Least-squares start of CVXOPT `coneqp` with W = I: the primal point minimises ‖s‖ subject
   // to G x + s = h, A x = b; the dual point minimises ‖z‖ subject to Gᵀz + Aᵀy + c = 0; both
-  // are shifted into the cone interior along e.
+  // are shifted into the cone interior along e. Absent cones sit at e.
+  const Pack zero = Splat(0.0), one = Splat(1.0);
   SetIdentityScaling();
   Factor();  // H = GᵀG + masks is positive definite by construction.
-  for (Block& bl : blocks_) {
-    bl.bx_f.setZero();
-    bl.bx_t.setZero();
-    for (int k = 0; k < kCones; ++k) bl.bz[k] = bl.h_cone[k];
+  for (Lanes& ln : lanes_) {
+    for (Pack& x : ln.bx.v) x = zero;
+    #pragma GCC unroll 16
+    for (int k = 0; k < kCones; ++k) {
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) ln.bz.c[k][c] = ln.h_cone[k][c] * ln.present[k];
+    }
   }
   Vector6d dy;
   SolveKkt(b_, &dy, 1);
-  double shift_s = -1.0;
-  for (Block& bl : blocks_) {
-    bl.x_f0 = bl.dx_f;
-    bl.x_t0 = bl.dx_t;
+  Pack shift_s = Splat(-1.0);
+  for (Lanes& ln : lanes_) {
+    ln.x0 = ln.dx;
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      bl.s0[k] = bl.present[k] ? Vector4(-bl.dz[k]) : Vector4::Zero();
-      if (bl.present[k]) shift_s = std::max(shift_s, ConeShift(bl.s0[k]));
+      // dz = 0 for an absent cone.
+      Pack* s0 = ln.s0.c[k];
+      s0[0] = (one - ln.present[k]) - ln.dz.c[k][0];
+      #pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) s0[c] = -ln.dz.c[k][c];
+      shift_s = lanes::Max(shift_s, ConeShift(s0));
     }
   }
-  for (Block& bl : blocks_) {
-    bl.bx_f = -bl.cost_f;
-    bl.bx_t = -bl.cost_t;
-    for (int k = 0; k < kCones; ++k) bl.bz[k].setZero();
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
+    for (int q = 0; q < 9; ++q) ln.bx.v[q] = q < 6 ? zero : -ln.cost_u[q - 6];
+    for (auto& bz : ln.bz.c)
+      for (Pack& x : bz) x = zero;
   }
   SolveKkt(Vector6d::Zero(), &y0_, 1);
-  double shift_z = -1.0;
-  for (Block& bl : blocks_) {
+  Pack shift_z = Splat(-1.0);
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      bl.z0[k] = bl.present[k] ? Vector4(bl.dz[k]) : Vector4::Zero();
-      if (bl.present[k]) shift_z = std::max(shift_z, ConeShift(bl.z0[k]));
+      Pack* z0 = ln.z0.c[k];
+      z0[0] = (one - ln.present[k]) + ln.dz.c[k][0];
+      #pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) z0[c] = ln.dz.c[k][c];
+      shift_z = lanes::Max(shift_z, ConeShift(z0));
     }
   }
-  const Vector4 e(1.0, 0.0, 0.0, 0.0);
-  for (Block& bl : blocks_) {
+  const double ss = lanes::Largest(shift_s), sz = lanes::Largest(shift_z);
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      if (shift_s >= 0.0) bl.s0[k] += (1.0 + shift_s) * e;
-      if (shift_z >= 0.0) bl.z0[k] += (1.0 + shift_z) * e;
+      if (ss >= 0.0) ln.s0.c[k][0] += (1.0 + ss) * ln.present[k];
+      if (sz >= 0.0) ln.z0.c[k][0] += (1.0 + sz) * ln.present[k];
     }
   }
 }
 
 void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost) {
-  r_y_ = -b_;
-  double rx2 = 0.0, rz2 = 0.0;
-  *gap = 0.0;
-  *pcost = 0.0;
-  *dcost = -b_.dot(y_);
-  Vector4 gx[kCones];
-  for (Block& bl : blocks_) {
-    bl.r_xf = bl.cost_f;
-    bl.r_xt = bl.cost_t;
-    bl.r_xf.head<3>().noalias() += bl.a_f.transpose() * y_;
-    bl.r_xt.head<3>().noalias() += bl.a_t.transpose() * y_;
-    r_y_.noalias() += bl.a_f * bl.x_f.head<3>();
-    r_y_.noalias() += bl.a_t * bl.x_t.head<3>();
-    *pcost += bl.cost_f.dot(bl.x_f) + bl.cost_t.dot(bl.x_t);
-    AddConeTransposes(bl, bl.z, &bl.r_xf, &bl.r_xt);
-    ConeProducts(bl, bl.x_f, bl.x_t, gx);
-    for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
-      bl.r_z[k] = gx[k] + bl.s[k] - bl.h_cone[k];
-      rz2 += bl.r_z[k].squaredNorm();
-      *gap += bl.s[k].dot(bl.z[k]);
-      *dcost -= bl.h_cone[k].dot(bl.z[k]);
-    }
-    rx2 += bl.r_xf.squaredNorm() + bl.r_xt.squaredNorm();
+  const Pack zero = Splat(0.0);
+  Pack yp[6], ry[6];
+  #pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) {
+    yp[r] = Splat(y_(r));
+    ry[r] = zero;
   }
-  r_y_ = r_y_.cwiseProduct(Vector6d::Ones() - row_mask_);
-  *pres = std::max(r_y_.norm(), std::sqrt(rz2)) / h_norm_;
-  *dres = std::sqrt(rx2) / c_norm_;
+  Pack rx2 = zero, rz2 = zero, gp = zero, pc = zero, hz = zero;
+  Cones gx;
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
+    for (int c = 0; c < 6; ++c) {
+      Pack a = ln.a[0][c] * yp[0];
+      #pragma GCC unroll 16
+      for (int r = 1; r < 6; ++r) a += ln.a[r][c] * yp[r];
+      ln.r_x.v[c] = a;
+    }
+    #pragma GCC unroll 16
+    for (int e = 0; e < 3; ++e) {
+      ln.r_x.v[6 + e] = ln.cost_u[e];
+      pc += ln.cost_u[e] * ln.x.v[6 + e];
+    }
+    #pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      Pack a = ln.a[r][0] * ln.x.v[0];
+      #pragma GCC unroll 16
+      for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.x.v[c];
+      ry[r] += a;
+    }
+    AddConeTransposes(ln, ln.z, &ln.r_x);
+    ConeProducts(ln, ln.x, &gx);
+    #pragma GCC unroll 16
+    for (int k = 0; k < kCones; ++k) {
+      Pack* rz = ln.r_z.c[k];
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        rz[c] = gx.c[k][c] + ln.s.c[k][c] - ln.h_cone[k][c];
+        rz2 += rz[c] * rz[c];
+      }
+      gp += ln.present[k] * Dot4(ln.s.c[k], ln.z.c[k]);
+      hz += ln.present[k] * Dot4(ln.h_cone[k], ln.z.c[k]);
+    }
+    for (const Pack& r : ln.r_x.v) rx2 += r * r;
+  }
+  #pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) r_y_(r) = (lanes::Sum(ry[r]) - b_(r)) * (1.0 - row_mask_(r));
+  *gap = lanes::Sum(gp);
+  *pcost = lanes::Sum(pc);
+  *dcost = -b_.dot(y_) - lanes::Sum(hz);
+  *pres = std::max(r_y_.norm(), std::sqrt(lanes::Sum(rz2))) / h_norm_;
+  *dres = std::sqrt(lanes::Sum(rx2)) / c_norm_;
 }
 
 double SocpIpm::SlackStepAndMaxStep(double cap) {
-  double step = cap;
-  for (Block& bl : blocks_) {
+  Pack step = Splat(cap);
+  for (Lanes& ln : lanes_) {
+    #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
-      if (!bl.present[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
-      bl.ds[k] = -bl.r_z[k] - bl.gdx[k];
-      step = SocMaxStepKnown(bl.s[k], bl.s_jnorm2[k], bl.ds[k], step);
-      step = SocMaxStepKnown(bl.z[k], bl.z_jnorm2[k], bl.dz[k], step);
+      Pack* ds = ln.ds.c[k];
+      #pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) ds[c] = -ln.r_z.c[k][c] - ln.gdx.c[k][c];
+      step = SocMaxStepLanes(ln.s.c[k], ln.s_jnorm2[k], ds, step);
+      step = SocMaxStepLanes(ln.z.c[k], ln.z_jnorm2[k], ln.dz.c[k], step);
     }
   }
-  return step;
+  return lanes::Smallest(step);
 }
 
 void SocpIpm::StartFromColdPoint() {
   y_ = y0_;
-  for (Block& bl : blocks_) {
-    bl.x_f = bl.x_f0;
-    bl.x_t = bl.x_t0;
-    for (int k = 0; k < kCones; ++k) {
-      bl.s[k] = bl.s0[k];
-      bl.z[k] = bl.z0[k];
-    }
+  for (Lanes& ln : lanes_) {
+    ln.x = ln.x0;
+    ln.s = ln.s0;
+    ln.z = ln.z0;
   }
 }
 
@@ -699,13 +950,10 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
         best.dual_residual <= settings.acceptable_feasibility &&
         best.duality_gap <= settings.acceptable_gap) {
       y_ = best_y_;
-      for (Block& bl : blocks_) {
-        bl.x_f = bl.best_x_f;
-        bl.x_t = bl.best_x_t;
-        for (int k = 0; k < kCones; ++k) {
-          bl.s[k] = bl.best_s[k];
-          bl.z[k] = bl.best_z[k];
-        }
+      for (Lanes& ln : lanes_) {
+        ln.x = ln.best_x;
+        ln.s = ln.best_s;
+        ln.z = ln.best_z;
       }
       best.iterations = res.iterations;
       best.status = SocpStatus::kOptimal;
@@ -714,7 +962,6 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     return res;
   };
   SocpResult res;
-  const Vector4 e(1.0, 0.0, 0.0, 0.0);
   for (int it = 0;; ++it) {
     double pres, dres, gap, pcost, dcost;
     Residuals(&pres, &dres, &gap, &pcost, &dcost);
@@ -745,13 +992,10 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
       best_merit = merit;
       best = res;
       best_y_ = y_;
-      for (Block& bl : blocks_) {
-        bl.best_x_f = bl.x_f;
-        bl.best_x_t = bl.x_t;
-        for (int k = 0; k < kCones; ++k) {
-          bl.best_s[k] = bl.s[k];
-          bl.best_z[k] = bl.z[k];
-        }
+      for (Lanes& ln : lanes_) {
+        ln.best_x = ln.x;
+        ln.best_s = ln.s;
+        ln.best_z = ln.z;
       }
     }
     // Round-off floor: once an acceptable iterate exists, a step that does not improve on it
@@ -771,41 +1015,72 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     }
     const double mu = gap / degree_;
 
-    // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ.
-    for (Block& bl : blocks_) {
-      bl.bx_f = -bl.r_xf;
-      bl.bx_t = -bl.r_xt;
+    // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ, i.e. W⁻¹ds + W dz = −λ.
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
+      for (int q = 0; q < 9; ++q) ln.bx.v[q] = -ln.r_x.v[q];
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        bl.rs[k] = -bl.lambda[k];  // λ ⋄ (−λ ∘ λ)
-        bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
+        Pack w_lambda[4];
+        ApplyW(ln.beta[k], ln.v.c[k], ln.lambda.c[k], w_lambda);
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          ln.bz.c[k][c] = (w_lambda[c] - ln.r_z.c[k][c]) * ln.present[k];
+        }
       }
     }
     // The affine direction only sets the centring parameter: no refinement.
     Vector6d dy;
     SolveKkt(-r_y_, &dy, 0);
     const double alpha = SlackStepAndMaxStep(1.0);
-    double gap_aff = 0.0;
-    for (Block& bl : blocks_) {
+    Pack gap_aff = Splat(0.0);
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        gap_aff += (bl.s[k] + alpha * bl.ds[k]).dot(bl.z[k] + alpha * bl.dz[k]);
+        Pack sa[4], za[4];
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          sa[c] = ln.s.c[k][c] + alpha * ln.ds.c[k][c];
+          za[c] = ln.z.c[k][c] + alpha * ln.dz.c[k][c];
+        }
+        gap_aff += ln.present[k] * Dot4(sa, za);
         // W⁻¹ ds_a = −λ − W dz_a: the complementarity row of the affine system.
-        bl.dz_a[k] = ApplyW(bl.beta[k], bl.v[k], bl.dz[k]);
-        bl.ds_a[k] = -bl.lambda[k] - bl.dz_a[k];
+        ApplyW(ln.beta[k], ln.v.c[k], ln.dz.c[k], ln.dz_a.c[k]);
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) ln.ds_a.c[k][c] = -ln.lambda.c[k][c] - ln.dz_a.c[k][c];
       }
     }
-    const double ratio = std::clamp(gap_aff / gap, 0.0, 1.0);
+    const double ratio = std::clamp(lanes::Sum(gap_aff) / gap, 0.0, 1.0);
     const double sigma = ratio * ratio * ratio;  // Mehrotra's centring heuristic
+    const Pack centre = Splat(sigma * mu);
 
     // Corrector: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e.
-    for (Block& bl : blocks_) {
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve.
-        const Vector4 target = sigma * mu * e - JordanProduct(bl.ds_a[k], bl.dz_a[k]);
-        bl.rs[k] = JordanSolve(bl.lambda[k], target) - bl.lambda[k];
-        bl.bz[k] = -bl.r_z[k] - ApplyW(bl.beta[k], bl.v[k], bl.rs[k]);
+        // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
+        // rs = λ ⋄ target − λ with target = σ μ e − ds_a ∘ dz_a.
+        const Pack* da = ln.ds_a.c[k];
+        const Pack* za = ln.dz_a.c[k];
+        const Pack* lm = ln.lambda.c[k];
+        Pack target[4];
+        target[0] = centre - Dot4(da, za);
+        #pragma GCC unroll 16
+        for (int c = 1; c < 4; ++c) target[c] = -(da[0] * za[c] + za[0] * da[c]);
+        const Pack det = lm[0] * lm[0] - (lm[1] * lm[1] + lm[2] * lm[2] + lm[3] * lm[3]);
+        Pack rs[4];
+        const Pack u0 = (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] +
+                                              lm[3] * target[3])) /
+                        det;
+        rs[0] = u0 - lm[0];
+        #pragma GCC unroll 16
+        for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) / lm[0] - lm[c];
+        Pack w_rs[4];
+        ApplyW(ln.beta[k], ln.v.c[k], rs, w_rs);
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          ln.bz.c[k][c] = (-ln.r_z.c[k][c] - w_rs[c]) * ln.present[k];
+        }
       }
     }
     // Rounding error in the direction matters near the optimum, where the scaled KKT system
@@ -819,13 +1094,16 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
       return finish(res);
     }
     y_ += step * dy;
-    for (Block& bl : blocks_) {
-      bl.x_f += step * bl.dx_f;
-      bl.x_t += step * bl.dx_t;
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
+      for (int q = 0; q < 9; ++q) ln.x.v[q] += step * ln.dx.v[q];
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) continue;
-        bl.s[k] += step * bl.ds[k];
-        bl.z[k] += step * bl.dz[k];
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          ln.s.c[k][c] += step * ln.ds.c[k][c];
+          ln.z.c[k][c] += step * ln.dz.c[k][c];
+        }
       }
     }
   }
@@ -840,8 +1118,12 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
       // The unique feasible point: h itself (its free parts are fixed by (18)).
       h_M->col(i) = h.col(i);
     } else {
-      h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.map[0] * bl.x_f.head<3>());
-      h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.map[2] * bl.x_t.head<3>());
+      const Lanes& ln = lanes_[static_cast<size_t>(i / lanes::kWidth)];
+      const int l = static_cast<int>(i % lanes::kWidth);
+      const Vector3d f(ln.x.v[0][l], ln.x.v[1][l], ln.x.v[2][l]);
+      const Vector3d t(ln.x.v[3][l], ln.x.v[4][l], ln.x.v[5][l]);
+      h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.map[0] * f);
+      h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.map[2] * t);
     }
   }
 }
@@ -866,6 +1148,7 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     have_previous_ = false;
     return res;
   }
+  PackLanes();
 
   bool use_warm = warm && have_previous_;
   if (use_warm) {
@@ -903,34 +1186,44 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
     if (theta > 0.0) y_ = (1.0 - theta) * y_ + theta * y0_;
     // The previous x violates this problem's equalities A x = b only by the change of b (and
     // of A); since the kept rows of A are orthonormal, x + Aᵀ(b − A x) satisfies them.
-    Vector6d eq_residual = b_;
-    for (Block& bl : blocks_) {
-      bl.x_f = rescale * bl.prev_x_f;
-      bl.x_t = rescale * bl.prev_x_t;
-      if (theta > 0.0) {
-        bl.x_f = (1.0 - theta) * bl.x_f + theta * bl.x_f0;
-        bl.x_t = (1.0 - theta) * bl.x_t + theta * bl.x_t0;
+    const Pack zero = Splat(0.0);
+    Pack ax[6] = {zero, zero, zero, zero, zero, zero};
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
+      for (int q = 0; q < 9; ++q) {
+        ln.x.v[q] = rescale * ln.prev_x.v[q];
+        if (theta > 0.0) ln.x.v[q] = (1.0 - theta) * ln.x.v[q] + theta * ln.x0.v[q];
       }
-      eq_residual.noalias() -= bl.a_f * bl.x_f.head<3>();
-      eq_residual.noalias() -= bl.a_t * bl.x_t.head<3>();
+      #pragma GCC unroll 16
+      for (int rw = 0; rw < 6; ++rw) {
+        #pragma GCC unroll 16
+        for (int c = 0; c < 6; ++c) ax[rw] += ln.a[rw][c] * ln.x.v[c];
+      }
     }
-    eq_residual = eq_residual.cwiseProduct(Vector6d::Ones() - row_mask_);
-    Vector4 gx[kCones];
-    for (Block& bl : blocks_) {
-      bl.x_f.head<3>().noalias() += bl.a_f.transpose() * eq_residual;
-      bl.x_t.head<3>().noalias() += bl.a_t.transpose() * eq_residual;
-      ConeProducts(bl, bl.x_f, bl.x_t, gx);
+    Pack eq[6];
+    #pragma GCC unroll 16
+    for (int rw = 0; rw < 6; ++rw) eq[rw] = Splat((b_(rw) - lanes::Sum(ax[rw])) * (1.0 - row_mask_(rw)));
+    const Pack tau_p = Splat(tau);
+    Cones gx;
+    for (Lanes& ln : lanes_) {
+      #pragma GCC unroll 16
+      for (int c = 0; c < 6; ++c) {
+        #pragma GCC unroll 16
+        for (int rw = 0; rw < 6; ++rw) ln.x.v[c] += ln.a[rw][c] * eq[rw];
+      }
+      ConeProducts(ln, ln.x, &gx);
+      #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
-        if (!bl.present[k]) {
-          bl.s[k].setZero();
-          bl.z[k].setZero();
-          continue;
+        Pack* s = ln.s.c[k];
+        Pack* z = ln.z.c[k];
+        #pragma GCC unroll 16
+        for (int c = 0; c < 4; ++c) {
+          s[c] = ln.h_cone[k][c] - gx.c[k][c];
+          z[c] = ln.prev_z.c[k][c];
+          if (theta > 0.0) z[c] = (1.0 - theta) * z[c] + theta * ln.z0.c[k][c];
         }
-        bl.s[k] = bl.h_cone[k] - gx[k];
-        bl.z[k] = bl.prev_z[k];
-        if (theta > 0.0) bl.z[k] = (1.0 - theta) * bl.z[k] + theta * bl.z0[k];
-        bl.s[k](0) += std::max(0.0, tau + ConeShift(bl.s[k]));
-        bl.z[k](0) += std::max(0.0, tau + ConeShift(bl.z[k]));
+        s[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(s));
+        z[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(z));
       }
     }
     res = Run(settings, false);
@@ -955,13 +1248,12 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
   if (res.status == SocpStatus::kOptimal) {
     prev_scale_ = scale_;
     prev_y_ = transform_.transpose() * y_;
+    for (Lanes& ln : lanes_) {
+      ln.prev_x = ln.x;
+      ln.prev_s = ln.s;
+      ln.prev_z = ln.z;
+    }
     for (Block& bl : blocks_) {
-      bl.prev_x_f = bl.x_f;
-      bl.prev_x_t = bl.x_t;
-      for (int k = 0; k < kCones; ++k) {
-        bl.prev_s[k] = bl.s[k];
-        bl.prev_z[k] = bl.z[k];
-      }
       bl.prev_structure = bl.structure;
       bl.prev_h = bl.h_in;
     }

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "framework/core/types.hpp"
+#include "methods/optimization/lane_pack.hpp"
 #include "methods/optimization/small_cholesky.hpp"
 
 namespace wb {
@@ -103,15 +104,13 @@ class SocpIpm {
   using Vector5 = Eigen::Matrix<double, 5, 1>;
   using Matrix63 = Eigen::Matrix<double, 6, 3>;
 
-  // One effector's data, iterate and work space. Every cone k reads its 4-vector as
+  // One effector's problem data (scalar; packed into `Lanes` for the iteration). Every cone k
+  // reads its 4-vector as
   //   G_k v = σ_k (v_e(k) or 0, M_map(k) v_head)    (σ_k = −1 for K1, K2, K3; +1 for the balls)
   // with one of three 3 × 3 maps: B_f (K1, B1), S(r̂) B_f (K2, B2) and B_t (K3, B3); e(k) is
   // the epigraph variable of K1, K2, K3. The Newton system is formed from these maps directly.
   struct Block {
-    // Problem data.
     Matrix3d map[3];         // B_f, S(r̂) B_f, B_t
-    Matrix3d map_gram[3];    // M_jᵀ M_j
-    bool map_identity[3];    // M_j = I (then products with it are skipped)
     Vector3d off_f;          // fixed part of f_M,i (scaled): f_M,i = off_f + B_f z_f
     Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
     Vector4 h_cone[kCones];  // h of each cone
@@ -122,52 +121,67 @@ class SocpIpm {
     Vector4 cost_t;
     Matrix63 a_f;  // transformed grasp rows on z_f
     Matrix63 a_t;  // transformed grasp rows on t
-    // Iterate.
-    Vector5 x_f;
-    Vector4 x_t;
-    Vector4 s[kCones], z[kCones];
-    // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
-    double beta[kCones], inv_beta[kCones];
-    double s_jnorm2[kCones], z_jnorm2[kCones];  // sᵀJs, zᵀJz of the scaled iterate
-    Vector4 wbar[kCones], v[kCones], lambda[kCones];
-    // Factorisations: the epigraph variable of cone k couples to the 3-vector by H_zu, with
-    // H_zu / H_uu = coupling[k] and 1 / H_uu = inv_h_uu[k]; llt_f, llt_t factor the 3 × 3
-    // Schur complements of those scalars, and a_hinv_f, a_hinv_t are A_f, A_t times their
-    // inverses.
-    Vector3d coupling[kCones];
-    double inv_h_uu[kCones];
-    SmallCholesky<3> llt_f;
-    SmallCholesky<3> llt_t;
-    Matrix63 a_hinv_f;
-    Matrix63 a_hinv_t;
-    // Work: residuals, directions, right-hand sides.
-    Vector5 r_xf, dx_f, bx_f, ex_f, cx_f;
-    Vector4 r_xt, dx_t, bx_t, ex_t, cx_t;
-    Vector4 r_z[kCones], ds[kCones], dz[kCones], bz[kCones], ez[kCones], cz[kCones], rs[kCones];
-    Vector4 ds_a[kCones], dz_a[kCones];
-    Vector4 gdx[kCones], gcx[kCones];  // G_k dx and G_k cx of the last KKT solve
-    // Cold start and previous solution (for warm start).
-    Vector5 x_f0;
-    Vector4 x_t0;
-    Vector4 s0[kCones], z0[kCones];
-    Vector5 prev_x_f;
-    Vector4 prev_x_t;
-    Vector4 prev_s[kCones], prev_z[kCones];
-    Vector5 best_x_f;
-    Vector4 best_x_t;
-    Vector4 best_s[kCones], best_z[kCones];
     int structure = 0;  // bit code of masks and cones
     int prev_structure = -1;
     Vector6d h_in = Vector6d::Zero();    // this solve's applied wrench (SI units)
     Vector6d prev_h = Vector6d::Zero();  // the previous solution's applied wrench (SI units)
   };
 
-  // G_k x for every present cone k of `bl` (x = (x_f, x_t)).
-  static void ConeProducts(const Block& bl, const Vector5& x_f, const Vector4& x_t,
-                           Vector4 out[kCones]);
-  // Adds Σ_k G_kᵀ y_k over the present cones of `bl` to (x_f, x_t).
-  static void AddConeTransposes(const Block& bl, const Vector4 y[kCones], Vector5* x_f,
-                                Vector4* x_t);
+  using Pack = lanes::Pack;
+  // The variables of a pack's effectors: the force head f (0–2), the torque head t (3–5) and
+  // the epigraph variables u₁, u₂, u₃ (6–8). Absent variables are held at zero.
+  struct Vars {
+    Pack v[9];
+  };
+  // One 4-vector per cone slot.
+  struct Cones {
+    Pack c[kCones][4];
+  };
+  // The data, iterate and work space of lanes::kWidth effectors, structure of arrays. An
+  // absent cone has sign 0, h = e and s = z = e (so W = I); its right-hand sides are zeroed,
+  // so it never moves and contributes nothing. A padding lane has every cone absent and every
+  // variable absent.
+  struct Lanes {
+    // Problem data.
+    Pack map[3][3][3];   // [j][row][col] of B_f, S(r̂) B_f, B_t
+    Pack gram[3][6];     // lower triangle (00, 10, 11, 20, 21, 22) of M_jᵀ M_j
+    Pack sign[kCones];   // σ_k for a present cone, 0 for an absent one
+    Pack present[kCones];
+    Pack h_cone[kCones][4];
+    Pack keep[9];        // 1 for a present variable, 0 for an absent one
+    Pack cost_u[3];      // cost of u₁, u₂, u₃
+    Pack a[6][6];        // transformed grasp rows on the six head variables
+    // Iterate.
+    Vars x;
+    Cones s, z;
+    // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
+    Pack beta[kCones], inv_beta[kCones];
+    Pack s_jnorm2[kCones], z_jnorm2[kCones];  // sᵀJs, zᵀJz of the scaled iterate
+    Cones wbar, v, lambda;
+    // Factorisations: epigraph variable u_e couples to its 3-vector by H_zu, with
+    // H_zu / H_uu = coupling[e] and 1 / H_uu = inv_h_uu[e]; l_f, l_t (lower triangles) and
+    // inv_d_f, inv_d_t (inverse diagonals) factor the 3 × 3 Schur complements of those
+    // scalars, and a_hinv is A times their inverses.
+    Pack coupling[3][3];
+    Pack inv_h_uu[3];
+    Pack l_f[6], l_t[6];
+    Pack inv_d_f[3], inv_d_t[3];
+    Pack a_hinv[6][6];
+    // Work: residuals, directions, right-hand sides.
+    Vars r_x, dx, bx, ex, cx;
+    Cones r_z, ds, dz, bz, ez, cz, ds_a, dz_a;
+    Cones gdx, gcx;  // G dx and G cx of the last KKT solve
+    // Cold start, previous solution (for warm start) and best iterate.
+    Vars x0, prev_x, best_x;
+    Cones s0, z0, prev_s, prev_z, best_s, best_z;
+  };
+
+  // G_k x for every cone k of the pack (0 for absent cones).
+  static void ConeProducts(const Lanes& ln, const Vars& x, Cones* out);
+  // Adds Σ_k G_kᵀ y_k over the present cones of the pack to x.
+  static void AddConeTransposes(const Lanes& ln, const Cones& y, Vars* x);
+  // Copies the blocks' data into the packs (and pads the last pack).
+  void PackLanes();
 
   // Sets up the blocks; returns false when the input is unusable.
   bool Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings);
@@ -193,10 +207,13 @@ class SocpIpm {
   // Solves the KKT system with right-hand side (bx, by, bz) in the blocks into (dx, dy, dz),
   // with iterative refinement.
   void SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps);
+  // One reduced solve: with `correction`, of (ex, ey, ez) into (cx, cy, cz), else of
+  // (bx, by, bz) into (dx, dy, dz).
   void SolveReduced(bool correction, const Vector6d& by, Vector6d* dy);
   void WriteSolution(const Positions& r, const Wrenches& h, bool trivial, Wrenches* h_M) const;
 
   std::vector<Block> blocks_;
+  std::vector<Lanes> lanes_;
   Eigen::Index n_ = 0;
   double scale_ = 1.0;  // σ: wrench scale
   int degree_ = 0;      // number of cones
