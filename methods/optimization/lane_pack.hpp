@@ -11,6 +11,16 @@
 #include <emmintrin.h>
 #endif
 
+/// Compiles the function it marks twice, for the x86-64 baseline and for x86-64-v3 (AVX2,
+/// FMA: three-operand and fused multiply-add forms of the same packed arithmetic), and selects
+/// one when the program loads, from the CPU's features (GCC function multiversioning). The
+/// two versions differ only in rounding (a fused multiply-add rounds once).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define WB_LANES_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define WB_LANES_MULTIVERSION
+#endif
+
 namespace wb::lanes {
 
 /// Number of effectors per pack.
@@ -22,10 +32,10 @@ typedef double Pack __attribute__((vector_size(16)));
 typedef long long Mask __attribute__((vector_size(16)));
 
 /// Both lanes equal to x.
-inline Pack Splat(double x) { return Pack{x, x}; }
+[[gnu::always_inline]] inline Pack Splat(double x) { return Pack{x, x}; }
 
 /// Lane-wise IEEE square root.
-inline Pack Sqrt(Pack x) {
+[[gnu::always_inline]] inline Pack Sqrt(Pack x) {
 #if defined(__SSE2__)
   return _mm_sqrt_pd(x);
 #else
@@ -34,7 +44,7 @@ inline Pack Sqrt(Pack x) {
 }
 
 /// Lane-wise minimum (for ordered operands).
-inline Pack Min(Pack a, Pack b) {
+[[gnu::always_inline]] inline Pack Min(Pack a, Pack b) {
 #if defined(__SSE2__)
   return _mm_min_pd(a, b);
 #else
@@ -43,7 +53,7 @@ inline Pack Min(Pack a, Pack b) {
 }
 
 /// Lane-wise maximum (for ordered operands).
-inline Pack Max(Pack a, Pack b) {
+[[gnu::always_inline]] inline Pack Max(Pack a, Pack b) {
 #if defined(__SSE2__)
   return _mm_max_pd(a, b);
 #else
@@ -52,18 +62,18 @@ inline Pack Max(Pack a, Pack b) {
 }
 
 /// a where m is set, else b.
-inline Pack Select(Mask m, Pack a, Pack b) { return m ? a : b; }
+[[gnu::always_inline]] inline Pack Select(Mask m, Pack a, Pack b) { return m ? a : b; }
 
 /// True when m is set in every lane.
-inline bool All(Mask m) { return m[0] != 0 && m[1] != 0; }
+[[gnu::always_inline]] inline bool All(Mask m) { return m[0] != 0 && m[1] != 0; }
 
 /// Sum of the lanes.
-inline double Sum(Pack x) { return x[0] + x[1]; }
+[[gnu::always_inline]] inline double Sum(Pack x) { return x[0] + x[1]; }
 
 /// Smallest lane.
-inline double Smallest(Pack x) { return x[0] < x[1] ? x[0] : x[1]; }
+[[gnu::always_inline]] inline double Smallest(Pack x) { return x[0] < x[1] ? x[0] : x[1]; }
 
 /// Largest lane.
-inline double Largest(Pack x) { return x[0] > x[1] ? x[0] : x[1]; }
+[[gnu::always_inline]] inline double Largest(Pack x) { return x[0] > x[1] ? x[0] : x[1]; }
 
 }  // namespace wb::lanes

@@ -284,38 +284,38 @@ using lanes::Mask;
 using lanes::Pack;
 using lanes::Splat;
 
-inline Pack Dot4(const Pack* a, const Pack* b) {
+[[gnu::always_inline]] inline Pack Dot4(const Pack* a, const Pack* b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 }
 // xᵀ J y.
-inline Pack JDot4(const Pack* a, const Pack* b) {
+[[gnu::always_inline]] inline Pack JDot4(const Pack* a, const Pack* b) {
   return a[0] * b[0] - (a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
 }
 // Distance of x outside the cone along e: inf{α : x + α e ∈ Q} (negative inside).
-inline Pack ConeShift(const Pack* x) {
+[[gnu::always_inline]] inline Pack ConeShift(const Pack* x) {
   return lanes::Sqrt(x[1] * x[1] + x[2] * x[2] + x[3] * x[3]) - x[0];
 }
 
 // W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
 // 1/β (stored with the scaling, so that no solve divides). `out` may alias `x`.
-inline void ApplyW(Pack beta, const Pack* v, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyW(Pack beta, const Pack* v, const Pack* x, Pack* out) {
   const Pack t = 2.0 * Dot4(v, x);
   out[0] = beta * (t * v[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = beta * (t * v[c] + x[c]);
 }
-inline void ApplyWInv(Pack inv_beta, const Pack* v, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyWInv(Pack inv_beta, const Pack* v, const Pack* x, Pack* out) {
   // W⁻¹ = β⁻¹ (2 J v vᵀ J − J) = β⁻¹ J (2 v vᵀ J − I).
   const Pack t = 2.0 * JDot4(v, x);
   out[0] = inv_beta * (t * v[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = inv_beta * (x[c] - t * v[c]);
 }
-inline void ApplyW2(Pack beta, const Pack* wb, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyW2(Pack beta, const Pack* wb, const Pack* x, Pack* out) {
   const Pack b2 = beta * beta;
   const Pack t = 2.0 * Dot4(wb, x);
   out[0] = b2 * (t * wb[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = b2 * (t * wb[c] + x[c]);
 }
-inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x, Pack* out) {
   const Pack ib2 = inv_beta * inv_beta;
   const Pack t = 2.0 * JDot4(wb, x);
   out[0] = ib2 * (t * wb[0] - x[0]);
@@ -324,7 +324,7 @@ inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x, Pack* out) 
 
 // SocMaxStep lane by lane, for x in the interior with c = xᵀ J x known: the smallest of `cap`
 // and the step at which x + α d leaves the cone.
-inline Pack SocMaxStepLanes(const Pack* x, Pack c, const Pack* d, Pack cap) {
+[[gnu::always_inline]] inline Pack SocMaxStepLanes(const Pack* x, Pack c, const Pack* d, Pack cap) {
   const Pack zero = Splat(0.0);
   const Pack a = JDot4(d, d);
   const Pack b = JDot4(x, d);
@@ -338,7 +338,7 @@ inline Pack SocMaxStepLanes(const Pack* x, Pack c, const Pack* d, Pack cap) {
 
 // Lane-wise Cholesky factor of the 3 × 3 lower triangle h (00, 10, 11, 20, 21, 22) into l (same
 // layout) and the inverse diagonal; returns the lanes whose pivots were positive and finite.
-inline Mask Cholesky3(const Pack* h, Pack* l, Pack* inv_d) {
+[[gnu::always_inline]] inline Mask Cholesky3(const Pack* h, Pack* l, Pack* inv_d) {
   const Pack zero = Splat(0.0);
   const Pack inf = Splat(std::numeric_limits<double>::infinity());
   const Pack d0 = h[0];
@@ -358,7 +358,7 @@ inline Mask Cholesky3(const Pack* h, Pack* l, Pack* inv_d) {
 
 // Factors h lane-wise; a lane that fails is retried with 1e-14 of its largest diagonal entry
 // added to its diagonal. Returns false when a lane still fails.
-inline bool FactorLanes3(Pack* h, Pack* l, Pack* inv_d) {
+[[gnu::always_inline]] inline bool FactorLanes3(Pack* h, Pack* l, Pack* inv_d) {
   const Mask ok = Cholesky3(h, l, inv_d);
   if (lanes::All(ok)) return true;
   const Pack shift =
@@ -370,7 +370,7 @@ inline bool FactorLanes3(Pack* h, Pack* l, Pack* inv_d) {
 }
 
 // Solves L Lᵀ x = r in place (l, inv_d from Cholesky3).
-inline void Solve3(const Pack* l, const Pack* inv_d, Pack* r) {
+[[gnu::always_inline]] inline void Solve3(const Pack* l, const Pack* inv_d, Pack* r) {
   const Pack y0 = r[0] * inv_d[0];
   const Pack y1 = (r[1] - l[1] * y0) * inv_d[1];
   const Pack y2 = (r[2] - l[3] * y0 - l[4] * y1) * inv_d[2];
@@ -384,15 +384,23 @@ void SocpIpm::PackLanes() {
   const int width = lanes::kWidth;
   for (size_t p = 0; p < lanes_.size(); ++p) {
     Lanes& ln = lanes_[p];
+    for (int k = 0; k < kCones; ++k) ln.any[k] = false;
+    for (int j = 0; j < 3; ++j) {
+      ln.identity[j] = j != 1;
+      ln.map_used[j] = false;
+    }
     for (int l = 0; l < width; ++l) {
       const size_t i = p * width + static_cast<size_t>(l);
       if (i >= blocks_.size()) {
-        // Padding: every cone and variable absent.
-        for (auto& mj : ln.map)
-          for (auto& row : mj)
-            for (Pack& x : row) x[l] = 0.0;
-        for (auto& gj : ln.gram)
-          for (Pack& x : gj) x[l] = 0.0;
+        // Padding: every cone and variable absent. B_f and B_t are taken as the identity (any
+        // map gives zero products at sign 0), so that a pack of identity maps stays one.
+        for (int j = 0; j < 3; ++j) {
+          const double d = j == 1 ? 0.0 : 1.0;
+          for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) ln.map[j][r][c][l] = r == c ? d : 0.0;
+            for (int c = 0; c <= r; ++c) ln.gram[j][Lower(r, c)][l] = r == c ? d : 0.0;
+          }
+        }
         for (int k = 0; k < kCones; ++k) {
           ln.present[k][l] = 0.0;
           ln.sign[k][l] = 0.0;
@@ -412,7 +420,14 @@ void SocpIpm::PackLanes() {
           for (int c = 0; c <= r; ++c) ln.gram[j][Lower(r, c)][l] = gram(r, c);
         }
       }
+      for (int j = 0; j < 3; ++j) {
+        if (bl.map[j] != Matrix3d::Identity()) ln.identity[j] = false;
+      }
       for (int k = 0; k < kCones; ++k) {
+        if (bl.present[k]) {
+          ln.any[k] = true;
+          ln.map_used[kMapOf[k]] = true;
+        }
         ln.present[k][l] = bl.present[k] ? 1.0 : 0.0;
         ln.sign[k][l] = bl.present[k] ? kSignOf[k] : 0.0;
         for (int c = 0; c < 4; ++c) {
@@ -456,7 +471,7 @@ void SocpIpm::SetIdentityScaling() {
   }
 }
 
-bool SocpIpm::ComputeScaling() {
+WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
   // Nesterov–Todd scaling of each cone (Vandenberghe, "The CVXOPT linear and quadratic cone
   // program solvers", Sec. 4): W = β (2 v vᵀ − J), W z = W⁻¹ s = λ.
   const Pack zero = Splat(0.0);
@@ -464,6 +479,7 @@ bool SocpIpm::ComputeScaling() {
     Mask ok = zero == zero;
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       const Pack* s = ln.s.c[k];
       const Pack* z = ln.z.c[k];
       const Pack ss = JDot4(s, s);
@@ -501,48 +517,56 @@ bool SocpIpm::ComputeScaling() {
   return true;
 }
 
-inline void SocpIpm::ConeProducts(const Lanes& ln, const Vars& x, Cones* out) {
-  Pack p[3][3];
+[[gnu::always_inline]] inline void SocpIpm::ConeProducts(const Lanes& ln, const Vars& x,
+                                                          Cones* out) {
+  Pack p[3][3] = {};
+#pragma GCC unroll 3
   for (int j = 0; j < 3; ++j) {
+    if (!ln.map_used[j]) continue;
     const Pack* head = x.v + (j < 2 ? 0 : 3);
-    #pragma GCC unroll 16
+#pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) {
-      p[j][r] = ln.map[j][r][0] * head[0] + ln.map[j][r][1] * head[1] + ln.map[j][r][2] * head[2];
+      p[j][r] = ln.identity[j] ? head[r]
+                               : ln.map[j][r][0] * head[0] + ln.map[j][r][1] * head[1] +
+                                     ln.map[j][r][2] * head[2];
     }
   }
-  #pragma GCC unroll 16
+#pragma GCC unroll 6
   for (int k = 0; k < kCones; ++k) {
+    if (!ln.any[k]) continue;
     const int e = kEpigraphOf[k];
     out->c[k][0] = e < 0 ? Splat(0.0) : ln.sign[k] * x.v[6 + e];
-    #pragma GCC unroll 16
+#pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) out->c[k][1 + r] = ln.sign[k] * p[kMapOf[k]][r];
   }
 }
 
-inline void SocpIpm::AddConeTransposes(const Lanes& ln, const Cones& y, Vars* x) {
+[[gnu::always_inline]] inline void SocpIpm::AddConeTransposes(const Lanes& ln, const Cones& y,
+                                                               Vars* x) {
   Pack acc[3][3] = {};
-  #pragma GCC unroll 16
+#pragma GCC unroll 6
   for (int k = 0; k < kCones; ++k) {
+    if (!ln.any[k]) continue;
     const int j = kMapOf[k];
-    #pragma GCC unroll 16
+#pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) acc[j][r] += ln.sign[k] * y.c[k][1 + r];
     const int e = kEpigraphOf[k];
     if (e >= 0) x->v[6 + e] += ln.sign[k] * y.c[k][0];
   }
-  #pragma GCC unroll 16
-  for (int c = 0; c < 3; ++c) {
-    Pack f = x->v[c], t = x->v[3 + c];
-    #pragma GCC unroll 16
-    for (int r = 0; r < 3; ++r) {
-      f += ln.map[0][r][c] * acc[0][r] + ln.map[1][r][c] * acc[1][r];
-      t += ln.map[2][r][c] * acc[2][r];
+#pragma GCC unroll 3
+  for (int j = 0; j < 3; ++j) {
+    if (!ln.map_used[j]) continue;
+    Pack* head = x->v + (j < 2 ? 0 : 3);
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+      head[c] += ln.identity[j] ? acc[j][c]
+                                : ln.map[j][0][c] * acc[j][0] + ln.map[j][1][c] * acc[j][1] +
+                                      ln.map[j][2][c] * acc[j][2];
     }
-    x->v[c] = f;
-    x->v[3 + c] = t;
   }
 }
 
-bool SocpIpm::Factor() {
+WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
   // H_i = Σ_k G_kᵀ W_k⁻² G_k with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with map M and
   // m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the 3-vector; an epigraph variable u adds
   // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
@@ -557,17 +581,27 @@ bool SocpIpm::Factor() {
     Pack gram_weight[3] = {zero, zero, zero};  // Σ β⁻² of the cones on each map
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      const int e = kEpigraphOf[k];
+      if (!ln.any[k]) {
+        // An unused epigraph variable stays at zero: no coupling, zero inverse.
+        if (e >= 0) {
+          for (int r = 0; r < 3; ++r) ln.coupling[e][r] = zero;
+          ln.inv_h_uu[e] = zero;
+        }
+        continue;
+      }
       const int j = kMapOf[k];
       const Pack* wb = ln.wbar.c[k];
       Pack m[3];
       #pragma GCC unroll 16
       for (int r = 0; r < 3; ++r) {
-        m[r] = ln.map[j][0][r] * wb[1] + ln.map[j][1][r] * wb[2] + ln.map[j][2][r] * wb[3];
+        m[r] = ln.identity[j] ? wb[1 + r]
+                              : ln.map[j][0][r] * wb[1] + ln.map[j][1][r] * wb[2] +
+                                    ln.map[j][2][r] * wb[3];
       }
       const Pack ib2 = ln.inv_beta[k] * ln.inv_beta[k] * ln.present[k];
       gram_weight[j] += ib2;
       Pack weight = 2.0 * ib2;
-      const int e = kEpigraphOf[k];
       if (e >= 0) {
         const Pack inv_huu = 1.0 / (2.0 * wb[0] * wb[0] - 1.0);
         weight = -2.0 * ib2 * inv_huu;
@@ -584,7 +618,14 @@ bool SocpIpm::Factor() {
       }
     }
     for (int j = 0; j < 3; ++j) {
+      if (!ln.map_used[j]) continue;
       Pack* h = j < 2 ? hf : ht;
+      if (ln.identity[j]) {
+        h[0] += gram_weight[j];
+        h[2] += gram_weight[j];
+        h[5] += gram_weight[j];
+        continue;
+      }
       #pragma GCC unroll 16
       for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.gram[j][q];
     }
@@ -638,7 +679,7 @@ bool SocpIpm::Factor() {
   return true;
 }
 
-void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
+WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
   // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
   // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
   // H dx = r is solved by eliminating each epigraph variable u (u = (r_u − H_zuᵀ z) / H_uu).
@@ -650,7 +691,9 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
     const Cones& bz = correction ? ln.ez : ln.bz;
     x = correction ? ln.ex : ln.bx;
     #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
+    for (int k = 0; k < kCones; ++k) {
+      if (ln.any[k]) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
+    }
     AddConeTransposes(ln, tmp, &x);
     #pragma GCC unroll 16
     for (int q = 0; q < 9; ++q) x.v[q] *= ln.keep[q];
@@ -700,6 +743,7 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
     ConeProducts(ln, x, &gx);
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       Pack d[4];
       #pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) d[c] = gx.c[k][c] - bz.c[k][c];
@@ -708,7 +752,7 @@ void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
   }
 }
 
-void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
+WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   SolveReduced(false, by, dy);
   if (refinement_steps <= 0) return;
   const Pack zero = Splat(0.0);
@@ -718,6 +762,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
     for (const Pack& b : ln.bx.v) acc += b * b;
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.bz.c[k], t);
       acc += Dot4(t, t);
     }
@@ -752,6 +797,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       }
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         Pack w2dz[4];
         ApplyW2(ln.beta[k], ln.wbar.c[k], ln.dz.c[k], w2dz);
         #pragma GCC unroll 16
@@ -769,6 +815,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       }
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.ez.c[k], t);
         e2p += Dot4(t, t);
       }
@@ -788,6 +835,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
       for (int q = 0; q < 9; ++q) ln.dx.v[q] += ln.cx.v[q];
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         #pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.dz.c[k][c] += ln.cz.c[k][c];
@@ -798,7 +846,7 @@ void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
   }
 }
 
-void SocpIpm::ColdStartPoint() {
+WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   // Least-squares start of CVXOPT `coneqp` with W = I: the primal point minimises ‖s‖ subject
   // to G x + s = h, A x = b; the dual point minimises ‖z‖ subject to Gᵀz + Aᵀy + c = 0; both
   // are shifted into the cone interior along e. Absent cones sit at e.
@@ -809,6 +857,7 @@ void SocpIpm::ColdStartPoint() {
     for (Pack& x : ln.bx.v) x = zero;
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       #pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) ln.bz.c[k][c] = ln.h_cone[k][c] * ln.present[k];
     }
@@ -820,6 +869,7 @@ void SocpIpm::ColdStartPoint() {
     ln.x0 = ln.dx;
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       // dz = 0 for an absent cone.
       Pack* s0 = ln.s0.c[k];
       s0[0] = (one - ln.present[k]) - ln.dz.c[k][0];
@@ -839,6 +889,7 @@ void SocpIpm::ColdStartPoint() {
   for (Lanes& ln : lanes_) {
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       Pack* z0 = ln.z0.c[k];
       z0[0] = (one - ln.present[k]) + ln.dz.c[k][0];
       #pragma GCC unroll 16
@@ -850,13 +901,14 @@ void SocpIpm::ColdStartPoint() {
   for (Lanes& ln : lanes_) {
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       if (ss >= 0.0) ln.s0.c[k][0] += (1.0 + ss) * ln.present[k];
       if (sz >= 0.0) ln.z0.c[k][0] += (1.0 + sz) * ln.present[k];
     }
   }
 }
 
-void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost) {
+WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost) {
   const Pack zero = Splat(0.0);
   Pack yp[6], ry[6];
   #pragma GCC unroll 16
@@ -890,6 +942,7 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, 
     ConeProducts(ln, ln.x, &gx);
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       Pack* rz = ln.r_z.c[k];
       #pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) {
@@ -910,11 +963,12 @@ void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, 
   *dres = std::sqrt(lanes::Sum(rx2)) / c_norm_;
 }
 
-double SocpIpm::SlackStepAndMaxStep(double cap) {
+WB_LANES_MULTIVERSION double SocpIpm::SlackStepAndMaxStep(double cap) {
   Pack step = Splat(cap);
   for (Lanes& ln : lanes_) {
     #pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
+      if (!ln.any[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
       Pack* ds = ln.ds.c[k];
@@ -936,7 +990,7 @@ void SocpIpm::StartFromColdPoint() {
   }
 }
 
-SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
+WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
   SocpResult best;
   best.status = SocpStatus::kNumericalError;
   best.primal_residual = best.dual_residual = best.duality_gap =
@@ -1021,6 +1075,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
       for (int q = 0; q < 9; ++q) ln.bx.v[q] = -ln.r_x.v[q];
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         Pack w_lambda[4];
         ApplyW(ln.beta[k], ln.v.c[k], ln.lambda.c[k], w_lambda);
         #pragma GCC unroll 16
@@ -1037,6 +1092,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     for (Lanes& ln : lanes_) {
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         Pack sa[4], za[4];
         #pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
@@ -1058,6 +1114,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
     for (Lanes& ln : lanes_) {
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
         // rs = λ ⋄ target − λ with target = σ μ e − ds_a ∘ dz_a.
         const Pack* da = ln.ds_a.c[k];
@@ -1099,6 +1156,7 @@ SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
       for (int q = 0; q < 9; ++q) ln.x.v[q] += step * ln.dx.v[q];
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         #pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.s.c[k][c] += step * ln.ds.c[k][c];
@@ -1128,7 +1186,7 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
   }
 }
 
-SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings,
+WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings,
                           bool warm, Wrenches* h_M) {
   SocpResult res;
   if (!Setup(r, h, settings)) {
@@ -1214,6 +1272,7 @@ SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSe
       ConeProducts(ln, ln.x, &gx);
       #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
+        if (!ln.any[k]) continue;
         Pack* s = ln.s.c[k];
         Pack* z = ln.z.c[k];
         #pragma GCC unroll 16

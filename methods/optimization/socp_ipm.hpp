@@ -151,6 +151,9 @@ class SocpIpm {
     Pack keep[9];        // 1 for a present variable, 0 for an absent one
     Pack cost_u[3];      // cost of u₁, u₂, u₃
     Pack a[6][6];        // transformed grasp rows on the six head variables
+    bool any[kCones];    // cone k is present in some lane (else every loop skips it)
+    bool map_used[3];    // map j serves a present cone in some lane
+    bool identity[3];    // map j is the identity in every lane (products with it are skipped)
     // Iterate.
     Vars x;
     Cones s, z;
