@@ -12,6 +12,11 @@ endif()
 option(WB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WB_WERROR "Treat warnings as errors" OFF)
 option(WB_BUILD_TESTS "Build the test suite and benchmarks" ON)
+option(WB_LANES_MULTIVERSION
+       "Build the ipm's packed kernels for x86-64-v3 too, selected at load time by CPU features" ON)
+if(NOT WB_LANES_MULTIVERSION)
+  add_compile_definitions(WB_LANES_BASELINE_ONLY)
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)

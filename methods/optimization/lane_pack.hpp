@@ -7,73 +7,76 @@
 /// other targets use the compiler's generic vector lowering.
 
 #include <cmath>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 /// Compiles the function it marks twice, for the x86-64 baseline and for x86-64-v3 (AVX2,
 /// FMA: three-operand and fused multiply-add forms of the same packed arithmetic), and selects
 /// one when the program loads, from the CPU's features (GCC function multiversioning). The
 /// two versions differ only in rounding (a fused multiply-add rounds once).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+/// Defining WB_LANES_BASELINE_ONLY (CMake option WB_LANES_MULTIVERSION=OFF, as in the
+/// sanitizer preset) builds the baseline version alone, so that the test suite runs it too.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(WB_LANES_BASELINE_ONLY)
 #define WB_LANES_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define WB_LANES_MULTIVERSION
 #endif
 
+// The packs are passed by value only between always-inlined helpers, so the note that a
+// 32-byte vector argument's ABI depends on AVX does not apply.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace wb::lanes {
 
 /// Number of effectors per pack.
-constexpr int kWidth = 2;
+constexpr int kWidth = 4;
 
-/// Two doubles, one per lane (GCC/Clang vector extension: arithmetic is lane-wise).
-typedef double Pack __attribute__((vector_size(16)));
+/// Four doubles, one per lane (GCC/Clang vector extension: arithmetic is lane-wise). The
+/// x86-64-v3 build computes on one AVX register; the baseline build splits each operation
+/// into two SSE2 halves. The alignment is explicit because without AVX the compiler would
+/// give the type 16-byte alignment, while the AVX build's aligned loads need 32.
+typedef double Pack __attribute__((vector_size(32), aligned(32)));
 /// Lane-wise comparison result: all bits set where true.
-typedef long long Mask __attribute__((vector_size(16)));
+typedef long long Mask __attribute__((vector_size(32), aligned(32)));
 
-/// Both lanes equal to x.
-[[gnu::always_inline]] inline Pack Splat(double x) { return Pack{x, x}; }
+/// Every lane equal to x.
+[[gnu::always_inline]] inline Pack Splat(double x) { return Pack{x, x, x, x}; }
 
-/// Lane-wise IEEE square root.
+/// Lane-wise IEEE square root (one packed instruction: sqrt without errno).
 [[gnu::always_inline]] inline Pack Sqrt(Pack x) {
-#if defined(__SSE2__)
-  return _mm_sqrt_pd(x);
-#else
-  return Pack{std::sqrt(x[0]), std::sqrt(x[1])};
-#endif
+  return Pack{__builtin_sqrt(x[0]), __builtin_sqrt(x[1]), __builtin_sqrt(x[2]),
+              __builtin_sqrt(x[3])};
 }
 
-/// Lane-wise minimum (for ordered operands).
-[[gnu::always_inline]] inline Pack Min(Pack a, Pack b) {
-#if defined(__SSE2__)
-  return _mm_min_pd(a, b);
-#else
-  return Pack{a[0] < b[0] ? a[0] : b[0], a[1] < b[1] ? a[1] : b[1]};
-#endif
-}
+/// Lane-wise minimum (b where the operands are unordered).
+[[gnu::always_inline]] inline Pack Min(Pack a, Pack b) { return a < b ? a : b; }
 
-/// Lane-wise maximum (for ordered operands).
-[[gnu::always_inline]] inline Pack Max(Pack a, Pack b) {
-#if defined(__SSE2__)
-  return _mm_max_pd(a, b);
-#else
-  return Pack{a[0] > b[0] ? a[0] : b[0], a[1] > b[1] ? a[1] : b[1]};
-#endif
-}
+/// Lane-wise maximum (b where the operands are unordered).
+[[gnu::always_inline]] inline Pack Max(Pack a, Pack b) { return a > b ? a : b; }
 
 /// a where m is set, else b.
 [[gnu::always_inline]] inline Pack Select(Mask m, Pack a, Pack b) { return m ? a : b; }
 
 /// True when m is set in every lane.
-[[gnu::always_inline]] inline bool All(Mask m) { return m[0] != 0 && m[1] != 0; }
+[[gnu::always_inline]] inline bool All(Mask m) {
+  return m[0] != 0 && m[1] != 0 && m[2] != 0 && m[3] != 0;
+}
 
 /// Sum of the lanes.
-[[gnu::always_inline]] inline double Sum(Pack x) { return x[0] + x[1]; }
+[[gnu::always_inline]] inline double Sum(Pack x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 
 /// Smallest lane.
-[[gnu::always_inline]] inline double Smallest(Pack x) { return x[0] < x[1] ? x[0] : x[1]; }
+[[gnu::always_inline]] inline double Smallest(Pack x) {
+  const double a = x[0] < x[1] ? x[0] : x[1], b = x[2] < x[3] ? x[2] : x[3];
+  return a < b ? a : b;
+}
 
 /// Largest lane.
-[[gnu::always_inline]] inline double Largest(Pack x) { return x[0] > x[1] ? x[0] : x[1]; }
+[[gnu::always_inline]] inline double Largest(Pack x) {
+  const double a = x[0] > x[1] ? x[0] : x[1], b = x[2] > x[3] ? x[2] : x[3];
+  return a > b ? a : b;
+}
 
 }  // namespace wb::lanes
+
+#pragma GCC diagnostic pop

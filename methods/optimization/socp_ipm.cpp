@@ -279,6 +279,10 @@ void SocpIpm::OrthonormalizeBySvd() {
   }
 }
 
+// The lane helpers below take and return packs by value; they are always inlined, so the note
+// that a 32-byte vector argument's ABI depends on AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace {
 using lanes::Mask;
 using lanes::Pack;
