@@ -8,11 +8,15 @@
 #include <ctime>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 
 #include "framework/core/error.hpp"
 
 namespace wb {
 namespace {
+
+// How long a connection waits for another one's lock before SQLITE_BUSY reaches the user.
+constexpr int kBusyTimeoutMs = 60000;
 
 // Schema version 1. Every change to a table or the view bumps kSchemaVersion and is documented
 // in results/README.md.
@@ -393,15 +397,41 @@ struct ResultsDb::Impl {
     if (db != nullptr) sqlite3_close_v2(db);
   }
 
+  /// Runs `sql`; on failure throws InputError naming the file, with SQLite's reason.
   void Exec(const char* sql) {
     char* error = nullptr;
-    const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &error);
-    if (rc != SQLITE_OK) {
-      const std::string message = error != nullptr ? error : sqlite3_errmsg(db);
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) Fail(error);
+  }
+
+  /// Throws InputError for the statement that just failed, with `error` (sqlite3_exec's
+  /// message, freed here, or null for the connection's) and how to fix it.
+  [[noreturn]] void Fail(char* error) {
+    const std::string message = error != nullptr ? error : sqlite3_errmsg(db);
+    sqlite3_free(error);
+    throw InputError("SQLite (" + path + "): " + message, {},
+                     EnvironmentHint(sqlite3_extended_errcode(db)));
+  }
+
+  /// Switches the file to WAL journaling (a no-op once it is).
+  ///
+  /// On a brand-new file, several connections opening it at once all find it in rollback mode,
+  /// and each pragma upgrades its read lock to the write lock that marks the header as WAL.
+  /// SQLite refuses such an upgrade with SQLITE_BUSY at once, without calling the busy handler
+  /// (waiting while holding the read lock could deadlock), so the losers are retried here,
+  /// after the winner has committed, within the same busy timeout.
+  void EnableWal() {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+    char* error = nullptr;
+    int rc = 0;
+    while (((rc = sqlite3_exec(db, "PRAGMA journal_mode = WAL", nullptr, nullptr, &error)) &
+            0xff) == SQLITE_BUSY &&
+           std::chrono::steady_clock::now() < deadline) {
       sqlite3_free(error);
-      throw InputError("SQLite (" + path + "): " + message, {},
-                       EnvironmentHint(sqlite3_extended_errcode(db)));
+      error = nullptr;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    if (rc != SQLITE_OK) Fail(error);
   }
 
   void EnsureTemp() {
@@ -519,12 +549,12 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
                   &impl_->db);
     }
   }
-  sqlite3_busy_timeout(impl_->db, 60000);
+  sqlite3_busy_timeout(impl_->db, kBusyTimeoutMs);
   impl_->Exec("PRAGMA foreign_keys = ON");
   if (impl_->read_only) {
     impl_->Exec("PRAGMA query_only = ON");
   } else {
-    impl_->Exec("PRAGMA journal_mode = WAL");
+    impl_->EnableWal();
     impl_->Exec("PRAGMA synchronous = NORMAL");
     impl_->Exec("PRAGMA temp_store = FILE");
   }
@@ -562,6 +592,22 @@ int ResultsDb::SchemaVersion() {
 std::int64_t ResultsDb::BeginExperiment(const ExperimentRecord& r) {
   std::int64_t id = 0;
   impl_->Transaction(true, [&] {
+    // started_at is part of the row's identity (UNIQUE, matched by MergeFrom), and the same
+    // experiment run twice at once on one host can start in the same millisecond: the later
+    // one waits for the clock to move on. The write lock is held, so no one else takes the time.
+    std::string started_at = UtcNow();
+    Statement taken(impl_->db,
+                    "SELECT 1 FROM experiments WHERE name = ?1 AND started_at = ?2 AND host = ?3 "
+                    "AND shard_index = ?4 AND config_hash = ?5");
+    for (;;) {
+      taken.Bind(1, r.name).Bind(2, started_at).Bind(3, r.host).Bind(4, r.shard_index);
+      taken.Bind(5, r.config_hash);
+      const bool clash = taken.Step();
+      taken.Reset();
+      if (!clash) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      started_at = UtcNow();
+    }
     Statement s(impl_->db,
                 "INSERT INTO experiments (name, description, file, config_toml, config_hash, "
                 "git_commit, git_dirty, code_version, compiler, build_type, host, command_line, "
@@ -571,7 +617,7 @@ std::int64_t ResultsDb::BeginExperiment(const ExperimentRecord& r) {
     s.Bind(5, r.config_hash).Bind(6, r.git_commit).Bind(7, r.git_dirty ? 1 : 0);
     s.Bind(8, r.code_version).Bind(9, r.compiler).Bind(10, r.build_type).Bind(11, r.host);
     s.Bind(12, r.command_line).Bind(13, r.shard_index).Bind(14, r.shard_count).Bind(15, r.jobs);
-    s.Bind(16, UtcNow());
+    s.Bind(16, started_at);
     s.Run();
     id = sqlite3_last_insert_rowid(impl_->db);
   });

@@ -1,1 +1,1 @@
-wb_add_gtest(database_test SOURCES database_test.cpp LIBS wb_results)
+wb_add_gtest(database_test SOURCES database_test.cpp LIBS wb_results SQLite::SQLite3)

@@ -1,16 +1,20 @@
 /// \file
 /// The results database: schema version, read-only queries refusing writes, NaN stored as
-/// NULL, one cell per key, reads not blocked by an open write transaction (WAL), merge
-/// without duplicates.
+/// NULL, one cell per key, reads not blocked by an open write transaction (WAL), opening a new
+/// file another connection is locking, one experiment started twice at once, merge without
+/// duplicates.
 
 #include "framework/results/database.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "framework/core/error.hpp"
 
@@ -138,6 +142,46 @@ TEST_F(DatabaseTest, ReadsDoNotWaitForAnOpenWriteTransaction) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
   writer.Query("COMMIT", none, false);
   EXPECT_EQ(Rows(reader, "SELECT value FROM aggregates WHERE metric = 'F_I_mean'"),
+            (std::vector<std::vector<std::string>>{{"5"}}));
+}
+
+TEST_F(DatabaseTest, OpeningANewFileWaitsForAnotherConnectionsWriteLock) {
+  // A connection holding the write lock of a new file still in rollback mode, as one that is
+  // switching it to WAL does: SQLite does not call the busy handler for the switch, and opening
+  // must wait for the lock rather than fail with "database is locked".
+  const std::string path = Db("new.db");
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  std::atomic<bool> opened{false};
+  std::string error;
+  std::thread opener([&] {
+    try {
+      ResultsDb db(path, ResultsDb::Mode::kReadWrite);
+      opened = db.SchemaVersion() == kSchemaVersion;
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(sqlite3_exec(other, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  opener.join();
+  sqlite3_close(other);
+  EXPECT_TRUE(opened) << error;
+}
+
+TEST_F(DatabaseTest, OneExperimentStartedTwiceAtOnceGetsTwoRows) {
+  // Same name, host, shard and configuration, well within one millisecond of each other.
+  ResultsDb db(Db("e.db"), ResultsDb::Mode::kReadWrite);
+  ExperimentRecord r;
+  r.name = "smoke";
+  r.config_toml = "name = \"smoke\"";
+  r.config_hash = "hash";
+  r.host = "host";
+  std::set<std::int64_t> ids;
+  for (int k = 0; k < 5; ++k) ids.insert(db.BeginExperiment(r));
+  EXPECT_EQ(ids.size(), 5u);
+  EXPECT_EQ(Rows(db, "SELECT COUNT(DISTINCT started_at) FROM experiments"),
             (std::vector<std::vector<std::string>>{{"5"}}));
 }
 
