@@ -30,6 +30,12 @@
 /// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
 /// that does not improve on the best iterate (the round-off floor). All storage is sized by
 /// `Prepare(n)`; `Solve` does not allocate.
+///
+/// Layout: every effector runs the same arithmetic, so the iteration works on packs of
+/// lanes::kWidth effectors stored as structures of arrays (`Lanes`), one packed instruction per
+/// operation for all of them; only the 6 × 6 Schur system and the scalar reductions (gap,
+/// residual norms, step length) leave the packs. The packed kernels are built for the x86-64
+/// baseline and for x86-64-v3 and selected by the CPU's features when the program loads.
 
 #include <vector>
 
