@@ -21,19 +21,19 @@ class SmallCholesky {
   /// Factors `a`; returns false when a pivot is not positive and finite (A not numerically
   /// positive definite). Does not allocate.
   bool Compute(const Matrix& a) {
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
       double d = a(j, j);
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
       if (!(d > 0.0) || !std::isfinite(d)) return false;
       const double ljj = std::sqrt(d);
       inv_diag_(j) = 1.0 / ljj;
       l_(j, j) = ljj;
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int i = j + 1; i < N; ++i) {
         double s = a(i, j);
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int k = 0; k < j; ++k) s -= l_(i, k) * l_(j, k);
         l_(i, j) = s * inv_diag_(j);
       }
@@ -45,10 +45,10 @@ class SmallCholesky {
   template <typename Derived>
   void ForwardInPlace(Eigen::MatrixBase<Derived>& x) const {
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int i = 0; i < N; ++i) {
         double s = x(i, c);
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int k = 0; k < i; ++k) s -= l_(i, k) * x(k, c);
         x(i, c) = s * inv_diag_(i);
       }
@@ -59,10 +59,10 @@ class SmallCholesky {
   template <typename Derived>
   void BackwardInPlace(Eigen::MatrixBase<Derived>& x) const {
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int i = N - 1; i >= 0; --i) {
         double s = x(i, c);
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int k = i + 1; k < N; ++k) s -= l_(k, i) * x(k, c);
         x(i, c) = s * inv_diag_(i);
       }
@@ -73,9 +73,9 @@ class SmallCholesky {
   /// operation at a time (contiguous for column-major `z`).
   template <typename Derived>
   void RightForwardInPlace(Eigen::MatrixBase<Derived>& z) const {
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) z.col(j) -= l_(j, k) * z.col(k);
       z.col(j) *= inv_diag_(j);
     }
@@ -84,9 +84,9 @@ class SmallCholesky {
   /// Replaces the rows of `z` (m × N) by the solution of W L = Z (W = Z L⁻¹).
   template <typename Derived>
   void RightBackwardInPlace(Eigen::MatrixBase<Derived>& z) const {
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int j = N - 1; j >= 0; --j) {
-      #pragma GCC unroll 8
+#pragma GCC unroll 8
       for (int k = j + 1; k < N; ++k) z.col(j) -= l_(k, j) * z.col(k);
       z.col(j) *= inv_diag_(j);
     }

@@ -307,7 +307,8 @@ using lanes::Splat;
   out[0] = beta * (t * v[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = beta * (t * v[c] + x[c]);
 }
-[[gnu::always_inline]] inline void ApplyWInv(Pack inv_beta, const Pack* v, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyWInv(Pack inv_beta, const Pack* v, const Pack* x,
+                                             Pack* out) {
   // W⁻¹ = β⁻¹ (2 J v vᵀ J − J) = β⁻¹ J (2 v vᵀ J − I).
   const Pack t = 2.0 * JDot4(v, x);
   out[0] = inv_beta * (t * v[0] - x[0]);
@@ -319,7 +320,8 @@ using lanes::Splat;
   out[0] = b2 * (t * wb[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = b2 * (t * wb[c] + x[c]);
 }
-[[gnu::always_inline]] inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x, Pack* out) {
+[[gnu::always_inline]] inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x,
+                                              Pack* out) {
   const Pack ib2 = inv_beta * inv_beta;
   const Pack t = 2.0 * JDot4(wb, x);
   out[0] = ib2 * (t * wb[0] - x[0]);
@@ -461,11 +463,11 @@ void SocpIpm::PackLanes() {
 void SocpIpm::SetIdentityScaling() {
   const Pack one = Splat(1.0), zero = Splat(0.0);
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       ln.beta[k] = one;
       ln.inv_beta[k] = one;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) {
         ln.wbar.c[k][c] = c == 0 ? one : zero;
         ln.v.c[k][c] = ln.wbar.c[k][c];
@@ -481,7 +483,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
   const Pack zero = Splat(0.0);
   for (Lanes& ln : lanes_) {
     Mask ok = zero == zero;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       const Pack* s = ln.s.c[k];
@@ -496,7 +498,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
       const Pack inv_sn = 1.0 / sn;
       const Pack inv_zn = 1.0 / zn;
       Pack sb[4], zb[4];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) {
         sb[c] = s[c] * inv_sn;
         zb[c] = z[c] * inv_zn;
@@ -505,14 +507,14 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
       const Pack half_inv_gamma = 0.5 / gamma;
       Pack* wb = ln.wbar.c[k];
       wb[0] = (sb[0] + zb[0]) * half_inv_gamma;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 4; ++c) wb[c] = (sb[c] - zb[c]) * half_inv_gamma;
       ln.beta[k] = lanes::Sqrt(sn / zn);
       ln.inv_beta[k] = 1.0 / ln.beta[k];
       const Pack inv_norm = 1.0 / lanes::Sqrt(2.0 * (wb[0] + 1.0));
       Pack* v = ln.v.c[k];
       v[0] = (wb[0] + 1.0) * inv_norm;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 4; ++c) v[c] = wb[c] * inv_norm;
       ApplyW(ln.beta[k], v, z, ln.lambda.c[k]);
     }
@@ -522,7 +524,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
 }
 
 [[gnu::always_inline]] inline void SocpIpm::ConeProducts(const Lanes& ln, const Vars& x,
-                                                          Cones* out) {
+                                                         Cones* out) {
   Pack p[3][3] = {};
 #pragma GCC unroll 3
   for (int j = 0; j < 3; ++j) {
@@ -546,7 +548,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
 }
 
 [[gnu::always_inline]] inline void SocpIpm::AddConeTransposes(const Lanes& ln, const Cones& y,
-                                                               Vars* x) {
+                                                              Vars* x) {
   Pack acc[3][3] = {};
 #pragma GCC unroll 6
   for (int k = 0; k < kCones; ++k) {
@@ -583,7 +585,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
     Pack hf[6] = {one - ln.keep[0], zero, one - ln.keep[1], zero, zero, one - ln.keep[2]};
     Pack ht[6] = {one - ln.keep[3], zero, one - ln.keep[4], zero, zero, one - ln.keep[5]};
     Pack gram_weight[3] = {zero, zero, zero};  // Σ β⁻² of the cones on each map
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       const int e = kEpigraphOf[k];
       if (!ln.any[k]) {
@@ -597,11 +599,11 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
       const int j = kMapOf[k];
       const Pack* wb = ln.wbar.c[k];
       Pack m[3];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int r = 0; r < 3; ++r) {
-        m[r] = ln.identity[j] ? wb[1 + r]
-                              : ln.map[j][0][r] * wb[1] + ln.map[j][1][r] * wb[2] +
-                                    ln.map[j][2][r] * wb[3];
+        m[r] = ln.identity[j]
+                   ? wb[1 + r]
+                   : ln.map[j][0][r] * wb[1] + ln.map[j][1][r] * wb[2] + ln.map[j][2][r] * wb[3];
       }
       const Pack ib2 = ln.inv_beta[k] * ln.inv_beta[k] * ln.present[k];
       gram_weight[j] += ib2;
@@ -610,12 +612,12 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
         const Pack inv_huu = 1.0 / (2.0 * wb[0] * wb[0] - 1.0);
         weight = -2.0 * ib2 * inv_huu;
         const Pack c = -2.0 * wb[0] * inv_huu;
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int r = 0; r < 3; ++r) ln.coupling[e][r] = c * m[r];  // H_zu / H_uu
-        ln.inv_h_uu[e] = ln.beta[k] * ln.beta[k] * inv_huu;      // 1 / H_uu
+        ln.inv_h_uu[e] = ln.beta[k] * ln.beta[k] * inv_huu;        // 1 / H_uu
       }
       Pack* h = kHeadOf[k] == 0 ? hf : ht;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 3; ++c) {
         const Pack wm = weight * m[c];
         for (int r = c; r < 3; ++r) h[Lower(r, c)] += wm * m[r];
@@ -630,7 +632,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
         h[5] += gram_weight[j];
         continue;
       }
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.gram[j][q];
     }
     if (!FactorLanes3(hf, ln.l_f, ln.inv_d_f) || !FactorLanes3(ht, ln.l_t, ln.inv_d_t)) {
@@ -639,9 +641,9 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
     // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the 3-vectors only, so the
     // 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
     Pack zr[6][6];
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int half = 0; half < 2; ++half) {
         const Pack* l = half == 0 ? ln.l_f : ln.l_t;
         const Pack* id = half == 0 ? ln.inv_d_f : ln.inv_d_t;
@@ -656,20 +658,20 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
         w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
       }
     }
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c <= r; ++c) {
         Pack acc = zr[r][0] * zr[c][0];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int q = 1; q < 6; ++q) acc += zr[r][q] * zr[c][q];
         schur[Lower(r, c)] += acc;
       }
     }
   }
-  #pragma GCC unroll 16
+#pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int c = 0; c <= r; ++c) {
       schur_(r, c) = lanes::Sum(schur[Lower(r, c)]);
       schur_(c, r) = schur_(r, c);
@@ -683,7 +685,8 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
   return true;
 }
 
-WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
+WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d& by,
+                                                 Vector6d* dy) {
   // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
   // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
   // H dx = r is solved by eliminating each epigraph variable u (u = (r_u − H_zuᵀ z) / H_uu).
@@ -694,69 +697,70 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
     Vars& x = correction ? ln.cx : ln.dx;
     const Cones& bz = correction ? ln.ez : ln.bz;
     x = correction ? ln.ex : ln.bx;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (ln.any[k]) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
     }
     AddConeTransposes(ln, tmp, &x);
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int q = 0; q < 9; ++q) x.v[q] *= ln.keep[q];
     Pack* rz = x.v;
     Pack* rt = x.v + 3;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int c = 0; c < 3; ++c) {
       rz[c] -= x.v[6] * ln.coupling[0][c] + x.v[7] * ln.coupling[1][c];
       rt[c] -= x.v[8] * ln.coupling[2][c];
     }
     Solve3(ln.l_f, ln.inv_d_f, rz);
     Solve3(ln.l_t, ln.inv_d_t, rt);
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
       Pack acc = ln.a[r][0] * x.v[0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 6; ++c) acc += ln.a[r][c] * x.v[c];
       rhs[r] += acc;
     }
   }
   Vector6d total;
-  #pragma GCC unroll 16
+#pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) total(r) = (lanes::Sum(rhs[r]) - by(r)) * (1.0 - row_mask_(r));
   *dy = schur_llt_.Solve(total);
   Pack dyp[6];
-  #pragma GCC unroll 16
+#pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) dyp[r] = Splat((*dy)(r));
   for (Lanes& ln : lanes_) {
     Vars& x = correction ? ln.cx : ln.dx;
     const Cones& bz = correction ? ln.ez : ln.bz;
     Cones& dz = correction ? ln.cz : ln.dz;
     Cones& gx = correction ? ln.gcx : ln.gdx;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int c = 0; c < 6; ++c) {
       Pack acc = ln.a_hinv[0][c] * dyp[0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int r = 1; r < 6; ++r) acc += ln.a_hinv[r][c] * dyp[r];
       x.v[c] -= acc;
     }
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int e = 0; e < 3; ++e) {
       const Pack* head = x.v + (e < 2 ? 0 : 3);
-      x.v[6 + e] = x.v[6 + e] * ln.inv_h_uu[e] -
-                   (ln.coupling[e][0] * head[0] + ln.coupling[e][1] * head[1] +
-                    ln.coupling[e][2] * head[2]);
+      x.v[6 + e] =
+          x.v[6 + e] * ln.inv_h_uu[e] -
+          (ln.coupling[e][0] * head[0] + ln.coupling[e][1] * head[1] + ln.coupling[e][2] * head[2]);
     }
     ConeProducts(ln, x, &gx);
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       Pack d[4];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) d[c] = gx.c[k][c] - bz.c[k][c];
       ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], d, dz.c[k]);
     }
   }
 }
 
-WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps) {
+WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
+                                             int refinement_steps) {
   SolveReduced(false, by, dy);
   if (refinement_steps <= 0) return;
   const Pack zero = Splat(0.0);
@@ -764,7 +768,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, i
   Pack t[4];
   for (const Lanes& ln : lanes_) {
     for (const Pack& b : ln.bx.v) acc += b * b;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.bz.c[k], t);
@@ -777,7 +781,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, i
   for (int step = 0; step < refinement_steps; ++step) {
     // Residual of the unreduced system.
     Pack dyp[6], ey[6];
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
       dyp[r] = Splat((*dy)(r));
       ey[r] = zero;
@@ -785,39 +789,39 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, i
     Pack e2p = zero;
     for (Lanes& ln : lanes_) {
       ln.ex = ln.bx;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 6; ++c) {
         Pack a = ln.a[0][c] * dyp[0];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int r = 1; r < 6; ++r) a += ln.a[r][c] * dyp[r];
         ln.ex.v[c] -= a;
       }
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int r = 0; r < 6; ++r) {
         Pack a = ln.a[r][0] * ln.dx.v[0];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.dx.v[c];
         ey[r] += a;
       }
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         Pack w2dz[4];
         ApplyW2(ln.beta[k], ln.wbar.c[k], ln.dz.c[k], w2dz);
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           neg_dz.c[k][c] = -ln.dz.c[k][c];
           ln.ez.c[k][c] = ln.bz.c[k][c] - ln.gdx.c[k][c] + w2dz[c];
         }
       }
       AddConeTransposes(ln, neg_dz, &ln.ex);
-      // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
-      #pragma GCC unroll 16
+// Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
+#pragma GCC unroll 16
       for (int q = 0; q < 9; ++q) {
         const Pack e = ln.ex.v[q] * ln.keep[q];
         e2p += e * e;
       }
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.ez.c[k], t);
@@ -825,9 +829,10 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, i
       }
     }
     Vector6d eyv;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) eyv(r) = by(r) - lanes::Sum(ey[r]);
-    const double e2 = eyv.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm() + lanes::Sum(e2p);
+    const double e2 =
+        eyv.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm() + lanes::Sum(e2p);
     // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
     if (e2 <= 1e-26 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2)) break;
     prev_e2 = e2;
@@ -835,12 +840,12 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy, i
     SolveReduced(true, eyv, &cy);
     *dy += cy;
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int q = 0; q < 9; ++q) ln.dx.v[q] += ln.cx.v[q];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.dz.c[k][c] += ln.cz.c[k][c];
           ln.gdx.c[k][c] += ln.gcx.c[k][c];
@@ -859,10 +864,10 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   Factor();  // H = GᵀG + masks is positive definite by construction.
   for (Lanes& ln : lanes_) {
     for (Pack& x : ln.bx.v) x = zero;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) ln.bz.c[k][c] = ln.h_cone[k][c] * ln.present[k];
     }
   }
@@ -871,19 +876,19 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   Pack shift_s = Splat(-1.0);
   for (Lanes& ln : lanes_) {
     ln.x0 = ln.dx;
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       // dz = 0 for an absent cone.
       Pack* s0 = ln.s0.c[k];
       s0[0] = (one - ln.present[k]) - ln.dz.c[k][0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 4; ++c) s0[c] = -ln.dz.c[k][c];
       shift_s = lanes::Max(shift_s, ConeShift(s0));
     }
   }
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int q = 0; q < 9; ++q) ln.bx.v[q] = q < 6 ? zero : -ln.cost_u[q - 6];
     for (auto& bz : ln.bz.c)
       for (Pack& x : bz) x = zero;
@@ -891,19 +896,19 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   SolveKkt(Vector6d::Zero(), &y0_, 1);
   Pack shift_z = Splat(-1.0);
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       Pack* z0 = ln.z0.c[k];
       z0[0] = (one - ln.present[k]) + ln.dz.c[k][0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 4; ++c) z0[c] = ln.dz.c[k][c];
       shift_z = lanes::Max(shift_z, ConeShift(z0));
     }
   }
   const double ss = lanes::Largest(shift_s), sz = lanes::Largest(shift_z);
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       if (ss >= 0.0) ln.s0.c[k][0] += (1.0 + ss) * ln.present[k];
@@ -912,10 +917,11 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   }
 }
 
-WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost) {
+WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double* gap,
+                                              double* pcost, double* dcost) {
   const Pack zero = Splat(0.0);
   Pack yp[6], ry[6];
-  #pragma GCC unroll 16
+#pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) {
     yp[r] = Splat(y_(r));
     ry[r] = zero;
@@ -923,32 +929,32 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
   Pack rx2 = zero, rz2 = zero, gp = zero, pc = zero, hz = zero;
   Cones gx;
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int c = 0; c < 6; ++c) {
       Pack a = ln.a[0][c] * yp[0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int r = 1; r < 6; ++r) a += ln.a[r][c] * yp[r];
       ln.r_x.v[c] = a;
     }
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int e = 0; e < 3; ++e) {
       ln.r_x.v[6 + e] = ln.cost_u[e];
       pc += ln.cost_u[e] * ln.x.v[6 + e];
     }
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
       Pack a = ln.a[r][0] * ln.x.v[0];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.x.v[c];
       ry[r] += a;
     }
     AddConeTransposes(ln, ln.z, &ln.r_x);
     ConeProducts(ln, ln.x, &gx);
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       Pack* rz = ln.r_z.c[k];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) {
         rz[c] = gx.c[k][c] + ln.s.c[k][c] - ln.h_cone[k][c];
         rz2 += rz[c] * rz[c];
@@ -958,7 +964,7 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     }
     for (const Pack& r : ln.r_x.v) rx2 += r * r;
   }
-  #pragma GCC unroll 16
+#pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) r_y_(r) = (lanes::Sum(ry[r]) - b_(r)) * (1.0 - row_mask_(r));
   *gap = lanes::Sum(gp);
   *pcost = lanes::Sum(pc);
@@ -970,13 +976,13 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
 WB_LANES_MULTIVERSION double SocpIpm::SlackStepAndMaxStep(double cap) {
   Pack step = Splat(cap);
   for (Lanes& ln : lanes_) {
-    #pragma GCC unroll 16
+#pragma GCC unroll 16
     for (int k = 0; k < kCones; ++k) {
       if (!ln.any[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
       Pack* ds = ln.ds.c[k];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) ds[c] = -ln.r_z.c[k][c] - ln.gdx.c[k][c];
       step = SocMaxStepLanes(ln.s.c[k], ln.s_jnorm2[k], ds, step);
       step = SocMaxStepLanes(ln.z.c[k], ln.z_jnorm2[k], ln.dz.c[k], step);
@@ -1075,14 +1081,14 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
 
     // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ, i.e. W⁻¹ds + W dz = −λ.
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int q = 0; q < 9; ++q) ln.bx.v[q] = -ln.r_x.v[q];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         Pack w_lambda[4];
         ApplyW(ln.beta[k], ln.v.c[k], ln.lambda.c[k], w_lambda);
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.bz.c[k][c] = (w_lambda[c] - ln.r_z.c[k][c]) * ln.present[k];
         }
@@ -1094,11 +1100,11 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     const double alpha = SlackStepAndMaxStep(1.0);
     Pack gap_aff = Splat(0.0);
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         Pack sa[4], za[4];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           sa[c] = ln.s.c[k][c] + alpha * ln.ds.c[k][c];
           za[c] = ln.z.c[k][c] + alpha * ln.dz.c[k][c];
@@ -1106,7 +1112,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
         gap_aff += ln.present[k] * Dot4(sa, za);
         // W⁻¹ ds_a = −λ − W dz_a: the complementarity row of the affine system.
         ApplyW(ln.beta[k], ln.v.c[k], ln.dz.c[k], ln.dz_a.c[k]);
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) ln.ds_a.c[k][c] = -ln.lambda.c[k][c] - ln.dz_a.c[k][c];
       }
     }
@@ -1116,7 +1122,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
 
     // Corrector: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e.
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
@@ -1126,19 +1132,18 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
         const Pack* lm = ln.lambda.c[k];
         Pack target[4];
         target[0] = centre - Dot4(da, za);
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 1; c < 4; ++c) target[c] = -(da[0] * za[c] + za[0] * da[c]);
         const Pack det = lm[0] * lm[0] - (lm[1] * lm[1] + lm[2] * lm[2] + lm[3] * lm[3]);
         Pack rs[4];
-        const Pack u0 = (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] +
-                                              lm[3] * target[3])) /
-                        det;
+        const Pack u0 =
+            (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] + lm[3] * target[3])) / det;
         rs[0] = u0 - lm[0];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) / lm[0] - lm[c];
         Pack w_rs[4];
         ApplyW(ln.beta[k], ln.v.c[k], rs, w_rs);
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.bz.c[k][c] = (-ln.r_z.c[k][c] - w_rs[c]) * ln.present[k];
         }
@@ -1156,12 +1161,12 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     }
     y_ += step * dy;
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int q = 0; q < 9; ++q) ln.x.v[q] += step * ln.dx.v[q];
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           ln.s.c[k][c] += step * ln.ds.c[k][c];
           ln.z.c[k][c] += step * ln.dz.c[k][c];
@@ -1190,8 +1195,9 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
   }
 }
 
-WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings,
-                          bool warm, Wrenches* h_M) {
+WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrenches& h,
+                                                const SocpIpmSettings& settings, bool warm,
+                                                Wrenches* h_M) {
   SocpResult res;
   if (!Setup(r, h, settings)) {
     // All applied norms zero: h_M = 0 is the only feasible point.
@@ -1251,35 +1257,36 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     const Pack zero = Splat(0.0);
     Pack ax[6] = {zero, zero, zero, zero, zero, zero};
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int q = 0; q < 9; ++q) {
         ln.x.v[q] = rescale * ln.prev_x.v[q];
         if (theta > 0.0) ln.x.v[q] = (1.0 - theta) * ln.x.v[q] + theta * ln.x0.v[q];
       }
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int rw = 0; rw < 6; ++rw) {
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 6; ++c) ax[rw] += ln.a[rw][c] * ln.x.v[c];
       }
     }
     Pack eq[6];
-    #pragma GCC unroll 16
-    for (int rw = 0; rw < 6; ++rw) eq[rw] = Splat((b_(rw) - lanes::Sum(ax[rw])) * (1.0 - row_mask_(rw)));
+#pragma GCC unroll 16
+    for (int rw = 0; rw < 6; ++rw)
+      eq[rw] = Splat((b_(rw) - lanes::Sum(ax[rw])) * (1.0 - row_mask_(rw)));
     const Pack tau_p = Splat(tau);
     Cones gx;
     for (Lanes& ln : lanes_) {
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int c = 0; c < 6; ++c) {
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int rw = 0; rw < 6; ++rw) ln.x.v[c] += ln.a[rw][c] * eq[rw];
       }
       ConeProducts(ln, ln.x, &gx);
-      #pragma GCC unroll 16
+#pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
         if (!ln.any[k]) continue;
         Pack* s = ln.s.c[k];
         Pack* z = ln.z.c[k];
-        #pragma GCC unroll 16
+#pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
           s[c] = ln.h_cone[k][c] - gx.c[k][c];
           z[c] = ln.prev_z.c[k][c];

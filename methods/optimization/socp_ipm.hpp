@@ -125,8 +125,8 @@ class SocpIpm {
     Vector4 mask_t;
     Vector5 cost_f;
     Vector4 cost_t;
-    Matrix63 a_f;  // transformed grasp rows on z_f
-    Matrix63 a_t;  // transformed grasp rows on t
+    Matrix63 a_f;       // transformed grasp rows on z_f
+    Matrix63 a_t;       // transformed grasp rows on t
     int structure = 0;  // bit code of masks and cones
     int prev_structure = -1;
     Vector6d h_in = Vector6d::Zero();    // this solve's applied wrench (SI units)
@@ -149,17 +149,17 @@ class SocpIpm {
   // variable absent.
   struct Lanes {
     // Problem data.
-    Pack map[3][3][3];   // [j][row][col] of B_f, S(r̂) B_f, B_t
-    Pack gram[3][6];     // lower triangle (00, 10, 11, 20, 21, 22) of M_jᵀ M_j
-    Pack sign[kCones];   // σ_k for a present cone, 0 for an absent one
+    Pack map[3][3][3];  // [j][row][col] of B_f, S(r̂) B_f, B_t
+    Pack gram[3][6];    // lower triangle (00, 10, 11, 20, 21, 22) of M_jᵀ M_j
+    Pack sign[kCones];  // σ_k for a present cone, 0 for an absent one
     Pack present[kCones];
     Pack h_cone[kCones][4];
-    Pack keep[9];        // 1 for a present variable, 0 for an absent one
-    Pack cost_u[3];      // cost of u₁, u₂, u₃
-    Pack a[6][6];        // transformed grasp rows on the six head variables
-    bool any[kCones];    // cone k is present in some lane (else every loop skips it)
-    bool map_used[3];    // map j serves a present cone in some lane
-    bool identity[3];    // map j is the identity in every lane (products with it are skipped)
+    Pack keep[9];      // 1 for a present variable, 0 for an absent one
+    Pack cost_u[3];    // cost of u₁, u₂, u₃
+    Pack a[6][6];      // transformed grasp rows on the six head variables
+    bool any[kCones];  // cone k is present in some lane (else every loop skips it)
+    bool map_used[3];  // map j serves a present cone in some lane
+    bool identity[3];  // map j is the identity in every lane (products with it are skipped)
     // Iterate.
     Vars x;
     Cones s, z;
