@@ -185,7 +185,8 @@ class SocpIpm {
     Cones s0, z0, prev_s, prev_z, best_s, best_z;
   };
 
-  // G_k x for every cone k of the pack (0 for absent cones).
+  // G_k x for every cone k present in some lane of the pack (0 in the lanes where it is
+  // absent); a cone absent from every lane is not written.
   static void ConeProducts(const Lanes& ln, const Vars& x, Cones* out);
   // Adds Σ_k G_kᵀ y_k over the present cones of the pack to x.
   static void AddConeTransposes(const Lanes& ln, const Cones& y, Vars* x);
