@@ -384,6 +384,22 @@ using lanes::Splat;
   r[1] = (y1 - l[4] * r[2]) * inv_d[1];
   r[0] = (y0 - l[1] * r[1] - l[3] * r[2]) * inv_d[0];
 }
+
+// Row r of a 6 × 6 pack matrix times x: (M x)_r, summed in column order.
+[[gnu::always_inline]] inline Pack RowTimes(const Pack (&m)[6][6], int r, const Pack* x) {
+  Pack acc = m[r][0] * x[0];
+#pragma GCC unroll 6
+  for (int c = 1; c < 6; ++c) acc += m[r][c] * x[c];
+  return acc;
+}
+
+// Column c of a 6 × 6 pack matrix times y: (Mᵀ y)_c, summed in row order.
+[[gnu::always_inline]] inline Pack ColumnTimes(const Pack (&m)[6][6], int c, const Pack* y) {
+  Pack acc = m[0][c] * y[0];
+#pragma GCC unroll 6
+  for (int r = 1; r < 6; ++r) acc += m[r][c] * y[r];
+  return acc;
+}
 }  // namespace
 
 void SocpIpm::PackLanes() {
@@ -715,10 +731,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
     Solve3(ln.l_t, ln.inv_d_t, rt);
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
-      Pack acc = ln.a[r][0] * x.v[0];
-#pragma GCC unroll 16
-      for (int c = 1; c < 6; ++c) acc += ln.a[r][c] * x.v[c];
-      rhs[r] += acc;
+      rhs[r] += RowTimes(ln.a, r, x.v);
     }
   }
   Vector6d total;
@@ -735,10 +748,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
     Cones& gx = correction ? ln.gcx : ln.gdx;
 #pragma GCC unroll 16
     for (int c = 0; c < 6; ++c) {
-      Pack acc = ln.a_hinv[0][c] * dyp[0];
-#pragma GCC unroll 16
-      for (int r = 1; r < 6; ++r) acc += ln.a_hinv[r][c] * dyp[r];
-      x.v[c] -= acc;
+      x.v[c] -= ColumnTimes(ln.a_hinv, c, dyp);
     }
 #pragma GCC unroll 16
     for (int e = 0; e < 3; ++e) {
@@ -791,17 +801,11 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
       ln.ex = ln.bx;
 #pragma GCC unroll 16
       for (int c = 0; c < 6; ++c) {
-        Pack a = ln.a[0][c] * dyp[0];
-#pragma GCC unroll 16
-        for (int r = 1; r < 6; ++r) a += ln.a[r][c] * dyp[r];
-        ln.ex.v[c] -= a;
+        ln.ex.v[c] -= ColumnTimes(ln.a, c, dyp);
       }
 #pragma GCC unroll 16
       for (int r = 0; r < 6; ++r) {
-        Pack a = ln.a[r][0] * ln.dx.v[0];
-#pragma GCC unroll 16
-        for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.dx.v[c];
-        ey[r] += a;
+        ey[r] += RowTimes(ln.a, r, ln.dx.v);
       }
 #pragma GCC unroll 16
       for (int k = 0; k < kCones; ++k) {
@@ -931,10 +935,7 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
     for (int c = 0; c < 6; ++c) {
-      Pack a = ln.a[0][c] * yp[0];
-#pragma GCC unroll 16
-      for (int r = 1; r < 6; ++r) a += ln.a[r][c] * yp[r];
-      ln.r_x.v[c] = a;
+      ln.r_x.v[c] = ColumnTimes(ln.a, c, yp);
     }
 #pragma GCC unroll 16
     for (int e = 0; e < 3; ++e) {
@@ -943,10 +944,7 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     }
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
-      Pack a = ln.a[r][0] * ln.x.v[0];
-#pragma GCC unroll 16
-      for (int c = 1; c < 6; ++c) a += ln.a[r][c] * ln.x.v[c];
-      ry[r] += a;
+      ry[r] += RowTimes(ln.a, r, ln.x.v);
     }
     AddConeTransposes(ln, ln.z, &ln.r_x);
     ConeProducts(ln, ln.x, &gx);
