@@ -1,22 +1,26 @@
 #pragma once
 /// \file
-/// Two-lane double-precision packs for the interior-point solver's structure-of-arrays
-/// iteration. Every effector runs the same arithmetic, so the solver stores each quantity of
-/// two effectors side by side and one packed instruction serves both: lane l of pack p belongs
-/// to effector 2p + l. SSE2 is the x86-64 baseline, so no code path or ABI depends on the CPU;
-/// other targets use the compiler's generic vector lowering.
+/// Four-lane double-precision packs for the interior-point solver's structure-of-arrays
+/// iteration. Every block (an effector's force or torque block) runs the same arithmetic, so
+/// the solver stores each quantity of four blocks side by side and one packed instruction
+/// serves all of them: lane l of pack p belongs to block 4p + l. The baseline build splits each
+/// operation into SSE2 halves, so no code path or ABI depends on the CPU; other targets use the
+/// compiler's generic vector lowering.
 
 #include <cmath>
 
-/// Compiles the function it marks twice, for the x86-64 baseline and for x86-64-v3 (AVX2,
-/// FMA: three-operand and fused multiply-add forms of the same packed arithmetic), and selects
-/// one when the program loads, from the CPU's features (GCC function multiversioning). The
-/// two versions differ only in rounding (a fused multiply-add rounds once).
+/// Compiles the function it marks three times, for the x86-64 baseline, for x86-64-v3 (AVX2,
+/// FMA: three-operand and fused multiply-add forms of the same packed arithmetic) and for
+/// x86-64-v4 (the same instructions in AVX-512's encoding, with 32 vector registers instead of
+/// 16, so fewer spills), and selects one when the program loads, from the CPU's features (GCC
+/// function multiversioning). The v3 and v4 versions compute bit-identical results; the
+/// baseline version differs from them only in rounding (a fused multiply-add rounds once).
 /// Defining WB_LANES_BASELINE_ONLY (CMake option WB_LANES_MULTIVERSION=OFF, as in the
 /// sanitizer preset) builds the baseline version alone, so that the test suite runs it too.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     !defined(WB_LANES_BASELINE_ONLY)
-#define WB_LANES_MULTIVERSION __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define WB_LANES_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define WB_LANES_MULTIVERSION
 #endif

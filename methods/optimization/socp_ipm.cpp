@@ -25,13 +25,16 @@ constexpr double kZeroNorm = 1e-13;
 // structural zeros from genuine (if small) ones reliably.
 constexpr double kRankTolerance = 1e-12;
 
-// Cone k of an effector: its 3 × 3 map (0: B_f, 1: S(r̂) B_f, 2: B_t), its sign σ_k, the
-// offset of the head it reads in the pack's variables (0: force, 3: torque), and its epigraph
-// variable as an index among u₁, u₂, u₃ (−1: none; the variable is 6 + that index).
-constexpr int kMapOf[SocpIpm::kCones] = {0, 1, 0, 1, 2, 2};
-constexpr double kSignOf[SocpIpm::kCones] = {-1.0, -1.0, 1.0, 1.0, -1.0, 1.0};
-constexpr int kHeadOf[SocpIpm::kCones] = {0, 0, 0, 0, 3, 3};
-constexpr int kEpigraphOf[SocpIpm::kCones] = {0, 1, -1, -1, 2, -1};
+// Cone slot k of a block (SocpIpm::kSlots): its 3 × 3 map (0: B_f or B_t, 1: S(r̂) B_f), its
+// sign σ_k (−1 for the epigraph cones K1, K2, K3; +1 for the balls) and its epigraph variable
+// as an index among the block's two (−1: none; the variable is 3 + that index).
+constexpr int kMapOf[SocpIpm::kSlots] = {0, 1, 0, 1};
+constexpr double kSignOf[SocpIpm::kSlots] = {-1.0, -1.0, 1.0, 1.0};
+constexpr int kEpigraphOf[SocpIpm::kSlots] = {0, 1, -1, -1};
+// The effector's cone (0–5: K1, K2, B1, B2, K3, B3) in slot k of its force block and of its
+// torque block (−1: the slot is absent).
+constexpr int kForceCone[SocpIpm::kSlots] = {0, 1, 2, 3};
+constexpr int kTorqueCone[SocpIpm::kSlots] = {4, -1, 5, -1};
 // Index of entry (i, j), i ≥ j, of a lower triangle stored row by row (00, 10, 11, 20, ...).
 constexpr int Lower(int i, int j) { return i * (i + 1) / 2 + j; }
 
@@ -81,10 +84,10 @@ double SocMaxStep(const Eigen::Vector4d& x, const Eigen::Vector4d& d, double cap
 
 void SocpIpm::Prepare(Eigen::Index n) {
   // Constructed in place (value-initialised: the packs start at zero).
-  blocks_.clear();
-  blocks_.resize(static_cast<size_t>(n));
+  effectors_.clear();
+  effectors_.resize(static_cast<size_t>(n));
   lanes_.clear();
-  lanes_.resize(static_cast<size_t>((n + lanes::kWidth - 1) / lanes::kWidth));
+  lanes_.resize(static_cast<size_t>((2 * n + lanes::kWidth - 1) / lanes::kWidth));
   n_ = n;
   have_previous_ = false;
 }
@@ -118,7 +121,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   const bool forces_collapsed = SumCollapses(h.topRows<3>(), sigma);
   const bool torques_collapsed = forces_collapsed && SumCollapses(h.bottomRows<3>(), sigma);
   for (Eigen::Index i = 0; i < n_; ++i) {
-    Block& bl = blocks_[static_cast<size_t>(i)];
+    Effector& bl = effectors_[static_cast<size_t>(i)];
     bl.h_in = h.col(i);
     const Vector3d ri = r.col(i);
     const Vector3d a = h.col(i).head<3>() / sigma;
@@ -157,7 +160,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
     bl.present[3] = has_b2;                                // B2
     bl.present[4] = w > 0.0 && !t_fixed;                   // K3
     bl.present[5] = !t_fixed;                              // B3
-    // Cone rows s_k = h_k − G_k v (G_k from kMapOf, kSignOf, kEpigraphOf):
+    // Cone rows s_k = h_k − G_k v (G_k as described at SocpIpm::Effector):
     for (auto& hc : bl.h_cone) hc.setZero();
     // K1: s = (u₁, f_M) with h = (0, off_f).
     bl.h_cone[0].tail<3>() = bl.off_f;
@@ -219,7 +222,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   c_norm_ = std::max(1.0, std::sqrt(c_norm_));
   if (!OrthonormalizeByCholesky(gram)) OrthonormalizeBySvd();
   for (Eigen::Index i = 0; i < n_; ++i) {
-    Block& bl = blocks_[static_cast<size_t>(i)];
+    Effector& bl = effectors_[static_cast<size_t>(i)];
     const Matrix63 af = transform_ * bl.a_f;
     const Matrix63 at = transform_ * bl.a_t;
     bl.a_f = af;
@@ -251,7 +254,7 @@ bool SocpIpm::OrthonormalizeByCholesky(const Matrix6d& gram) {
 void SocpIpm::OrthonormalizeBySvd() {
   // Incremental QR of Aᵀ over the effectors: [R; A_iᵀ] = Q [R'; 0].
   Matrix6d r_factor = Matrix6d::Zero();
-  for (const Block& bl : blocks_) {
+  for (const Effector& bl : effectors_) {
     Eigen::Matrix<double, 12, 6> stack;
     stack.topRows<6>() = r_factor;
     stack.middleRows<3>(6) = bl.a_f.transpose();
@@ -385,16 +388,13 @@ using lanes::Splat;
   r[0] = (y0 - l[1] * r[1] - l[3] * r[2]) * inv_d[0];
 }
 
-// Row r of a 6 × 6 pack matrix times x: (M x)_r, summed in column order.
-[[gnu::always_inline]] inline Pack RowTimes(const Pack (&m)[6][6], int r, const Pack* x) {
-  Pack acc = m[r][0] * x[0];
-#pragma GCC unroll 6
-  for (int c = 1; c < 6; ++c) acc += m[r][c] * x[c];
-  return acc;
+// Row r of a 6 × 3 pack matrix times the head x: (M x)_r, summed in column order.
+[[gnu::always_inline]] inline Pack RowTimes(const Pack (&m)[6][3], int r, const Pack* x) {
+  return m[r][0] * x[0] + m[r][1] * x[1] + m[r][2] * x[2];
 }
 
-// Column c of a 6 × 6 pack matrix times y: (Mᵀ y)_c, summed in row order.
-[[gnu::always_inline]] inline Pack ColumnTimes(const Pack (&m)[6][6], int c, const Pack* y) {
+// Column c of a 6 × 3 pack matrix times y: (Mᵀ y)_c, summed in row order.
+[[gnu::always_inline]] inline Pack ColumnTimes(const Pack (&m)[6][3], int c, const Pack* y) {
   Pack acc = m[0][c] * y[0];
 #pragma GCC unroll 6
   for (int r = 1; r < 6; ++r) acc += m[r][c] * y[r];
@@ -404,26 +404,28 @@ using lanes::Splat;
 
 void SocpIpm::PackLanes() {
   const int width = lanes::kWidth;
+  const size_t n = effectors_.size();
   for (size_t p = 0; p < lanes_.size(); ++p) {
     Lanes& ln = lanes_[p];
-    for (int k = 0; k < kCones; ++k) ln.any[k] = false;
-    for (int j = 0; j < 3; ++j) {
-      ln.identity[j] = j != 1;
+    for (int k = 0; k < kSlots; ++k) ln.any[k] = false;
+    for (int j = 0; j < 2; ++j) {
+      ln.identity[j] = j == 0;
       ln.map_used[j] = false;
     }
     for (int l = 0; l < width; ++l) {
-      const size_t i = p * width + static_cast<size_t>(l);
-      if (i >= blocks_.size()) {
-        // Padding: every cone and variable absent. B_f and B_t are taken as the identity (any
-        // map gives zero products at sign 0), so that a pack of identity maps stays one.
-        for (int j = 0; j < 3; ++j) {
-          const double d = j == 1 ? 0.0 : 1.0;
+      // Block q: the force block of effector q for q < n, else the torque block of q − n.
+      const size_t q = p * width + static_cast<size_t>(l);
+      if (q >= 2 * n) {
+        // Padding: every cone and variable absent. Map 0 is taken as the identity (any map
+        // gives zero products at sign 0), so that a pack of identity maps stays one.
+        for (int j = 0; j < 2; ++j) {
+          const double d = j == 0 ? 1.0 : 0.0;
           for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 3; ++c) ln.map[j][r][c][l] = r == c ? d : 0.0;
             for (int c = 0; c <= r; ++c) ln.gram[j][Lower(r, c)][l] = r == c ? d : 0.0;
           }
         }
-        for (int k = 0; k < kCones; ++k) {
+        for (int k = 0; k < kSlots; ++k) {
           ln.present[k][l] = 0.0;
           ln.sign[k][l] = 0.0;
           for (int c = 0; c < 4; ++c) ln.h_cone[k][c][l] = c == 0 ? 1.0 : 0.0;
@@ -434,43 +436,39 @@ void SocpIpm::PackLanes() {
           for (Pack& x : row) x[l] = 0.0;
         continue;
       }
-      const Block& bl = blocks_[i];
-      for (int j = 0; j < 3; ++j) {
-        const Matrix3d gram = bl.map[j].transpose() * bl.map[j];
+      const bool force = q < n;
+      const Effector& ef = effectors_[force ? q : q - n];
+      const Matrix3d maps[2] = {force ? ef.map[0] : ef.map[2],
+                                force ? ef.map[1] : Matrix3d(Matrix3d::Zero())};
+      for (int j = 0; j < 2; ++j) {
+        const Matrix3d gram = maps[j].transpose() * maps[j];
         for (int r = 0; r < 3; ++r) {
-          for (int c = 0; c < 3; ++c) ln.map[j][r][c][l] = bl.map[j](r, c);
+          for (int c = 0; c < 3; ++c) ln.map[j][r][c][l] = maps[j](r, c);
           for (int c = 0; c <= r; ++c) ln.gram[j][Lower(r, c)][l] = gram(r, c);
         }
       }
-      for (int j = 0; j < 3; ++j) {
-        if (bl.map[j] != Matrix3d::Identity()) ln.identity[j] = false;
-      }
-      for (int k = 0; k < kCones; ++k) {
-        if (bl.present[k]) {
+      if (maps[0] != Matrix3d::Identity()) ln.identity[0] = false;
+      for (int k = 0; k < kSlots; ++k) {
+        const int cone = force ? kForceCone[k] : kTorqueCone[k];
+        const bool present = cone >= 0 && ef.present[cone];
+        if (present) {
           ln.any[k] = true;
           ln.map_used[kMapOf[k]] = true;
         }
-        ln.present[k][l] = bl.present[k] ? 1.0 : 0.0;
-        ln.sign[k][l] = bl.present[k] ? kSignOf[k] : 0.0;
+        ln.present[k][l] = present ? 1.0 : 0.0;
+        ln.sign[k][l] = present ? kSignOf[k] : 0.0;
         for (int c = 0; c < 4; ++c) {
-          ln.h_cone[k][c][l] = bl.present[k] ? bl.h_cone[k](c) : (c == 0 ? 1.0 : 0.0);
+          ln.h_cone[k][c][l] = present ? ef.h_cone[cone](c) : (c == 0 ? 1.0 : 0.0);
         }
       }
-      for (int c = 0; c < 3; ++c) {
-        ln.keep[c][l] = 1.0 - bl.mask_f(c);
-        ln.keep[3 + c][l] = 1.0 - bl.mask_t(c);
+      for (int c = 0; c < 4; ++c) {
+        ln.keep[c][l] = 1.0 - (force ? ef.mask_f(c) : ef.mask_t(c));
       }
-      ln.keep[6][l] = 1.0 - bl.mask_f(3);
-      ln.keep[7][l] = 1.0 - bl.mask_f(4);
-      ln.keep[8][l] = 1.0 - bl.mask_t(3);
-      ln.cost_u[0][l] = bl.cost_f(3);
-      ln.cost_u[1][l] = bl.cost_f(4);
-      ln.cost_u[2][l] = bl.cost_t(3);
+      ln.keep[4][l] = force ? 1.0 - ef.mask_f(4) : 0.0;
+      ln.cost_u[0][l] = force ? ef.cost_f(3) : ef.cost_t(3);
+      ln.cost_u[1][l] = force ? ef.cost_f(4) : 0.0;
       for (int r = 0; r < 6; ++r) {
-        for (int c = 0; c < 3; ++c) {
-          ln.a[r][c][l] = bl.a_f(r, c);
-          ln.a[r][3 + c][l] = bl.a_t(r, c);
-        }
+        for (int c = 0; c < 3; ++c) ln.a[r][c][l] = force ? ef.a_f(r, c) : ef.a_t(r, c);
       }
     }
   }
@@ -480,7 +478,7 @@ void SocpIpm::SetIdentityScaling() {
   const Pack one = Splat(1.0), zero = Splat(0.0);
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       ln.beta[k] = one;
       ln.inv_beta[k] = one;
 #pragma GCC unroll 16
@@ -500,7 +498,7 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
   for (Lanes& ln : lanes_) {
     Mask ok = zero == zero;
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       const Pack* s = ln.s.c[k];
       const Pack* z = ln.z.c[k];
@@ -541,23 +539,22 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
 
 [[gnu::always_inline]] inline void SocpIpm::ConeProducts(const Lanes& ln, const Vars& x,
                                                          Cones* out) {
-  Pack p[3][3] = {};
-#pragma GCC unroll 3
-  for (int j = 0; j < 3; ++j) {
+  Pack p[2][3] = {};
+#pragma GCC unroll 2
+  for (int j = 0; j < 2; ++j) {
     if (!ln.map_used[j]) continue;
-    const Pack* head = x.v + (j < 2 ? 0 : 3);
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) {
-      p[j][r] = ln.identity[j] ? head[r]
-                               : ln.map[j][r][0] * head[0] + ln.map[j][r][1] * head[1] +
-                                     ln.map[j][r][2] * head[2];
+      p[j][r] = ln.identity[j] ? x.v[r]
+                               : ln.map[j][r][0] * x.v[0] + ln.map[j][r][1] * x.v[1] +
+                                     ln.map[j][r][2] * x.v[2];
     }
   }
-#pragma GCC unroll 6
-  for (int k = 0; k < kCones; ++k) {
+#pragma GCC unroll 4
+  for (int k = 0; k < kSlots; ++k) {
     if (!ln.any[k]) continue;
     const int e = kEpigraphOf[k];
-    out->c[k][0] = e < 0 ? Splat(0.0) : ln.sign[k] * x.v[6 + e];
+    out->c[k][0] = e < 0 ? Splat(0.0) : ln.sign[k] * x.v[3 + e];
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) out->c[k][1 + r] = ln.sign[k] * p[kMapOf[k]][r];
   }
@@ -565,23 +562,22 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
 
 [[gnu::always_inline]] inline void SocpIpm::AddConeTransposes(const Lanes& ln, const Cones& y,
                                                               Vars* x) {
-  Pack acc[3][3] = {};
-#pragma GCC unroll 6
-  for (int k = 0; k < kCones; ++k) {
+  Pack acc[2][3] = {};
+#pragma GCC unroll 4
+  for (int k = 0; k < kSlots; ++k) {
     if (!ln.any[k]) continue;
     const int j = kMapOf[k];
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) acc[j][r] += ln.sign[k] * y.c[k][1 + r];
     const int e = kEpigraphOf[k];
-    if (e >= 0) x->v[6 + e] += ln.sign[k] * y.c[k][0];
+    if (e >= 0) x->v[3 + e] += ln.sign[k] * y.c[k][0];
   }
-#pragma GCC unroll 3
-  for (int j = 0; j < 3; ++j) {
+#pragma GCC unroll 2
+  for (int j = 0; j < 2; ++j) {
     if (!ln.map_used[j]) continue;
-    Pack* head = x->v + (j < 2 ? 0 : 3);
 #pragma GCC unroll 3
     for (int c = 0; c < 3; ++c) {
-      head[c] += ln.identity[j] ? acc[j][c]
+      x->v[c] += ln.identity[j] ? acc[j][c]
                                 : ln.map[j][0][c] * acc[j][0] + ln.map[j][1][c] * acc[j][1] +
                                       ln.map[j][2][c] * acc[j][2];
     }
@@ -589,20 +585,19 @@ WB_LANES_MULTIVERSION bool SocpIpm::ComputeScaling() {
 }
 
 WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
-  // H_i = Σ_k G_kᵀ W_k⁻² G_k with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with map M and
-  // m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the 3-vector; an epigraph variable u adds
+  // H = Σ_k G_kᵀ W_k⁻² G_k per block with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with
+  // map M and m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the head; an epigraph variable u adds
   // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
-  // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the 3-vector (positive definite: ‖m‖² ≤ w̄₀² − 1).
+  // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the head (positive definite: ‖m‖² ≤ w̄₀² − 1).
   // Absent variables get a unit diagonal (they appear nowhere, so their step is zero).
   const Pack one = Splat(1.0), zero = Splat(0.0);
   Pack schur[21];
   for (Pack& x : schur) x = zero;
   for (Lanes& ln : lanes_) {
-    Pack hf[6] = {one - ln.keep[0], zero, one - ln.keep[1], zero, zero, one - ln.keep[2]};
-    Pack ht[6] = {one - ln.keep[3], zero, one - ln.keep[4], zero, zero, one - ln.keep[5]};
-    Pack gram_weight[3] = {zero, zero, zero};  // Σ β⁻² of the cones on each map
+    Pack h[6] = {one - ln.keep[0], zero, one - ln.keep[1], zero, zero, one - ln.keep[2]};
+    Pack gram_weight[2] = {zero, zero};  // Σ β⁻² of the cones on each map
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       const int e = kEpigraphOf[k];
       if (!ln.any[k]) {
         // An unused epigraph variable stays at zero: no coupling, zero inverse.
@@ -632,16 +627,14 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
         for (int r = 0; r < 3; ++r) ln.coupling[e][r] = c * m[r];  // H_zu / H_uu
         ln.inv_h_uu[e] = ln.beta[k] * ln.beta[k] * inv_huu;        // 1 / H_uu
       }
-      Pack* h = kHeadOf[k] == 0 ? hf : ht;
 #pragma GCC unroll 16
       for (int c = 0; c < 3; ++c) {
         const Pack wm = weight * m[c];
         for (int r = c; r < 3; ++r) h[Lower(r, c)] += wm * m[r];
       }
     }
-    for (int j = 0; j < 3; ++j) {
+    for (int j = 0; j < 2; ++j) {
       if (!ln.map_used[j]) continue;
-      Pack* h = j < 2 ? hf : ht;
       if (ln.identity[j]) {
         h[0] += gram_weight[j];
         h[2] += gram_weight[j];
@@ -651,37 +644,29 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
 #pragma GCC unroll 16
       for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.gram[j][q];
     }
-    if (!FactorLanes3(hf, ln.l_f, ln.inv_d_f) || !FactorLanes3(ht, ln.l_t, ln.inv_d_t)) {
-      return false;
-    }
-    // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the 3-vectors only, so the
-    // 3 × 3 Schur complements are the 3-vector blocks of H⁻¹).
-    Pack zr[6][6];
+    if (!FactorLanes3(h, ln.l, ln.inv_d)) return false;
+    // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the heads only, so the
+    // 3 × 3 Schur complement is the head block of H⁻¹).
+    Pack zr[6][3];
+    const Pack* l = ln.l;
+    const Pack* id = ln.inv_d;
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
-#pragma GCC unroll 16
-      for (int half = 0; half < 2; ++half) {
-        const Pack* l = half == 0 ? ln.l_f : ln.l_t;
-        const Pack* id = half == 0 ? ln.inv_d_f : ln.inv_d_t;
-        const Pack* a = ln.a[r] + 3 * half;
-        Pack* z = zr[r] + 3 * half;
-        z[0] = a[0] * id[0];
-        z[1] = (a[1] - l[1] * z[0]) * id[1];
-        z[2] = (a[2] - l[3] * z[0] - l[4] * z[1]) * id[2];
-        Pack* w = ln.a_hinv[r] + 3 * half;
-        w[2] = z[2] * id[2];
-        w[1] = (z[1] - l[4] * w[2]) * id[1];
-        w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
-      }
+      const Pack* a = ln.a[r];
+      Pack* z = zr[r];
+      z[0] = a[0] * id[0];
+      z[1] = (a[1] - l[1] * z[0]) * id[1];
+      z[2] = (a[2] - l[3] * z[0] - l[4] * z[1]) * id[2];
+      Pack* w = ln.a_hinv[r];
+      w[2] = z[2] * id[2];
+      w[1] = (z[1] - l[4] * w[2]) * id[1];
+      w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
     }
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
 #pragma GCC unroll 16
       for (int c = 0; c <= r; ++c) {
-        Pack acc = zr[r][0] * zr[c][0];
-#pragma GCC unroll 16
-        for (int q = 1; q < 6; ++q) acc += zr[r][q] * zr[c][q];
-        schur[Lower(r, c)] += acc;
+        schur[Lower(r, c)] += zr[r][0] * zr[c][0] + zr[r][1] * zr[c][1] + zr[r][2] * zr[c][2];
       }
     }
   }
@@ -714,21 +699,15 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
     const Cones& bz = correction ? ln.ez : ln.bz;
     x = correction ? ln.ex : ln.bx;
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (ln.any[k]) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
     }
     AddConeTransposes(ln, tmp, &x);
 #pragma GCC unroll 16
-    for (int q = 0; q < 9; ++q) x.v[q] *= ln.keep[q];
-    Pack* rz = x.v;
-    Pack* rt = x.v + 3;
+    for (int q = 0; q < kVars; ++q) x.v[q] *= ln.keep[q];
 #pragma GCC unroll 16
-    for (int c = 0; c < 3; ++c) {
-      rz[c] -= x.v[6] * ln.coupling[0][c] + x.v[7] * ln.coupling[1][c];
-      rt[c] -= x.v[8] * ln.coupling[2][c];
-    }
-    Solve3(ln.l_f, ln.inv_d_f, rz);
-    Solve3(ln.l_t, ln.inv_d_t, rt);
+    for (int c = 0; c < 3; ++c) x.v[c] -= x.v[3] * ln.coupling[0][c] + x.v[4] * ln.coupling[1][c];
+    Solve3(ln.l, ln.inv_d, x.v);
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
       rhs[r] += RowTimes(ln.a, r, x.v);
@@ -747,19 +726,18 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
     Cones& dz = correction ? ln.cz : ln.dz;
     Cones& gx = correction ? ln.gcx : ln.gdx;
 #pragma GCC unroll 16
-    for (int c = 0; c < 6; ++c) {
+    for (int c = 0; c < 3; ++c) {
       x.v[c] -= ColumnTimes(ln.a_hinv, c, dyp);
     }
 #pragma GCC unroll 16
-    for (int e = 0; e < 3; ++e) {
-      const Pack* head = x.v + (e < 2 ? 0 : 3);
-      x.v[6 + e] =
-          x.v[6 + e] * ln.inv_h_uu[e] -
-          (ln.coupling[e][0] * head[0] + ln.coupling[e][1] * head[1] + ln.coupling[e][2] * head[2]);
+    for (int e = 0; e < 2; ++e) {
+      x.v[3 + e] =
+          x.v[3 + e] * ln.inv_h_uu[e] -
+          (ln.coupling[e][0] * x.v[0] + ln.coupling[e][1] * x.v[1] + ln.coupling[e][2] * x.v[2]);
     }
     ConeProducts(ln, x, &gx);
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       Pack d[4];
 #pragma GCC unroll 16
@@ -779,7 +757,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
   for (const Lanes& ln : lanes_) {
     for (const Pack& b : ln.bx.v) acc += b * b;
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.bz.c[k], t);
       acc += Dot4(t, t);
@@ -800,7 +778,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
     for (Lanes& ln : lanes_) {
       ln.ex = ln.bx;
 #pragma GCC unroll 16
-      for (int c = 0; c < 6; ++c) {
+      for (int c = 0; c < 3; ++c) {
         ln.ex.v[c] -= ColumnTimes(ln.a, c, dyp);
       }
 #pragma GCC unroll 16
@@ -808,7 +786,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
         ey[r] += RowTimes(ln.a, r, ln.dx.v);
       }
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         Pack w2dz[4];
         ApplyW2(ln.beta[k], ln.wbar.c[k], ln.dz.c[k], w2dz);
@@ -821,12 +799,12 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
       AddConeTransposes(ln, neg_dz, &ln.ex);
 // Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
 #pragma GCC unroll 16
-      for (int q = 0; q < 9; ++q) {
+      for (int q = 0; q < kVars; ++q) {
         const Pack e = ln.ex.v[q] * ln.keep[q];
         e2p += e * e;
       }
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.ez.c[k], t);
         e2p += Dot4(t, t);
@@ -845,9 +823,9 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
     *dy += cy;
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int q = 0; q < 9; ++q) ln.dx.v[q] += ln.cx.v[q];
+      for (int q = 0; q < kVars; ++q) ln.dx.v[q] += ln.cx.v[q];
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
 #pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
@@ -869,7 +847,7 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   for (Lanes& ln : lanes_) {
     for (Pack& x : ln.bx.v) x = zero;
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
 #pragma GCC unroll 16
       for (int c = 0; c < 4; ++c) ln.bz.c[k][c] = ln.h_cone[k][c] * ln.present[k];
@@ -881,7 +859,7 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   for (Lanes& ln : lanes_) {
     ln.x0 = ln.dx;
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       // dz = 0 for an absent cone.
       Pack* s0 = ln.s0.c[k];
@@ -893,7 +871,7 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   }
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int q = 0; q < 9; ++q) ln.bx.v[q] = q < 6 ? zero : -ln.cost_u[q - 6];
+    for (int q = 0; q < kVars; ++q) ln.bx.v[q] = q < 3 ? zero : -ln.cost_u[q - 3];
     for (auto& bz : ln.bz.c)
       for (Pack& x : bz) x = zero;
   }
@@ -901,7 +879,7 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   Pack shift_z = Splat(-1.0);
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       Pack* z0 = ln.z0.c[k];
       z0[0] = (one - ln.present[k]) + ln.dz.c[k][0];
@@ -913,7 +891,7 @@ WB_LANES_MULTIVERSION void SocpIpm::ColdStartPoint() {
   const double ss = lanes::Largest(shift_s), sz = lanes::Largest(shift_z);
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       if (ss >= 0.0) ln.s0.c[k][0] += (1.0 + ss) * ln.present[k];
       if (sz >= 0.0) ln.z0.c[k][0] += (1.0 + sz) * ln.present[k];
@@ -931,16 +909,16 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     ry[r] = zero;
   }
   Pack rx2 = zero, rz2 = zero, gp = zero, pc = zero, hz = zero;
-  Cones gx;
+  Cones gx{};  // (written for the present slots only)
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int c = 0; c < 6; ++c) {
+    for (int c = 0; c < 3; ++c) {
       ln.r_x.v[c] = ColumnTimes(ln.a, c, yp);
     }
 #pragma GCC unroll 16
-    for (int e = 0; e < 3; ++e) {
-      ln.r_x.v[6 + e] = ln.cost_u[e];
-      pc += ln.cost_u[e] * ln.x.v[6 + e];
+    for (int e = 0; e < 2; ++e) {
+      ln.r_x.v[3 + e] = ln.cost_u[e];
+      pc += ln.cost_u[e] * ln.x.v[3 + e];
     }
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
@@ -949,7 +927,7 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     AddConeTransposes(ln, ln.z, &ln.r_x);
     ConeProducts(ln, ln.x, &gx);
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       Pack* rz = ln.r_z.c[k];
 #pragma GCC unroll 16
@@ -975,7 +953,7 @@ WB_LANES_MULTIVERSION double SocpIpm::SlackStepAndMaxStep(double cap) {
   Pack step = Splat(cap);
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-    for (int k = 0; k < kCones; ++k) {
+    for (int k = 0; k < kSlots; ++k) {
       if (!ln.any[k]) continue;
       // ds from the linearised primal equation G dx + ds = −r_z (rather than from the
       // complementarity row) so that solve errors never accumulate in the primal residual.
@@ -1080,9 +1058,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ, i.e. W⁻¹ds + W dz = −λ.
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int q = 0; q < 9; ++q) ln.bx.v[q] = -ln.r_x.v[q];
+      for (int q = 0; q < kVars; ++q) ln.bx.v[q] = -ln.r_x.v[q];
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         Pack w_lambda[4];
         ApplyW(ln.beta[k], ln.v.c[k], ln.lambda.c[k], w_lambda);
@@ -1099,7 +1077,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     Pack gap_aff = Splat(0.0);
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         Pack sa[4], za[4];
 #pragma GCC unroll 16
@@ -1121,7 +1099,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     // Corrector: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e.
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
         // rs = λ ⋄ target − λ with target = σ μ e − ds_a ∘ dz_a.
@@ -1160,9 +1138,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     y_ += step * dy;
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int q = 0; q < 9; ++q) ln.x.v[q] += step * ln.dx.v[q];
+      for (int q = 0; q < kVars; ++q) ln.x.v[q] += step * ln.dx.v[q];
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
 #pragma GCC unroll 16
         for (int c = 0; c < 4; ++c) {
@@ -1178,15 +1156,19 @@ void SocpIpm::WriteSolution(const Positions& r, const Wrenches& h, bool trivial,
                             Wrenches* h_M) const {
   (void)r;
   for (Eigen::Index i = 0; i < n_; ++i) {
-    const Block& bl = blocks_[static_cast<size_t>(i)];
+    const Effector& bl = effectors_[static_cast<size_t>(i)];
     if (trivial) {
       // The unique feasible point: h itself (its free parts are fixed by (18)).
       h_M->col(i) = h.col(i);
     } else {
-      const Lanes& ln = lanes_[static_cast<size_t>(i / lanes::kWidth)];
+      // The heads of block i (force) and block n + i (torque).
+      const Eigen::Index qt = n_ + i;
+      const Lanes& lf = lanes_[static_cast<size_t>(i / lanes::kWidth)];
+      const Lanes& lt = lanes_[static_cast<size_t>(qt / lanes::kWidth)];
       const int l = static_cast<int>(i % lanes::kWidth);
-      const Vector3d f(ln.x.v[0][l], ln.x.v[1][l], ln.x.v[2][l]);
-      const Vector3d t(ln.x.v[3][l], ln.x.v[4][l], ln.x.v[5][l]);
+      const int m = static_cast<int>(qt % lanes::kWidth);
+      const Vector3d f(lf.x.v[0][l], lf.x.v[1][l], lf.x.v[2][l]);
+      const Vector3d t(lt.x.v[0][m], lt.x.v[1][m], lt.x.v[2][m]);
       h_M->col(i).head<3>() = scale_ * (bl.off_f + bl.map[0] * f);
       h_M->col(i).tail<3>() = scale_ * (bl.off_t + bl.map[2] * t);
     }
@@ -1218,7 +1200,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
 
   bool use_warm = warm && have_previous_;
   if (use_warm) {
-    for (const Block& bl : blocks_) {
+    for (const Effector& bl : effectors_) {
       if (bl.structure != bl.prev_structure) {
         use_warm = false;
         break;
@@ -1244,7 +1226,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     // The previous optimum sits on cone boundaries; the farther the data moved, the farther
     // the new optimum lies from it, and the deeper the start must be to stay centred.
     double change = 0.0;
-    for (const Block& bl : blocks_) change = std::max(change, (bl.h_in - bl.prev_h).norm());
+    for (const Effector& bl : effectors_) change = std::max(change, (bl.h_in - bl.prev_h).norm());
     const double tau =
         std::max(settings.warm_margin, settings.warm_margin_per_change * change / scale_);
     const double rescale = prev_scale_ / scale_;
@@ -1256,14 +1238,14 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     Pack ax[6] = {zero, zero, zero, zero, zero, zero};
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int q = 0; q < 9; ++q) {
+      for (int q = 0; q < kVars; ++q) {
         ln.x.v[q] = rescale * ln.prev_x.v[q];
         if (theta > 0.0) ln.x.v[q] = (1.0 - theta) * ln.x.v[q] + theta * ln.x0.v[q];
       }
 #pragma GCC unroll 16
       for (int rw = 0; rw < 6; ++rw) {
 #pragma GCC unroll 16
-        for (int c = 0; c < 6; ++c) ax[rw] += ln.a[rw][c] * ln.x.v[c];
+        for (int c = 0; c < 3; ++c) ax[rw] += ln.a[rw][c] * ln.x.v[c];
       }
     }
     Pack eq[6];
@@ -1271,16 +1253,16 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     for (int rw = 0; rw < 6; ++rw)
       eq[rw] = Splat((b_(rw) - lanes::Sum(ax[rw])) * (1.0 - row_mask_(rw)));
     const Pack tau_p = Splat(tau);
-    Cones gx;
+    Cones gx{};  // (written for the present slots only)
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int c = 0; c < 6; ++c) {
+      for (int c = 0; c < 3; ++c) {
 #pragma GCC unroll 16
         for (int rw = 0; rw < 6; ++rw) ln.x.v[c] += ln.a[rw][c] * eq[rw];
       }
       ConeProducts(ln, ln.x, &gx);
 #pragma GCC unroll 16
-      for (int k = 0; k < kCones; ++k) {
+      for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
         Pack* s = ln.s.c[k];
         Pack* z = ln.z.c[k];
@@ -1321,7 +1303,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
       ln.prev_s = ln.s;
       ln.prev_z = ln.z;
     }
-    for (Block& bl : blocks_) {
+    for (Effector& bl : effectors_) {
       bl.prev_structure = bl.structure;
       bl.prev_h = bl.h_in;
     }

@@ -31,11 +31,14 @@
 /// that does not improve on the best iterate (the round-off floor). All storage is sized by
 /// `Prepare(n)`; `Solve` does not allocate.
 ///
-/// Layout: every effector runs the same arithmetic, so the iteration works on packs of
-/// lanes::kWidth effectors stored as structures of arrays (`Lanes`), one packed instruction per
-/// operation for all of them; only the 6 × 6 Schur system and the scalar reductions (gap,
-/// residual norms, step length) leave the packs. The packed kernels are built for the x86-64
-/// baseline and for x86-64-v3 and selected by the CPU's features when the program loads.
+/// Layout: every effector contributes a force block and a torque block of the same form (a
+/// 3-vector head, two epigraph variables, four cone slots) and every block runs the same
+/// arithmetic, so the iteration works on packs of lanes::kWidth blocks stored as structures of
+/// arrays (`Lanes`), one packed instruction per operation for all of them: the force blocks of
+/// all effectors, then their torque blocks (n = 2 fills one pack). Only the 6 × 6 Schur system
+/// and the scalar reductions (gap, residual norms, step length) leave the packs. The packed
+/// kernels are built for the x86-64 baseline, x86-64-v3 and x86-64-v4 and selected by the
+/// CPU's features when the program loads.
 
 #include <vector>
 
@@ -89,8 +92,14 @@ struct SocpResult {
 /// The structured interior-point solver for Donner2018 eq. 17–21.
 class SocpIpm {
  public:
-  /// Cone slots per effector: K1, K2, B1, B2 act on the force block, K3, B3 on the torque block.
+  /// Cones per effector: K1, K2, B1, B2 act on the force block, K3, B3 on the torque block.
   static constexpr int kCones = 6;
+  /// Cone slots of a block (an effector's force or its torque block, see `Lanes`): 0 the
+  /// epigraph cone of the first epigraph variable on map 0, 1 that of the second on map 1, 2
+  /// the ball on map 0 and 3 the ball on map 1. Map 0 is B_f or B_t, map 1 is S(r̂) B_f.
+  static constexpr int kSlots = 4;
+  /// Variables of a block: the 3-vector head (0–2) and two epigraph variables (3, 4).
+  static constexpr int kVars = 5;
 
   /// Sizes all storage for n effectors. May allocate.
   void Prepare(Eigen::Index n);
@@ -115,7 +124,7 @@ class SocpIpm {
   //   G_k v = σ_k (v_e(k) or 0, M_map(k) v_head)    (σ_k = −1 for K1, K2, K3; +1 for the balls)
   // with one of three 3 × 3 maps: B_f (K1, B1), S(r̂) B_f (K2, B2) and B_t (K3, B3); e(k) is
   // the epigraph variable of K1, K2, K3. The Newton system is formed from these maps directly.
-  struct Block {
+  struct Effector {
     Matrix3d map[3];         // B_f, S(r̂) B_f, B_t
     Vector3d off_f;          // fixed part of f_M,i (scaled): f_M,i = off_f + B_f z_f
     Vector3d off_t;          // fixed part of t_M,i (scaled): t_M,i = off_t + B_t t
@@ -134,48 +143,52 @@ class SocpIpm {
   };
 
   using Pack = lanes::Pack;
-  // The variables of a pack's effectors: the force head f (0–2), the torque head t (3–5) and
-  // the epigraph variables u₁, u₂, u₃ (6–8). Absent variables are held at zero.
+  // Every effector contributes two blocks of the same form to the iteration: its force block
+  // (head z_f, epigraph variables u₁, u₂; cones K1, K2, B1, B2) and its torque block (head t,
+  // epigraph variable u₃; cones K3, B3 in the slots of K1 and B1, the other two absent). A
+  // block has a 3-vector head and two epigraph variables (kVars) and kSlots cone slots.
+  // The variables of a pack's blocks. Absent variables are held at zero.
   struct Vars {
-    Pack v[9];
+    Pack v[kVars];
   };
   // One 4-vector per cone slot.
   struct Cones {
-    Pack c[kCones][4];
+    Pack c[kSlots][4];
   };
-  // The data, iterate and work space of lanes::kWidth effectors, structure of arrays. An
-  // absent cone has sign 0, h = e and s = z = e (so W = I); its right-hand sides are zeroed,
-  // so it never moves and contributes nothing. A padding lane has every cone absent and every
-  // variable absent.
+  // The data, iterate and work space of lanes::kWidth blocks, structure of arrays: the force
+  // blocks of all effectors in order, then their torque blocks, so that lane l of pack p holds
+  // block lanes::kWidth p + l. An absent cone has sign 0, h = e and s = z = e (so W = I); its
+  // right-hand sides are zeroed, so it never moves and contributes nothing. A padding lane has
+  // every cone absent and every variable absent.
   struct Lanes {
     // Problem data.
-    Pack map[3][3][3];  // [j][row][col] of B_f, S(r̂) B_f, B_t
-    Pack gram[3][6];    // lower triangle (00, 10, 11, 20, 21, 22) of M_jᵀ M_j
-    Pack sign[kCones];  // σ_k for a present cone, 0 for an absent one
-    Pack present[kCones];
-    Pack h_cone[kCones][4];
-    Pack keep[9];      // 1 for a present variable, 0 for an absent one
-    Pack cost_u[3];    // cost of u₁, u₂, u₃
-    Pack a[6][6];      // transformed grasp rows on the six head variables
-    bool any[kCones];  // cone k is present in some lane (else every loop skips it)
-    bool map_used[3];  // map j serves a present cone in some lane
-    bool identity[3];  // map j is the identity in every lane (products with it are skipped)
+    Pack map[2][3][3];  // [j][row][col] of map 0 (B_f or B_t) and map 1 (S(r̂) B_f)
+    Pack gram[2][6];    // lower triangle (00, 10, 11, 20, 21, 22) of M_jᵀ M_j
+    Pack sign[kSlots];  // σ_k for a present cone, 0 for an absent one
+    Pack present[kSlots];
+    Pack h_cone[kSlots][4];
+    Pack keep[kVars];  // 1 for a present variable, 0 for an absent one
+    Pack cost_u[2];    // cost of the two epigraph variables
+    Pack a[6][3];      // transformed grasp rows on the head
+    bool any[kSlots];  // slot k is present in some lane (else every loop skips it)
+    bool map_used[2];  // map j serves a present cone in some lane
+    bool identity[2];  // map j is the identity in every lane (products with it are skipped)
     // Iterate.
     Vars x;
     Cones s, z;
     // Scaling: W = β (2 v vᵀ − J), v = (w̄ + e)/√(2(w̄₀ + 1)), λ = W z.
-    Pack beta[kCones], inv_beta[kCones];
-    Pack s_jnorm2[kCones], z_jnorm2[kCones];  // sᵀJs, zᵀJz of the scaled iterate
+    Pack beta[kSlots], inv_beta[kSlots];
+    Pack s_jnorm2[kSlots], z_jnorm2[kSlots];  // sᵀJs, zᵀJz of the scaled iterate
     Cones wbar, v, lambda;
-    // Factorisations: epigraph variable u_e couples to its 3-vector by H_zu, with
-    // H_zu / H_uu = coupling[e] and 1 / H_uu = inv_h_uu[e]; l_f, l_t (lower triangles) and
-    // inv_d_f, inv_d_t (inverse diagonals) factor the 3 × 3 Schur complements of those
-    // scalars, and a_hinv is A times their inverses.
-    Pack coupling[3][3];
-    Pack inv_h_uu[3];
-    Pack l_f[6], l_t[6];
-    Pack inv_d_f[3], inv_d_t[3];
-    Pack a_hinv[6][6];
+    // Factorisation: epigraph variable u_e couples to the head by H_zu, with
+    // H_zu / H_uu = coupling[e] and 1 / H_uu = inv_h_uu[e]; l (lower triangle) and inv_d
+    // (inverse diagonal) factor the 3 × 3 Schur complement of those scalars, and a_hinv is A
+    // times its inverse.
+    Pack coupling[2][3];
+    Pack inv_h_uu[2];
+    Pack l[6];
+    Pack inv_d[3];
+    Pack a_hinv[6][3];
     // Work: residuals, directions, right-hand sides.
     Vars r_x, dx, bx, ex, cx;
     Cones r_z, ds, dz, bz, ez, cz, ds_a, dz_a;
@@ -190,10 +203,10 @@ class SocpIpm {
   static void ConeProducts(const Lanes& ln, const Vars& x, Cones* out);
   // Adds Σ_k G_kᵀ y_k over the present cones of the pack to x.
   static void AddConeTransposes(const Lanes& ln, const Cones& y, Vars* x);
-  // Copies the blocks' data into the packs (and pads the last pack).
+  // Copies the effectors' force and torque blocks into the packs (and pads the last pack).
   void PackLanes();
 
-  // Sets up the blocks; returns false when the input is unusable.
+  // Sets up the effectors' data; returns false when the input is unusable.
   bool Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings);
   // Sets transform_ (T with orthonormal rows of T A), untransform_, row_mask_ and rank_ from
   // A Aᵀ when A is well conditioned; returns false otherwise.
@@ -214,7 +227,7 @@ class SocpIpm {
   bool ComputeScaling();
   void SetIdentityScaling();
   bool Factor();
-  // Solves the KKT system with right-hand side (bx, by, bz) in the blocks into (dx, dy, dz),
+  // Solves the KKT system with right-hand side (bx, by, bz) in the packs into (dx, dy, dz),
   // with iterative refinement.
   void SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps);
   // One reduced solve: with `correction`, of (ex, ey, ez) into (cx, cy, cz), else of
@@ -222,7 +235,7 @@ class SocpIpm {
   void SolveReduced(bool correction, const Vector6d& by, Vector6d* dy);
   void WriteSolution(const Positions& r, const Wrenches& h, bool trivial, Wrenches* h_M) const;
 
-  std::vector<Block> blocks_;
+  std::vector<Effector> effectors_;
   std::vector<Lanes> lanes_;
   Eigen::Index n_ = 0;
   double scale_ = 1.0;  // σ: wrench scale
