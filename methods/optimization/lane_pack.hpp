@@ -69,6 +69,18 @@ typedef long long Mask __attribute__((vector_size(32), aligned(32)));
 /// Sum of the lanes.
 [[gnu::always_inline]] inline double Sum(Pack x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 
+/// The lane sums of four packs as one pack: lane i holds Sum of the i-th argument, summed in
+/// the same order as Sum, so the results are bit-identical (two shuffle-add rounds instead
+/// of four separate horizontal sums).
+[[gnu::always_inline]] inline Pack Sum4(Pack a, Pack b, Pack c, Pack d) {
+  // ab = (a0 + a1, b0 + b1, a2 + a3, b2 + b3), cd likewise.
+  const Pack ab =
+      __builtin_shufflevector(a, b, 0, 4, 2, 6) + __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  const Pack cd =
+      __builtin_shufflevector(c, d, 0, 4, 2, 6) + __builtin_shufflevector(c, d, 1, 5, 3, 7);
+  return __builtin_shufflevector(ab, cd, 0, 1, 4, 5) + __builtin_shufflevector(ab, cd, 2, 3, 6, 7);
+}
+
 /// Smallest lane.
 [[gnu::always_inline]] inline double Smallest(Pack x) {
   const double a = x[0] < x[1] ? x[0] : x[1], b = x[2] < x[3] ? x[2] : x[3];

@@ -339,7 +339,9 @@ using lanes::Splat;
   const Pack b = JDot4(x, d);
   const Pack disc = b * b - a * c;
   const Pack root = lanes::Sqrt(lanes::Max(disc, zero));
-  const Pack alpha = lanes::Select(b < zero, c / (root - b), (b + root) / (-a));
+  // One division: each lane takes one of the two quotients.
+  const Mask negative = b < zero;
+  const Pack alpha = lanes::Select(negative, c, b + root) / lanes::Select(negative, root - b, -a);
   // q grows for α > 0, or a > 0, b < 0 and no real root: no limit.
   const Mask unlimited = ((a >= zero) & (b >= zero)) | ~(disc >= zero);
   return lanes::Select(unlimited, cap, lanes::Min(cap, alpha));
@@ -670,11 +672,21 @@ WB_LANES_MULTIVERSION bool SocpIpm::Factor() {
       }
     }
   }
+  // The lane sums of the 21 entries, four at a time.
+  const Pack zero_pack = Splat(0.0);
+  double schur_sum[24];
+#pragma GCC unroll 6
+  for (int q = 0; q < 24; q += 4) {
+    const Pack sums =
+        lanes::Sum4(schur[q], q + 1 < 21 ? schur[q + 1] : zero_pack,
+                    q + 2 < 21 ? schur[q + 2] : zero_pack, q + 3 < 21 ? schur[q + 3] : zero_pack);
+    for (int i = 0; i < 4; ++i) schur_sum[q + i] = sums[i];
+  }
 #pragma GCC unroll 16
   for (int r = 0; r < 6; ++r) {
 #pragma GCC unroll 16
     for (int c = 0; c <= r; ++c) {
-      schur_(r, c) = lanes::Sum(schur[Lower(r, c)]);
+      schur_(r, c) = schur_sum[Lower(r, c)];
       schur_(c, r) = schur_(r, c);
     }
   }
@@ -713,9 +725,11 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
       rhs[r] += RowTimes(ln.a, r, x.v);
     }
   }
+  const Pack sums[2] = {lanes::Sum4(rhs[0], rhs[1], rhs[2], rhs[3]),
+                        lanes::Sum4(rhs[4], rhs[5], zero, zero)};
   Vector6d total;
 #pragma GCC unroll 16
-  for (int r = 0; r < 6; ++r) total(r) = (lanes::Sum(rhs[r]) - by(r)) * (1.0 - row_mask_(r));
+  for (int r = 0; r < 6; ++r) total(r) = (sums[r / 4][r % 4] - by(r)) * (1.0 - row_mask_(r));
   *dy = schur_llt_.Solve(total);
   Pack dyp[6];
 #pragma GCC unroll 16
@@ -810,11 +824,12 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
         e2p += Dot4(t, t);
       }
     }
+    const Pack sums[2] = {lanes::Sum4(ey[0], ey[1], ey[2], ey[3]),
+                          lanes::Sum4(ey[4], ey[5], e2p, zero)};
     Vector6d eyv;
 #pragma GCC unroll 16
-    for (int r = 0; r < 6; ++r) eyv(r) = by(r) - lanes::Sum(ey[r]);
-    const double e2 =
-        eyv.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm() + lanes::Sum(e2p);
+    for (int r = 0; r < 6; ++r) eyv(r) = by(r) - sums[r / 4][r % 4];
+    const double e2 = eyv.cwiseProduct(Vector6d::Ones() - row_mask_).squaredNorm() + sums[1][2];
     // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
     if (e2 <= 1e-26 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2)) break;
     prev_e2 = e2;
@@ -940,13 +955,15 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     }
     for (const Pack& r : ln.r_x.v) rx2 += r * r;
   }
+  const Pack sums[3] = {lanes::Sum4(ry[0], ry[1], ry[2], ry[3]), lanes::Sum4(ry[4], ry[5], gp, pc),
+                        lanes::Sum4(hz, rz2, rx2, zero)};
 #pragma GCC unroll 16
-  for (int r = 0; r < 6; ++r) r_y_(r) = (lanes::Sum(ry[r]) - b_(r)) * (1.0 - row_mask_(r));
-  *gap = lanes::Sum(gp);
-  *pcost = lanes::Sum(pc);
-  *dcost = -b_.dot(y_) - lanes::Sum(hz);
-  *pres = std::max(r_y_.norm(), std::sqrt(lanes::Sum(rz2))) / h_norm_;
-  *dres = std::sqrt(lanes::Sum(rx2)) / c_norm_;
+  for (int r = 0; r < 6; ++r) r_y_(r) = (sums[r / 4][r % 4] - b_(r)) * (1.0 - row_mask_(r));
+  *gap = sums[1][2];
+  *pcost = sums[1][3];
+  *dcost = -b_.dot(y_) - sums[2][0];
+  *pres = std::max(r_y_.norm(), std::sqrt(sums[2][1])) / h_norm_;
+  *dres = std::sqrt(sums[2][2]) / c_norm_;
 }
 
 WB_LANES_MULTIVERSION double SocpIpm::SlackStepAndMaxStep(double cap) {
