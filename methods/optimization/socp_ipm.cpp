@@ -303,7 +303,7 @@ using lanes::Splat;
   return lanes::Sqrt(x[1] * x[1] + x[2] * x[2] + x[3] * x[3]) - x[0];
 }
 
-// W x, W⁻¹ x, W² x, W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
+// W x, W⁻¹ x and W⁻² x for W = β (2 v vᵀ − J), W² = β² (2 w̄ w̄ᵀ − J); the inverses take
 // 1/β (stored with the scaling, so that no solve divides). `out` may alias `x`.
 [[gnu::always_inline]] inline void ApplyW(Pack beta, const Pack* v, const Pack* x, Pack* out) {
   const Pack t = 2.0 * Dot4(v, x);
@@ -316,12 +316,6 @@ using lanes::Splat;
   const Pack t = 2.0 * JDot4(v, x);
   out[0] = inv_beta * (t * v[0] - x[0]);
   for (int c = 1; c < 4; ++c) out[c] = inv_beta * (x[c] - t * v[c]);
-}
-[[gnu::always_inline]] inline void ApplyW2(Pack beta, const Pack* wb, const Pack* x, Pack* out) {
-  const Pack b2 = beta * beta;
-  const Pack t = 2.0 * Dot4(wb, x);
-  out[0] = b2 * (t * wb[0] - x[0]);
-  for (int c = 1; c < 4; ++c) out[c] = b2 * (t * wb[c] + x[c]);
 }
 [[gnu::always_inline]] inline void ApplyWInv2(Pack inv_beta, const Pack* wb, const Pack* x,
                                               Pack* out) {
@@ -703,18 +697,20 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
   // [0 Aᵀ Gᵀ; A 0 0; G 0 −W²] [dx; dy; dz] = [bx; by; bz]:
   // dz = W⁻²(G dx − bz), H dx + Aᵀ dy = bx + Gᵀ W⁻² bz, (A H⁻¹ Aᵀ) dy = A H⁻¹ r̃ − by.
   // H dx = r is solved by eliminating each epigraph variable u (u = (r_u − H_zuᵀ z) / H_uu).
+  // A correction has bz = 0 (see SolveKkt).
   const Pack zero = Splat(0.0);
   Pack rhs[6] = {zero, zero, zero, zero, zero, zero};
   Cones tmp;
   for (Lanes& ln : lanes_) {
     Vars& x = correction ? ln.cx : ln.dx;
-    const Cones& bz = correction ? ln.ez : ln.bz;
     x = correction ? ln.ex : ln.bx;
+    if (!correction) {
 #pragma GCC unroll 16
-    for (int k = 0; k < kSlots; ++k) {
-      if (ln.any[k]) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], bz.c[k], tmp.c[k]);
+      for (int k = 0; k < kSlots; ++k) {
+        if (ln.any[k]) ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], ln.bz.c[k], tmp.c[k]);
+      }
+      AddConeTransposes(ln, tmp, &x);
     }
-    AddConeTransposes(ln, tmp, &x);
 #pragma GCC unroll 16
     for (int q = 0; q < kVars; ++q) x.v[q] *= ln.keep[q];
 #pragma GCC unroll 16
@@ -736,7 +732,6 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
   for (int r = 0; r < 6; ++r) dyp[r] = Splat((*dy)(r));
   for (Lanes& ln : lanes_) {
     Vars& x = correction ? ln.cx : ln.dx;
-    const Cones& bz = correction ? ln.ez : ln.bz;
     Cones& dz = correction ? ln.cz : ln.dz;
     Cones& gx = correction ? ln.gcx : ln.gdx;
 #pragma GCC unroll 16
@@ -755,7 +750,7 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveReduced(bool correction, const Vector6d
       if (!ln.any[k]) continue;
       Pack d[4];
 #pragma GCC unroll 16
-      for (int c = 0; c < 4; ++c) d[c] = gx.c[k][c] - bz.c[k][c];
+      for (int c = 0; c < 4; ++c) d[c] = correction ? gx.c[k][c] : gx.c[k][c] - ln.bz.c[k][c];
       ApplyWInv2(ln.inv_beta[k], ln.wbar.c[k], d, dz.c[k]);
     }
   }
@@ -781,7 +776,11 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
   double prev_e2 = 0.0;
   Cones neg_dz;
   for (int step = 0; step < refinement_steps; ++step) {
-    // Residual of the unreduced system.
+    // Residual of the dual and equality rows of the unreduced system. The z rows hold by
+    // construction (dz = W⁻²(G dx − bz)); their computed residual bz − G dx + W² dz would be
+    // the rounding of W² W⁻², which near the optimum (W² ill-conditioned) exceeds the error it
+    // measures, and correcting for it only adds that noise. Their errors move the iterate
+    // along the central path, not off the feasible set: ds is taken from the primal equation.
     Pack dyp[6], ey[6];
 #pragma GCC unroll 16
     for (int r = 0; r < 6; ++r) {
@@ -802,26 +801,14 @@ WB_LANES_MULTIVERSION void SocpIpm::SolveKkt(const Vector6d& by, Vector6d* dy,
 #pragma GCC unroll 16
       for (int k = 0; k < kSlots; ++k) {
         if (!ln.any[k]) continue;
-        Pack w2dz[4];
-        ApplyW2(ln.beta[k], ln.wbar.c[k], ln.dz.c[k], w2dz);
 #pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) {
-          neg_dz.c[k][c] = -ln.dz.c[k][c];
-          ln.ez.c[k][c] = ln.bz.c[k][c] - ln.gdx.c[k][c] + w2dz[c];
-        }
+        for (int c = 0; c < 4; ++c) neg_dz.c[k][c] = -ln.dz.c[k][c];
       }
       AddConeTransposes(ln, neg_dz, &ln.ex);
-// Residual norm (z rows measured in W⁻¹-scaled units, where the system is balanced).
 #pragma GCC unroll 16
       for (int q = 0; q < kVars; ++q) {
         const Pack e = ln.ex.v[q] * ln.keep[q];
         e2p += e * e;
-      }
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.any[k]) continue;
-        ApplyWInv(ln.inv_beta[k], ln.v.c[k], ln.ez.c[k], t);
-        e2p += Dot4(t, t);
       }
     }
     const Pack sums[2] = {lanes::Sum4(ey[0], ey[1], ey[2], ey[3]),

@@ -24,9 +24,12 @@
 /// cold start. Each Newton step eliminates ds and dz per cone and each epigraph variable u_k
 /// (a scalar coupled to one 3-vector), solves two 3 × 3 Cholesky systems per effector (force
 /// and torque) and one 6 × 6 Schur system for the grasp multipliers: O(n) per iteration. Near
-/// the optimum the corrector's solve is followed by iterative refinement on the unreduced KKT
-/// system (the affine predictor only sets the centring parameter and is never refined); a cold
-/// run that fails is repeated once with refinement in every iteration. A run
+/// the optimum the corrector's solve is followed by iterative refinement of the dual and
+/// equality rows of the unreduced KKT system, the rows whose errors accumulate in the residuals
+/// (ds comes from the primal equation; the z rows hold by construction, and their computed
+/// residual would be rounding noise); the affine predictor only sets the centring parameter and
+/// is never refined. A cold run that fails is repeated once with refinement in every
+/// iteration. A run
 /// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
 /// that does not improve on the best iterate (the round-off floor). All storage is sized by
 /// `Prepare(n)`; `Solve` does not allocate.
@@ -191,7 +194,7 @@ class SocpIpm {
     Pack a_hinv[6][3];
     // Work: residuals, directions, right-hand sides.
     Vars r_x, dx, bx, ex, cx;
-    Cones r_z, ds, dz, bz, ez, cz, ds_a, dz_a;
+    Cones r_z, ds, dz, bz, cz, ds_a, dz_a;
     Cones gdx, gcx;  // G dx and G cx of the last KKT solve
     // Cold start, previous solution (for warm start) and best iterate.
     Vars x0, prev_x, best_x;
@@ -230,7 +233,7 @@ class SocpIpm {
   // Solves the KKT system with right-hand side (bx, by, bz) in the packs into (dx, dy, dz),
   // with iterative refinement.
   void SolveKkt(const Vector6d& by, Vector6d* dy, int refinement_steps);
-  // One reduced solve: with `correction`, of (ex, ey, ez) into (cx, cy, cz), else of
+  // One reduced solve: with `correction`, of (ex, ey, 0) into (cx, cy, cz), else of
   // (bx, by, bz) into (dx, dy, dz).
   void SolveReduced(bool correction, const Vector6d& by, Vector6d* dy);
   void WriteSolution(const Positions& r, const Wrenches& h, bool trivial, Wrenches* h_M) const;
