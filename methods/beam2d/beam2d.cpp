@@ -31,6 +31,7 @@ struct Strip {
   double lo;
   double hi;
   bool active;
+  double slack = 0.0;  // tol ‖g‖: the length tolerance in units of g·x
 };
 
 /// F = D_1 ∩ D_2 ∩ S_1 ∩ S_2 in x = f_M,1 coordinates [Donner2018 eq. 18–20].
@@ -41,13 +42,14 @@ struct FeasibleSet {
 
   bool Contains(const V2& x) const {
     for (const Disk& d : disk) {
-      if ((x - d.c).norm() > d.rho + tol) return false;
+      // ‖x − c‖ > ρ + tol, compared squared (both sides are nonnegative).
+      const double reach = d.rho + tol;
+      if ((x - d.c).squaredNorm() > reach * reach) return false;
     }
     for (const Strip& s : strip) {
       if (!s.active) continue;
       const double v = s.g.dot(x);
-      const double t = tol * s.g.norm();
-      if (v < s.lo - t || v > s.hi + t) return false;
+      if (v < s.lo - s.slack || v > s.hi + s.slack) return false;
     }
     return true;
   }
@@ -62,16 +64,25 @@ struct Candidates {
   }
 };
 
-void AddCircleLine(const Disk& d, const V2& g, double b, double tol, Candidates* out) {
-  const double g2 = g.squaredNorm();
-  const double off = (b - g.dot(d.c)) / g2;
+/// A line g·x = b of a strip, with ‖g‖², ‖g‖ and the unit direction along it.
+struct Line {
+  V2 g;
+  double b;
+  double g2;
+  double g_norm;
+  V2 dir;
+};
+
+void AddCircleLine(const Disk& d, const Line& line, double tol, Candidates* out) {
+  const V2& g = line.g;
+  const double g2 = line.g2;
+  const double off = (line.b - g.dot(d.c)) / g2;
   const V2 foot = d.c + off * g;
   const double h2 = d.rho * d.rho - off * off * g2;
   if (h2 < -tol * tol - 2.0 * tol * d.rho) return;
   const double h = std::sqrt(std::max(h2, 0.0));
-  const V2 dir = Perp(g) / std::sqrt(g2);
-  out->Add(foot + h * dir);
-  out->Add(foot - h * dir);
+  out->Add(foot + h * line.dir);
+  out->Add(foot - h * line.dir);
 }
 
 void AddCircleCircle(const Disk& a, const Disk& b, double tol, Candidates* out) {
@@ -87,15 +98,16 @@ void AddCircleCircle(const Disk& a, const Disk& b, double tol, Candidates* out) 
   out->Add(base - h * dir);
 }
 
-/// Lines of the strips: (g, b) for g·x = b.
-int StripLines(const FeasibleSet& fs, std::array<V2, 4>* g, std::array<double, 4>* b) {
+/// Lines of the strips: g·x = lo and g·x = hi of each active strip.
+int StripLines(const FeasibleSet& fs, std::array<Line, 4>* lines) {
   int k = 0;
   for (const Strip& s : fs.strip) {
     if (!s.active) continue;
-    (*g)[static_cast<size_t>(k)] = s.g;
-    (*b)[static_cast<size_t>(k++)] = s.lo;
-    (*g)[static_cast<size_t>(k)] = s.g;
-    (*b)[static_cast<size_t>(k++)] = s.hi;
+    const double g2 = s.g.squaredNorm();
+    const double g_norm = s.g.norm();
+    const V2 dir = Perp(s.g) / std::sqrt(g2);
+    (*lines)[static_cast<size_t>(k++)] = {s.g, s.lo, g2, g_norm, dir};
+    (*lines)[static_cast<size_t>(k++)] = {s.g, s.hi, g2, g_norm, dir};
   }
   return k;
 }
@@ -109,22 +121,21 @@ Candidates EnumerateCandidates(const FeasibleSet& fs, const V2& c) {
     cand.Add(d.c - d.rho * c_hat);
   }
   AddCircleCircle(fs.disk[0], fs.disk[1], fs.tol, &cand);
-  std::array<V2, 4> g;
-  std::array<double, 4> b;
-  const int lines = StripLines(fs, &g, &b);
+  std::array<Line, 4> line;
+  const int lines = StripLines(fs, &line);
   for (int k = 0; k < lines; ++k) {
-    for (const Disk& d : fs.disk) {
-      AddCircleLine(d, g[static_cast<size_t>(k)], b[static_cast<size_t>(k)], fs.tol, &cand);
-    }
+    for (const Disk& d : fs.disk) AddCircleLine(d, line[static_cast<size_t>(k)], fs.tol, &cand);
   }
   for (int k = 0; k < lines; ++k) {
     for (int m = k + 1; m < lines; ++m) {
-      const V2& g1 = g[static_cast<size_t>(k)];
-      const V2& g2 = g[static_cast<size_t>(m)];
+      const Line& l1 = line[static_cast<size_t>(k)];
+      const Line& l2 = line[static_cast<size_t>(m)];
+      const V2& g1 = l1.g;
+      const V2& g2 = l2.g;
       const double det = Cross(g1, g2);
-      if (!(std::abs(det) > 1e-12 * g1.norm() * g2.norm())) continue;  // parallel
-      const double b1 = b[static_cast<size_t>(k)];
-      const double b2 = b[static_cast<size_t>(m)];
+      if (!(std::abs(det) > 1e-12 * l1.g_norm * l2.g_norm)) continue;  // parallel
+      const double b1 = l1.b;
+      const double b2 = l2.b;
       cand.Add(V2((b1 * g2.y() - g1.y() * b2) / det, (g1.x() * b2 - g2.x() * b1) / det));
     }
   }
@@ -159,6 +170,7 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
   const double r2_fo = Cross(r2, f_o);
   fs.strip[1] = {Perp(r2), r2_fo - std::max(0.0, tf2), r2_fo - std::min(0.0, tf2),
                  r2.norm() > 1e-14 * lever_scale};
+  for (Strip& s : fs.strip) s.slack = fs.tol * s.g.norm();
 
   // Stage 1: range [T_lo, T_hi] of T_f(x) = d × x + r_2 × f_o over F.
   const V2 d = r1 - r2;
@@ -168,9 +180,13 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
   const Candidates cand = EnumerateCandidates(fs, c);
   for (int k = 0; k < cand.size; ++k) {
     const V2& x = cand.x[static_cast<size_t>(k)];
+    const double v = c.dot(x);
+    // A value inside the range found so far changes neither end: its feasibility is not
+    // tested (same range as testing every candidate).
+    if (v >= best_lo && v <= best_hi) continue;
     if (!fs.Contains(x)) continue;
-    best_hi = std::max(best_hi, c.dot(x));
-    best_lo = std::min(best_lo, c.dot(x));
+    best_hi = std::max(best_hi, v);
+    best_lo = std::min(best_lo, v);
   }
   if (!(best_hi >= best_lo)) {  // round-off only: x = f_1 is always feasible
     best_hi = best_lo = c.dot(f1);

@@ -92,7 +92,8 @@ void SocpIpm::Prepare(Eigen::Index n) {
   have_previous_ = false;
 }
 
-bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings& settings) {
+WB_LANES_MULTIVERSION bool SocpIpm::Setup(const Positions& r, const Wrenches& h,
+                                          const SocpIpmSettings& settings) {
   // Wrench scale σ: J is positively homogeneous and (18)–(21) scale with h, so solving for
   // h/σ and multiplying back is exact; it keeps 1e-9 N and 1e6 N problems at unit scale.
   double sigma = 0.0;
@@ -233,7 +234,7 @@ bool SocpIpm::Setup(const Positions& r, const Wrenches& h, const SocpIpmSettings
   return true;
 }
 
-bool SocpIpm::OrthonormalizeByCholesky(const Matrix6d& gram) {
+WB_LANES_MULTIVERSION bool SocpIpm::OrthonormalizeByCholesky(const Matrix6d& gram) {
   // A Aᵀ = L Lᵀ, T = L⁻¹: T A has orthonormal rows. Used only when A is well conditioned, so
   // that squaring the condition number in A Aᵀ costs no accuracy that matters: the bound
   // κ(A)² ≤ ‖L‖²_F ‖L⁻¹‖²_F < 1e10 keeps T accurate to ~1e-6 relative, and T only
@@ -398,7 +399,7 @@ using lanes::Splat;
 }
 }  // namespace
 
-void SocpIpm::PackLanes() {
+WB_LANES_MULTIVERSION void SocpIpm::PackLanes() {
   const int width = lanes::kWidth;
   const size_t n = effectors_.size();
   for (size_t p = 0; p < lanes_.size(); ++p) {
