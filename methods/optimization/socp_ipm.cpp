@@ -1120,8 +1120,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
         const Pack u0 =
             (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] + lm[3] * target[3])) / det;
         rs[0] = u0 - lm[0];
+        const Pack inv_l0 = 1.0 / lm[0];  // one division for the three components
 #pragma GCC unroll 16
-        for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) / lm[0] - lm[c];
+        for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) * inv_l0 - lm[c];
         Pack w_rs[4];
         ApplyW(ln.beta[k], ln.v.c[k], rs, w_rs);
 #pragma GCC unroll 16
