@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -292,7 +293,11 @@ INSTANTIATE_TEST_SUITE_P(Shards, OptBackends, ::testing::Range(0, kShards));
 //  * 540 instances of the distribution (RandomInstance: exact zeros, 0.01–100 N) for
 //    every n = 2…10, s ∈ {0, 1} and w ∈ {0.001, 0.5, 0.999, 0.999999}.
 // Each answer must carry the ipm's own certificate (gap, residuals ≤ 1e-8) and satisfy
-// (18)–(21) to 1e-8 σ.
+// (18)–(21) to 1e-8 σ. Most runs must meet the gap tolerance itself (1e-13) rather than stop
+// at the round-off floor and fall back to their best iterate: the median gap of the iterated
+// solves is at most 1e-13 and the 90th percentile at most 1e-12. (Refining the z rows of the
+// KKT system too, which injects the rounding of W² W⁻² into the directions, gave a median of
+// 6.1e-13 and a 90th percentile of 5.9e-12 on these families.)
 TEST(Opt, IpmAloneSolvesSeededFamilies) {
   struct Case {
     Problem p;
@@ -311,6 +316,7 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
     cases.push_back({RandomInstance(rng, n), s, w});
   }
   int iterations = 0;
+  std::vector<double> gaps;  // reported duality gaps of the solves that iterated
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
     OptMethod::Params params = MakeParams(c.s, c.w, "ipm");
@@ -331,9 +337,17 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
       EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), 1e-8 * std::max(Sigma(p), 1e-300));
       EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
       iterations += d.iterations;
+      if (d.iterations > 0) gaps.push_back(d.duality_gap);
     }
   }
-  std::printf("%zu cases, cold then warm: %d ipm iterations\n", cases.size(), iterations);
+  std::sort(gaps.begin(), gaps.end());
+  ASSERT_GT(gaps.size(), cases.size());
+  const double median = gaps[gaps.size() / 2];
+  const double p90 = gaps[gaps.size() * 9 / 10];
+  EXPECT_LE(median, 1e-13);
+  EXPECT_LE(p90, 1e-12);
+  std::printf("%zu cases, cold then warm: %d ipm iterations, gap median %.2g, p90 %.2g\n",
+              cases.size(), iterations, median, p90);
 }
 
 TEST(Opt, HostileInputsYieldStatus) {
