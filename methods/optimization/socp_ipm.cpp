@@ -912,7 +912,7 @@ WB_LANES_MULTIVERSION void SocpIpm::Residuals(double* pres, double* dres, double
     ry[r] = zero;
   }
   Pack rx2 = zero, rz2 = zero, gp = zero, pc = zero, hz = zero;
-  Cones gx{};  // (written for the present slots only)
+  Cones gx{};  // zeroed: ConeProducts writes only the present slots
   for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
     for (int c = 0; c < 3; ++c) {
@@ -1259,7 +1259,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     for (int rw = 0; rw < 6; ++rw)
       eq[rw] = Splat((b_(rw) - lanes::Sum(ax[rw])) * (1.0 - row_mask_(rw)));
     const Pack tau_p = Splat(tau);
-    Cones gx{};  // (written for the present slots only)
+    Cones gx{};  // zeroed: ConeProducts writes only the present slots
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
       for (int c = 0; c < 3; ++c) {

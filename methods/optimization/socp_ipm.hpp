@@ -29,10 +29,9 @@
 /// (ds comes from the primal equation; the z rows hold by construction, and their computed
 /// residual would be rounding noise); the affine predictor only sets the centring parameter and
 /// is never refined. A cold run that fails is repeated once with refinement in every
-/// iteration. A run
-/// stops at the tolerances, or — once an iterate meets the acceptable levels — at the first step
-/// that does not improve on the best iterate (the round-off floor). All storage is sized by
-/// `Prepare(n)`; `Solve` does not allocate.
+/// iteration. A run stops at the tolerances, or — once an iterate meets the acceptable levels —
+/// at the first step that does not improve on the best iterate (the round-off floor). All
+/// storage is sized by `Prepare(n)`; `Solve` does not allocate.
 ///
 /// Layout: every effector contributes a force block and a torque block of the same form (a
 /// 3-vector head, two epigraph variables, four cone slots) and every block runs the same
@@ -150,6 +149,7 @@ class SocpIpm {
   // (head z_f, epigraph variables u₁, u₂; cones K1, K2, B1, B2) and its torque block (head t,
   // epigraph variable u₃; cones K3, B3 in the slots of K1 and B1, the other two absent). A
   // block has a 3-vector head and two epigraph variables (kVars) and kSlots cone slots.
+
   // The variables of a pack's blocks. Absent variables are held at zero.
   struct Vars {
     Pack v[kVars];
