@@ -104,8 +104,8 @@ int StripLines(const FeasibleSet& fs, std::array<Line, 4>* lines) {
   for (const Strip& s : fs.strip) {
     if (!s.active) continue;
     const double g2 = s.g.squaredNorm();
-    const double g_norm = s.g.norm();
-    const V2 dir = Perp(s.g) / std::sqrt(g2);
+    const double g_norm = std::sqrt(g2);  // = s.g.norm()
+    const V2 dir = Perp(s.g) / g_norm;
     (*lines)[static_cast<size_t>(k++)] = {s.g, s.lo, g2, g_norm, dir};
     (*lines)[static_cast<size_t>(k++)] = {s.g, s.hi, g2, g_norm, dir};
   }

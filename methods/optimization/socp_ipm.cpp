@@ -1249,10 +1249,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
         if (theta > 0.0) ln.x.v[q] = (1.0 - theta) * ln.x.v[q] + theta * ln.x0.v[q];
       }
 #pragma GCC unroll 16
-      for (int rw = 0; rw < 6; ++rw) {
-#pragma GCC unroll 16
-        for (int c = 0; c < 3; ++c) ax[rw] += ln.a[rw][c] * ln.x.v[c];
-      }
+      for (int rw = 0; rw < 6; ++rw) ax[rw] += RowTimes(ln.a, rw, ln.x.v);
     }
     Pack eq[6];
 #pragma GCC unroll 16
@@ -1262,10 +1259,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     Cones gx{};  // zeroed: ConeProducts writes only the present slots
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
-      for (int c = 0; c < 3; ++c) {
-#pragma GCC unroll 16
-        for (int rw = 0; rw < 6; ++rw) ln.x.v[c] += ln.a[rw][c] * eq[rw];
-      }
+      for (int c = 0; c < 3; ++c) ln.x.v[c] += ColumnTimes(ln.a, c, eq);
       ConeProducts(ln, ln.x, &gx);
 #pragma GCC unroll 16
       for (int k = 0; k < kSlots; ++k) {
