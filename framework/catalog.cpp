@@ -33,4 +33,24 @@ const SceneEntry* FindScene(const SceneCatalog& catalog, const std::string& id) 
   return nullptr;
 }
 
+const char* RowKindName(RowKind kind) {
+  switch (kind) {
+    case RowKind::kTruthFormula:
+      return "truth formula";
+    case RowKind::kTruthDefinition:
+      return "truth definition";
+    case RowKind::kReferenceFormula:
+      return "reference formula";
+  }
+  return "?";
+}
+
+const RowRelation* FindRowRelation(const SceneInfo& info, const std::string& scenario,
+                                   const std::string& method) {
+  for (const auto& r : info.relations) {
+    if (r.method == method && (r.scenario.empty() || r.scenario == scenario)) return &r;
+  }
+  return nullptr;
+}
+
 }  // namespace wb

@@ -27,7 +27,32 @@ struct Sample {
   double T_I_truth =
       std::numeric_limits<double>::quiet_NaN();  ///< true T_I [N m], NaN if undefined
   Wrenches h_I_truth;  ///< true internal wrench per effector (6 × n), empty where undefined
+  /// A reference F_I [N]: a published decomposition the scene computes beside the methods (e.g.
+  /// Verginis eq. 11) that equals some contender's formula, so it is not a ground truth. It is
+  /// reported as its own metrics and curve and never enters a truth-based metric. NaN if none.
+  double F_I_reference = std::numeric_limits<double>::quiet_NaN();
+  double T_I_reference = std::numeric_limits<double>::quiet_NaN();  ///< reference T_I [N m]
+  Wrenches h_I_reference;  ///< reference internal wrench (6 × n), empty where there is none
 };
+
+/// How a method's row relates to a scenario's truth or reference, where the relation is not an
+/// independent contest (shown as a mark in reports and listed by `bench list scenes --verbose`).
+enum class RowKind {
+  kTruthFormula,      ///< the method computes the truth's own formula on the same inputs
+  kTruthDefinition,   ///< the method solves the definition from which the truth is derived
+  kReferenceFormula,  ///< the method computes the scene's reference (not a truth) exactly
+};
+
+/// One method–scenario pair that is not a fair contest, with the reason.
+struct RowRelation {
+  std::string scenario;  ///< scenario it applies to; "" for every scenario of the scene
+  std::string method;    ///< method id
+  RowKind kind = RowKind::kTruthFormula;  ///< how the row relates to the truth or reference
+  std::string reason;                     ///< one sentence, e.g. "the truth is eq. 8 on f_1x, f_2x"
+};
+
+/// A short label of a row kind: "truth formula", "truth definition", "reference formula".
+const char* RowKindName(RowKind kind);
 
 /// Receives samples in time order. Returning false stops the recording early (e.g. on Ctrl-C).
 using SampleSink = std::function<bool(const Sample&)>;
@@ -41,7 +66,16 @@ struct SceneInfo {
   std::string truth;                   ///< how the ground truth is known, in one sentence
   std::vector<std::string> scenarios;  ///< e.g. {"turning", "obstacle"}; empty if none
   bool time_series = true;             ///< consecutive samples are a trajectory (warm starts apply)
+  /// The reference the scene reports beside the truth (Sample::F_I_reference), in one
+  /// sentence; empty when the scene has none.
+  std::string reference;
+  /// Method–scenario pairs whose rows are not independent contests (see RowRelation).
+  std::vector<RowRelation> relations;
 };
+
+/// The relation of `method` to `scenario` of a scene, or nullptr when the row is a fair contest.
+const RowRelation* FindRowRelation(const SceneInfo& info, const std::string& scenario,
+                                   const std::string& method);
 
 /// Base class of every scene.
 class Scene {

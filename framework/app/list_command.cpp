@@ -46,6 +46,14 @@ void AddListCommand(CLI::App& app, CliState& state) {
         if (!*verbose) continue;
         std::cout << "    " << sc.info.summary << '\n';
         std::cout << "    truth: " << sc.info.truth << '\n';
+        if (!sc.info.reference.empty()) {
+          std::cout << "    reference (not a truth): " << sc.info.reference << '\n';
+        }
+        for (const auto& r : sc.info.relations) {
+          std::cout << "    not a fair contest: " << r.method << " in "
+                    << (r.scenario.empty() ? std::string("every scenario") : r.scenario) << " ("
+                    << RowKindName(r.kind) << "): " << r.reason << '\n';
+        }
         for (const auto& p : sc.describe()) {
           std::cout << "    --set scenes[0].params." << p.name << "=" << p.default_value << "  ("
                     << p.type;

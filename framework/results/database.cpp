@@ -18,7 +18,7 @@ namespace {
 // How long a connection waits for another one's lock before SQLITE_BUSY reaches the user.
 constexpr int kBusyTimeoutMs = 60000;
 
-// Schema version 1. Every change to a table or the view bumps kSchemaVersion and is documented
+// Schema version 2. Every change to a table or the view bumps kSchemaVersion and is documented
 // in results/README.md.
 constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE IF NOT EXISTS schema_info (
@@ -80,6 +80,8 @@ CREATE TABLE IF NOT EXISTS run_series (
   F_I_truth REAL,
   T_I_truth REAL,
   energy_flow_internal REAL,
+  F_I_reference REAL,
+  T_I_reference REAL,
   PRIMARY KEY (scene_run_id, sample_index)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS run_series_effectors (
@@ -195,7 +197,8 @@ CREATE TEMP TABLE IF NOT EXISTS stage_series (
   solve_ns INTEGER, PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
 CREATE TEMP TABLE IF NOT EXISTS stage_run_series (
   stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, time_s REAL, F_I_truth REAL,
-  T_I_truth REAL, energy_flow_internal REAL, PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
+  T_I_truth REAL, energy_flow_internal REAL, F_I_reference REAL, T_I_reference REAL,
+  PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
 CREATE TEMP TABLE IF NOT EXISTS stage_run_effectors (
   stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, effector INTEGER NOT NULL,
   alpha_f REAL, alpha_t REAL, beta REAL, beta_lin REAL, beta_rot REAL,
@@ -706,13 +709,15 @@ void ResultsDb::StageRunSeries(std::int64_t stage, const std::vector<RunSeriesRo
   impl_->Transaction(false, [&] {
     Statement s(impl_->db,
                 "INSERT INTO temp.stage_run_series (stage_id, sample_index, time_s, F_I_truth, "
-                "T_I_truth, energy_flow_internal) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+                "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference) VALUES (?1, ?2, "
+                "?3, ?4, ?5, ?6, ?7, ?8)");
     Statement e(impl_->db,
                 "INSERT INTO temp.stage_run_effectors (stage_id, sample_index, effector, alpha_f, "
                 "alpha_t, beta, beta_lin, beta_rot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     for (const auto& r : rows) {
       s.Bind(1, stage).Bind(2, r.sample_index).Bind(3, r.time_s).Bind(4, r.F_I_truth);
       s.Bind(5, r.T_I_truth).Bind(6, r.energy_flow_internal);
+      s.Bind(7, r.F_I_reference).Bind(8, r.T_I_reference);
       s.Run();
       for (std::size_t i = 0; i < r.alpha_f.size(); ++i) {
         e.Bind(1, stage).Bind(2, r.sample_index).Bind(3, static_cast<std::int64_t>(i));
@@ -745,9 +750,10 @@ void ResultsDb::CommitCell(const CellRecord& c, std::int64_t series_stage, std::
     if (run_inserted && run_stage >= 0) {
       Statement rs(impl_->db,
                    "INSERT INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, "
-                   "T_I_truth, energy_flow_internal) SELECT ?1, sample_index, time_s, F_I_truth, "
-                   "T_I_truth, energy_flow_internal FROM temp.stage_run_series WHERE stage_id = "
-                   "?2 ORDER BY sample_index");
+                   "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference) SELECT ?1, "
+                   "sample_index, time_s, F_I_truth, T_I_truth, energy_flow_internal, "
+                   "F_I_reference, T_I_reference FROM temp.stage_run_series WHERE stage_id = ?2 "
+                   "ORDER BY sample_index");
       rs.Bind(1, run_id).Bind(2, run_stage);
       rs.Run();
       Statement re(impl_->db,
@@ -911,8 +917,9 @@ SELECT m.scene_run_id, p.name, p.value FROM src.scene_run_params p
   JOIN src.scene_runs s ON s.scene_run_id = p.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, T_I_truth,
-  energy_flow_internal)
-SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal
+  energy_flow_internal, F_I_reference, T_I_reference)
+SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal,
+  r.F_I_reference, r.T_I_reference
 FROM src.run_series r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series_effectors (scene_run_id, sample_index, effector, alpha_f, alpha_t,

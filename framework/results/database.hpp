@@ -21,7 +21,7 @@
 namespace wb {
 
 /// Version of the schema written by this build (results/README.md documents each version).
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 /// Reproducibility record of one `bench run` invocation (table `experiments`).
 struct ExperimentRecord {
@@ -97,6 +97,8 @@ struct RunSeriesRow {
   double F_I_truth = 0.0;
   double T_I_truth = 0.0;
   double energy_flow_internal = 0.0;                               ///< Ė_I [W]
+  double F_I_reference = 0.0;  ///< the scene's reference F_I [N] (Sample::F_I_reference), NaN if none
+  double T_I_reference = 0.0;  ///< the scene's reference T_I [N m], NaN if none
   std::vector<double> alpha_f, alpha_t, beta, beta_lin, beta_rot;  ///< per effector
 };
 

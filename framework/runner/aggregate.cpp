@@ -20,6 +20,40 @@ double Percentile(const std::vector<std::int64_t>& sorted, double q) {
 
 }  // namespace
 
+void ReferenceAccumulator::Measure::AddValue(double reference) {
+  if (!std::isfinite(reference)) return;
+  sum_ += reference;
+  max_ = std::max(max_, reference);
+  ++count_;
+}
+
+void ReferenceAccumulator::Measure::AddError(double reference, double method) {
+  if (!std::isfinite(reference)) return;
+  const double e = method - reference;
+  sq_err_ += e * e;
+  ++err_count_;
+}
+
+double ReferenceAccumulator::Measure::Mean() const {
+  return Ratio(sum_, static_cast<double>(count_));
+}
+
+double ReferenceAccumulator::Measure::Max() const { return count_ > 0 ? max_ : kNaN; }
+
+double ReferenceAccumulator::Measure::Rmse() const {
+  return std::sqrt(Ratio(sq_err_, static_cast<double>(err_count_)));
+}
+
+void ReferenceAccumulator::AddReference(double F_ref, double T_ref) {
+  F.AddValue(F_ref);
+  T.AddValue(T_ref);
+}
+
+void ReferenceAccumulator::AddMethod(double F_ref, double T_ref, double F_I, double T_I) {
+  F.AddError(F_ref, F_I);
+  T.AddError(T_ref, T_I);
+}
+
 const std::vector<std::string>& AggregateMetricNames() {
   static const std::vector<std::string> names = {"samples",
                                                  "failures",
@@ -41,6 +75,12 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "F_I_inflation",
                                                  "T_I_inflation",
                                                  "false_disagreement_rate",
+                                                 "F_I_reference_mean",
+                                                 "F_I_reference_max",
+                                                 "T_I_reference_mean",
+                                                 "T_I_reference_max",
+                                                 "F_I_reference_rmse",
+                                                 "T_I_reference_rmse",
                                                  "plausibility_violation_max",
                                                  "plausibility_violation_mean",
                                                  "solve_ns_median",
@@ -79,6 +119,7 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
     T_truth_max_ = std::max(T_truth_max_, sample.T_I_truth);
     ++T_truth_count_;
   }
+  reference_.AddReference(sample.F_I_reference, sample.T_I_reference);
   if (d.status == Status::kFailed) {
     ++failed_;
     return;
@@ -119,6 +160,7 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
     T_sum_with_truth_ += m.T_I;
     T_truth_sum_ok_ += sample.T_I_truth;
   }
+  reference_.AddMethod(sample.F_I_reference, sample.T_I_reference, m.F_I, m.T_I);
   if (has_F_truth || has_T_truth) {
     // False disagreement [SPEC §3]: the truth is zero, the method reports disagreement.
     const auto [tol_F, tol_T] = DisagreementTolerances(sample.problem, spec_);
@@ -165,6 +207,12 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
                             : kNaN},
       {"false_disagreement_rate",
        Ratio(static_cast<double>(false_disagreement_), static_cast<double>(truth_zero_))},
+      {"F_I_reference_mean", reference_.F.Mean()},
+      {"F_I_reference_max", reference_.F.Max()},
+      {"T_I_reference_mean", reference_.T.Mean()},
+      {"T_I_reference_max", reference_.T.Max()},
+      {"F_I_reference_rmse", reference_.F.Rmse()},
+      {"T_I_reference_rmse", reference_.T.Rmse()},
       {"plausibility_violation_max", ok_ > 0 ? plaus_max_ : kNaN},
       {"plausibility_violation_mean", plaus_sum_ / ok_or_nan},
       {"solve_ns_median", Percentile(sorted, 0.5)},

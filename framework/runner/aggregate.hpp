@@ -24,6 +24,37 @@ const std::vector<std::string>& AggregateMetricNames();
 /// abs + rel · ½Σ‖r_i × f_i + t_i‖ (the largest F_I / T_I any decomposition can report).
 std::pair<double, double> DisagreementTolerances(const Problem& p, const MeasureSpec& spec);
 
+/// Accumulates a scene's reference (Sample::F_I_reference, T_I_reference) and a method's
+/// deviation from it. Kept apart from the truth: a reference equals some contender's formula,
+/// so no truth-based metric (errors, inflation, false disagreement) ever reads it.
+struct ReferenceAccumulator {
+  /// One measure (F_I or T_I).
+  class Measure {
+   public:
+    /// Adds a reference value; NaN (no reference) is skipped.
+    void AddValue(double reference);
+    /// Adds a method's value against the reference; skipped where the reference is NaN.
+    void AddError(double reference, double method);
+    /// Mean of the reference values, NaN if none.
+    double Mean() const;
+    /// Largest reference value, NaN if none.
+    double Max() const;
+    /// Root mean square of (method − reference), NaN if none.
+    double Rmse() const;
+
+   private:
+    double sum_ = 0.0, max_ = 0.0, sq_err_ = 0.0;
+    std::int64_t count_ = 0, err_count_ = 0;
+  };
+  /// Adds one sample's reference (every sample, whatever the method's status).
+  void AddReference(double F_ref, double T_ref);
+  /// Adds the method's F_I, T_I of an ok sample.
+  void AddMethod(double F_ref, double T_ref, double F_I, double T_I);
+
+  Measure F;  ///< F_I
+  Measure T;  ///< T_I
+};
+
 /// Accumulates one cell's samples; memory is O(samples) only for the solve times.
 class CellAccumulator {
  public:
@@ -61,6 +92,7 @@ class CellAccumulator {
   double iterations_sum_ = 0;
   int iterations_max_ = 0;
   std::vector<std::int64_t> solve_ns_;
+  ReferenceAccumulator reference_;
 };
 
 }  // namespace wb

@@ -134,6 +134,8 @@ class Worker {
           row.time_s = s.time_s;
           row.F_I_truth = s.F_I_truth;
           row.T_I_truth = s.T_I_truth;
+          row.F_I_reference = s.F_I_reference;
+          row.T_I_reference = s.T_I_reference;
           row.energy_flow_internal = shares.energy_flow_internal;
           auto copy = [](const Eigen::VectorXd& v) {
             return std::vector<double>(v.data(), v.data() + v.size());

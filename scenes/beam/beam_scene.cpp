@@ -66,6 +66,8 @@ SceneInfo BeamScene::StaticInfo() {
       "zero in the paper's setting (the plausible split is unique); injected squeeze and "
       "opposing torques by Donner2018 eq. 8";
   info.time_series = true;
+  info.relations = PlausibleDefinitionRows("");
+  info.relations.push_back(OneDimensionalFormulaRow(""));
   return info;
 }
 
@@ -180,13 +182,16 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
       h(5, 1) -= p.opposing_torque_Nm;
     }
 
-    // Commanded accelerations (inertial, in {o}) and effector commands with inertia feedforward.
+    // Effector commands with inertia feedforward (the object's predicted acceleration carried to
+    // each grasp point, inertial, in {o}) and the commanded accelerations [Erhart2016 eq. 6, 53]:
+    // what each effector body would do if it were free, M_i⁻¹ × its actuation.
     const Vector3d omega(0, 0, w);
     const Vector3d a_o = (h_o.head<3>() - p.d_p_Ns_per_m * st.linear_velocity) / p.mass_kg;
     const Vector3d alpha_v(0, 0, (t_z - p.d_omega_Nms * w) / p.J_oz_kgm2);
     for (int i = 0; i < 2; ++i) {
       const Vector3d a_i = a_o + alpha_v.cross(r[i]) + omega.cross(omega.cross(r[i]));
-      prob.commanded_acceleration.col(i) << a_i, alpha_v;
+      prob.commanded_acceleration.col(i) << a_i + h.col(i).head<3>() / p.effector_mass_kg,
+          alpha_v + h.col(i).tail<3>() / p.effector_inertia_kgm2;
       eff[i]->applyCentralForce(
           bullet::ToBt(R * (Vector3d(h.col(i).head<3>()) + p.effector_mass_kg * a_i)));
       eff[i]->applyTorque(

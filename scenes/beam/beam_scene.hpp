@@ -27,6 +27,17 @@
 /// `alpha_peak` (0.8) over [0.6 T, 0.7 T], back to 0.5 over [0.75 T, 0.85 T].
 /// Deviation: the paper does not print its schedules; these reproduce Fig. 13's phases.
 ///
+/// Commanded accelerations (the input of erhart_hirche) [Erhart2016 eq. 6, 53]: what each
+/// effector body would do under its own actuation if it were free. Effector i receives
+/// h_i + M_i [a_i; ω̇] (h_i its commanded wrench on the beam, including the injected squeeze and
+/// opposing torques; a_i, ω̇ the beam's predicted acceleration carried to r_i, the inertia
+/// feedforward), so ẍ_i^x = [a_i + f_i / m_i; ω̇ + t_i / J_i]. With rigid couplings Gauss'
+/// principle then gives erhart_hirche's internal wrench on the commanded wrenches as
+/// h − M Gᵀ(G M Gᵀ)⁻¹ G h (the algebra of the cooperative_arms header), linear in the commands:
+/// a squeeze s along the beam axis lies in Ker(G), which M Gᵀ(G M Gᵀ)⁻¹ G annihilates, so it
+/// adds exactly f_I,1x = −f_I,2x = s to the load-share terms, and opposing torques ±τ add
+/// t_I,1z = −t_I,2z = τ.
+///
 /// Injected disagreement: `squeeze_N` adds +s to f_1x and −s to f_2x (pushing towards each
 /// other along the beam axis) throughout; `opposing_torque_Nm` adds +τ to t_1z and −τ to t_2z
 /// during [0.6 T, T], where no rotation is demanded.

@@ -22,6 +22,26 @@ void SetTruthFromInternal(Sample* sample) {
   sample->T_I_truth = d.T_I;
 }
 
+void SetReferenceFromInternal(Sample* sample) {
+  const Disagreement d = ComputeDisagreement(sample->problem.r, sample->h_I_reference);
+  sample->F_I_reference = d.F_I;
+  sample->T_I_reference = d.T_I;
+}
+
+std::vector<RowRelation> PlausibleDefinitionRows(const std::string& scenario) {
+  const std::string why =
+      "the truth is derived by hand from Donner2018 Def. 1 / Problem 1, which this method "
+      "solves; the row measures the solver, not the definition";
+  return {{scenario, "opt", RowKind::kTruthDefinition, why},
+          {scenario, "beam2d", RowKind::kTruthDefinition, why}};
+}
+
+RowRelation OneDimensionalFormulaRow(const std::string& scenario) {
+  return {scenario, "groten_1d", RowKind::kTruthFormula,
+          "the truth is Donner2018 eq. 8 on the measured axial forces, which is this method's "
+          "formula"};
+}
+
 void SetZeroTruth(Sample* sample) {
   sample->h_I_truth.setZero(6, sample->problem.n());
   sample->F_I_truth = 0.0;

@@ -65,9 +65,15 @@ SceneInfo CooperativeArmsScene::StaticInfo() {
   info.summary =
       "Four task-space agents rigidly carry a plate on a sinusoidal trajectory under "
       "inverse-dynamics control with load distribution G*_1, G*_2 or G*_3, in Bullet";
-  info.truth =
-      "reference internal wrench by Verginis eq. 11 (zero for G*_1 by Thm. 2), not a "
-      "Donner2018 Def. 1 truth";
+  info.truth = "none: no independent truth is known for this scene";
+  info.reference =
+      "Verginis eq. 11 internal wrench (zero for G*_1 by Thm. 2); it equals inertia_weighted "
+      "and erhart_hirche on the measured wrenches, so it is a reference, not a truth";
+  const std::string why =
+      "with the agents' free accelerations and rigid grasps, Verginis eq. 11 reduces to "
+      "h - M G^T (G M G^T)^-1 G h, which is this method's formula";
+  info.relations = {{"", "inertia_weighted", RowKind::kReferenceFormula, why},
+                    {"", "erhart_hirche", RowKind::kReferenceFormula, why}};
   info.scenarios = {"g1", "g2", "g3"};
   info.time_series = true;
   return info;
@@ -220,10 +226,11 @@ std::int64_t CooperativeArmsScene::Record(std::uint64_t seed, const SampleSink& 
       const Eigen::VectorXd alpha = m_inv.asDiagonal() * (u - g);
       const Eigen::MatrixXd AMA = A * m_inv.asDiagonal() * A.transpose();
       h_int = -A.transpose() * AMA.ldlt().solve(A * (alpha - b));
-      const Eigen::VectorXd acc = G.transpose() * alpha_d + b;  // commanded agent accelerations
+      // Commanded agent accelerations [Erhart2016 eq. 6, 53]: α, each agent's own dynamics under
+      // its own input u_i, as if it were free.
       for (int i = 0; i < kN; ++i) {
-        prob.commanded_acceleration.col(i) << R.transpose() * acc.segment<3>(6 * i),
-            R.transpose() * acc.segment<3>(6 * i + 3);
+        prob.commanded_acceleration.col(i) << R.transpose() * alpha.segment<3>(6 * i),
+            R.transpose() * alpha.segment<3>(6 * i + 3);
       }
     }
 
@@ -235,13 +242,13 @@ std::int64_t CooperativeArmsScene::Record(std::uint64_t seed, const SampleSink& 
     for (int i = 0; i < kN; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r_o.col(i));
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
-    sample.h_I_truth.resize(6, kN);
+    sample.h_I_reference.resize(6, kN);
     for (int i = 0; i < kN; ++i) {
       // The agents' internal wrench on the object is −h_int (reaction), in {o}.
-      sample.h_I_truth.col(i) << -(R.transpose() * h_int.segment<3>(6 * i)),
+      sample.h_I_reference.col(i) << -(R.transpose() * h_int.segment<3>(6 * i)),
           -(R.transpose() * h_int.segment<3>(6 * i + 3));
     }
-    SetTruthFromInternal(&sample);
+    SetReferenceFromInternal(&sample);  // the truth stays NaN: no independent truth is known
     ++delivered;
     if (!sink(sample)) break;
   }

@@ -31,11 +31,22 @@
 /// b_i = [ω × (ω × r_i); 0] is the rigid-motion term (A b = −Ȧ v). By Verginis Thm. 2 it is zero
 /// for G*_1 up to round-off and not for G*_2, G*_3.
 ///
-/// Samples: r_i in {o}, h_i the constraint feedback in {o}, m_i, j_i I, the commanded agent
-/// accelerations Gᵀ α_d + b in {o}, the twist. "Truth": h_I_truth = −h_int (the agents' internal
-/// wrench on the object, in {o}) with F_I, T_I by Donner2018 eq. 28 — the eq. 11 reference the
-/// SPEC names for this scene, not a Donner2018 Def. 1 truth: the definitions part ways here,
-/// and the methods' reports show how. The scene has no randomness: the seed is ignored.
+/// Samples: r_i in {o}, h_i the constraint feedback in {o}, m_i, j_i I, the twist, and the
+/// commanded agent accelerations of erhart_hirche [Erhart2016 eq. 6, 53]: α_i = M_i⁻¹(u_i − g_i),
+/// what agent i's own input would do to it if it were free (Verginis's unconstrained
+/// accelerations), in {o}. Given these, erhart_hirche computes eq. 11 itself.
+///
+/// No ground truth: F_I_truth and T_I_truth are NaN. The eq. 11 wrench is stored as the scene's
+/// *reference* (Sample::h_I_reference = −h_int, the agents' internal wrench on the object, in
+/// {o}; F_I, T_I by Donner2018 eq. 28), reported beside the methods and kept out of every
+/// truth-based metric, because it equals two contenders' formulas. Proof: the agents' dynamics
+/// M v̇ = u − g − h (h applied by the agents to the object, so −h acts on them) and the rigid
+/// grasps v̇ = Gᵀ ẍ_o + b give α = M⁻¹(u − g) = Gᵀ ẍ_o + b + M⁻¹ h. Gauss' principle for the
+/// reduced system [Erhart2016 eq. 19, 53; Verginis eq. 11] picks the rigid acceleration
+/// Gᵀ a + b closest to α in the M metric, a = (G M Gᵀ)⁻¹ G M (α − b) = ẍ_o + (G M Gᵀ)⁻¹ G h, so
+/// the internal wrench on the object M(α − Gᵀ a − b) = h − M Gᵀ (G M Gᵀ)⁻¹ G h: `inertia_weighted`
+/// on the measured h, and `erhart_hirche` on the commanded accelerations. Both rows are marked
+/// "reference formula" in reports. The scene has no randomness: the seed is ignored.
 
 #include <string>
 #include <vector>

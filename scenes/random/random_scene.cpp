@@ -80,6 +80,9 @@ SceneInfo RandomScene::StaticInfo() {
       "internal: h_I = h (h_o = 0, so h_M = 0 is the minimum-norm plausible split)";
   info.scenarios = {"general", "aligned", "internal"};
   info.time_series = true;
+  for (const char* scenario : {"aligned", "internal"}) {
+    for (RowRelation& r : PlausibleDefinitionRows(scenario)) info.relations.push_back(r);
+  }
   return info;
 }
 
@@ -115,8 +118,9 @@ std::int64_t RandomScene::Record(std::uint64_t seed, const SampleSink& sink) {
     prob.rotational_inertia.block<3, 3>(0, 3 * i) = a * a.transpose() + 0.01 * Matrix3d::Identity();
   }
 
-  // Series layout: wrenches 6n, commanded accelerations 6n, twist 6, aligned: c_i n, d 3.
-  const std::size_t kWrench = 0, kAccel = 6 * un, kTwist = 12 * un, kLoad = 12 * un + 6,
+  // Series layout: wrenches 6n, 6n unused (kept so that every other series keeps its draws),
+  // twist 6, aligned: c_i n, d 3.
+  const std::size_t kWrench = 0, kTwist = 12 * un, kLoad = 12 * un + 6,
                     kDir = 13 * un + 6;
   const SeriesBank series(rng, static_cast<int>(13 * un + 9), p.frequency_max_Hz);
   Vector3d d0;
@@ -160,15 +164,21 @@ std::int64_t RandomScene::Record(std::uint64_t seed, const SampleSink& sink) {
         }
       }
     }
-    for (std::size_t i = 0; i < un; ++i) {
-      for (std::size_t j = 0; j < 6; ++j) {
-        prob.commanded_acceleration(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) =
-            series(kAccel + 6 * i + j, t);
-      }
-    }
     for (int j = 0; j < 3; ++j) {
       prob.linear_velocity(j) = series(kTwist + static_cast<std::size_t>(j), t);
       prob.angular_velocity(j) = series(kTwist + 3 + static_cast<std::size_t>(j), t);
+    }
+    // Commanded accelerations [Erhart2016 eq. 6, 53]: agent i, of apparent inertia M_i, commands
+    // the wrench h_i it applies on top of following the object's rotation at its grasp point,
+    // ẍ_i^x = [ω × (ω × r_i); 0] + M_i⁻¹ h_i (a free effector under that command).
+    const Vector3d& w = prob.angular_velocity;
+    for (int i = 0; i < n; ++i) {
+      const Vector3d r_i = prob.r.col(i);
+      prob.commanded_acceleration.col(i).head<3>() =
+          w.cross(w.cross(r_i)) + prob.h.col(i).head<3>() / prob.mass(i);
+      prob.commanded_acceleration.col(i).tail<3>() =
+          prob.rotational_inertia.block<3, 3>(0, 3 * i).ldlt().solve(
+              Vector3d(prob.h.col(i).tail<3>()));
     }
 
     if (aligned) {

@@ -7,9 +7,12 @@
 /// Grasp: n effectors, n drawn uniformly from [`effectors_min`, `effectors_max`] (set both
 /// equal for a scaling run), positions uniform in a cube of side `size_m` centred on the CoM
 /// and fixed over the run. Apparent inertias: m_i uniform in [0.5, 5] kg, J_i = A Aᵀ + 0.01 I
-/// with A uniform in [−0.5, 0.5]^{3×3} (symmetric positive definite) [kg m²]. Commanded
-/// accelerations (amplitude 1 m/s², 1 rad/s²) and the object twist (1 m/s, 1 rad/s) are smooth
-/// random series, so every method (also `erhart_hirche`, `inertia_weighted`) applies.
+/// with A uniform in [−0.5, 0.5]^{3×3} (symmetric positive definite) [kg m²]. The object twist
+/// (1 m/s, 1 rad/s) is a smooth random series. Commanded accelerations [Erhart2016 eq. 6, 53]:
+/// each agent is its apparent inertia commanding the wrench it applies while following the
+/// object's rotation at its grasp point, ẍ_i^x = [ω × (ω × r_i); 0] + M_i⁻¹ h_i, so every method
+/// (also `erhart_hirche`, `inertia_weighted`) applies, and erhart_hirche reports
+/// h − M Gᵀ(G M Gᵀ)⁻¹ G h (the algebra of the cooperative_arms header), not noise.
 ///
 /// Smooth series: every scalar is Σ_k a_k sin(2π ν_k t + φ_k), k = 1…3, with Σ|a_k| = 1,
 /// ν_k uniform in [0.05, `frequency_max_Hz`] and φ_k uniform in [0, 2π), all seeded.

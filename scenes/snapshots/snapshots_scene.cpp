@@ -43,7 +43,9 @@ void AddDynamics(Sample* s) {
   for (Eigen::Index i = 0; i < n; ++i) {
     p.rotational_inertia.block<3, 3>(0, 3 * i) = Matrix3d::Identity();
   }
-  p.commanded_acceleration.setZero(6, n);
+  // Each agent is its apparent inertia commanding the wrench it applies, ẍ_i^x = M_i⁻¹ h_i
+  // [Erhart2016 eq. 6, 53; the pattern of Donner2018 footnote 2]; with M_i = I, ẍ_i^x = h_i.
+  p.commanded_acceleration = p.h;
   p.has_twist = true;
 }
 
@@ -112,6 +114,8 @@ SceneInfo SnapshotsScene::StaticInfo() {
       "forced, h_I = h where h_o = 0";
   info.scenarios = {"all", "donner_fig2", "walker_turning", "erhart2015"};
   info.time_series = false;
+  info.relations = PlausibleDefinitionRows("");
+  info.relations.push_back(OneDimensionalFormulaRow(""));
   return info;
 }
 

@@ -2,8 +2,10 @@
 /// \file
 /// `snapshots`: the papers' static examples as independent samples with known answers
 /// (SPEC §5; time_series = false, sample k has time_s = k). Every sample carries unit
-/// apparent inertias (m_i = 1 kg, J_i = I kg m²), zero commanded accelerations and a zero
-/// twist so every method applies.
+/// apparent inertias (m_i = 1 kg, J_i = I kg m²), a zero twist, and commanded accelerations
+/// ẍ_i^x = M_i⁻¹ h_i: each agent commands the wrench it applies [Erhart2016 eq. 6, 53; the pattern
+/// of Donner2018 footnote 2], so every method applies and erhart_hirche reports its own view
+/// (at rest it equals inertia_weighted, here the plain pseudoinverse, since M_i = I).
 ///
 /// Samples, in order (`scenario` selects a group; `all` emits every one):
 /// - donner_fig2 [Donner2018 Fig. 2, eq. 8]: a 1-D beam with effectors at x = ∓0.5 m and

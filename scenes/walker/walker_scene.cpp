@@ -74,6 +74,8 @@ SceneInfo WalkerScene::StaticInfo() {
       "measured collinear forces";
   info.scenarios = {"turning", "obstacle"};
   info.time_series = true;
+  info.relations = PlausibleDefinitionRows("");
+  info.relations.push_back(OneDimensionalFormulaRow("obstacle"));
   return info;
 }
 
@@ -218,21 +220,27 @@ std::int64_t WalkerScene::Record(std::uint64_t seed, const SampleSink& sink) {
       }
     }
 
-    // Commanded accelerations: the object's, then each effector point's (inertial, in {o}).
+    // Feedforward: the object's predicted acceleration, carried to each effector point
+    // (inertial, in {o}).
     const double a_x = (f1.x() + f2.x() - p.d_p_Ns_per_m * v) / p.mass_kg;
     const double alpha = (t_oz - p.d_omega_Nms * w) / p.J_oz_kgm2;
     const Vector3d a_o(a_x, w * v, 0.0);  // centripetal part carried by the wheel
     const Vector3d omega(0.0, 0.0, w), alpha_v(0.0, 0.0, alpha);
     const Vector3d a1 = a_o + alpha_v.cross(r1) + omega.cross(omega.cross(r1));
     const Vector3d a2 = a_o;
-    prob.commanded_acceleration.col(0) << a1, alpha_v;
-    prob.commanded_acceleration.col(1) << a2, alpha_v;
 
     // Each effector feeds its own inertia forward so that it transmits its share.
     const Matrix3d& R = st.rotation;
     handle->applyCentralForce(bullet::ToBt(R * (f1 + p.human_mass_kg * a1)));
     drive->applyTorque(bullet::ToBt(R * (t2 + p.drive_inertia_kgm2 * alpha_v)));
     if (obstacle) drive->applyCentralForce(bullet::ToBt(R * (f2 + p.drive_mass_kg * a2)));
+
+    // Commanded accelerations [Erhart2016 eq. 6, 53]: what each effector body would do if it were
+    // free, M_i⁻¹ × its actuation. Directions the coupling leaves free transmit nothing and
+    // follow the object (the handle's rotation; the drive's translation in `turning`).
+    prob.commanded_acceleration.col(0) << a1 + f1 / p.human_mass_kg, alpha_v;
+    prob.commanded_acceleration.col(1) << a2 + f2 / p.drive_mass_kg,  // f2 = 0 in `turning`
+        alpha_v + t2 / p.drive_inertia_kgm2;
     // Viscous friction [Donner2018 Fig. 9].
     walker->applyCentralForce(bullet::ToBt(R * (-p.d_p_Ns_per_m * st.linear_velocity)));
     walker->applyTorque(btVector3(0.0, 0.0, -p.d_omega_Nms * w));

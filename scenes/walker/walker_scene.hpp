@@ -44,6 +44,24 @@
 /// dominates afterwards: the disagreement F_I peaks where the agents' forces are equal and the
 /// load share α_f,1 switches from 1 to 0 there, the shape of [Donner2018 Fig. 11(c), (e)].
 ///
+/// Commanded accelerations (the input of erhart_hirche) [Erhart2016 eq. 6, 53]: what each
+/// effector body would do under its own actuation if it were free, ẍ_i^x = M_i⁻¹ u_i. The handle
+/// receives u_1 = f_1 + m_1 a_1 (a_i: the object's predicted acceleration carried to r_i, the
+/// inertia feedforward), so p̈_1^x = a_1 + f_1 / m_1; the drive receives the torque t_2 + J_2 ω̇
+/// and, in `obstacle`, the force f_2 + m_2 a_2, so ω̇_2^x = ω̇ + t_2 / J_2, p̈_2^x = a_2 + f_2 / m_2.
+/// A direction its coupling leaves free transmits nothing and follows the object (the handle's
+/// rotation; the drive's translation in `turning`), so it commands no constraint violation.
+/// What erhart_hirche should see: in `obstacle` both forces lie on the x axis through both
+/// effectors, where Gauss' principle [Erhart2016 eq. 19, 53] gives the common acceleration
+/// a + (f_1x + f_2x)/(m_1 + m_2) and the internal force f_I,1x = −f_I,2x =
+/// (m_2 f_1x − m_1 f_2x)/(m_1 + m_2). The feedforward terms cancel (both points share the
+/// object's x acceleration), so on the measured forces F_I^EH = |m_2 f_1x − m_1 f_2x|/(m_1 + m_2):
+/// the truth min(|f_1x|, |f_2x|) where the agents push against each other with equal force
+/// (t ≈ 1.8 s), more than the truth elsewhere (a weighted mean of |f_1x| and |f_2x|), and non-zero
+/// where only the human pushes (the drive's inertia must be dragged along: Erhart's view of
+/// Donner2018 footnote 2). In `turning` it reports the inertia-weighted split's disagreement
+/// with the unique plausible one (h_I = 0).
+///
 /// Trajectories. `turning`: speed ramps to `speed_m_per_s` over `ramp_s`, the heading turns
 /// by `turn_angle_rad` between `turn_start_s` and `turn_start_s + turn_duration_s`, and the
 /// speed ramps down over the last `ramp_s`. `obstacle`: straight minimum-jerk move from x = 0

@@ -202,5 +202,56 @@ TEST(BeamMethods, LoadShareActsAlongTheBeamDuringTranslation) {
   EXPECT_GE(equal, 10);
 }
 
+// erhart_hirche is given each effector's own commanded acceleration (beam_scene.hpp,
+// "Commanded accelerations"). With rigid couplings its internal wrench is then the
+// inertia-weighted split of the measured wrenches, h − M Gᵀ(G M Gᵀ)⁻¹ G h (the algebra of the
+// cooperative_arms header), in continuous time. Bullet enforces the couplings at velocity
+// level once per step, so the readings carry an O(dt) discretisation error of the rigid
+// accelerations: the test asserts first-order convergence (halving dt halves the deviation,
+// within ±20 %) and four-digit agreement at the default step. Fed the beam's rigid
+// acceleration, as before, erhart_hirche reported h_I ≡ 0 and this failed by the full squeeze.
+TEST(BeamMethods, ErhartHircheConvergesToTheInertiaWeightedSplit) {
+  auto deviation = [](const std::string& dt) {
+    auto scene = MakeScene("beam", {{"squeeze_N", "3"}, {"opposing_torque_Nm", "2"}, {"dt_s", dt}});
+    const auto samples = RecordAll(*scene);
+    const auto eh = RunMethodInternal("erhart_hirche", samples);
+    const auto iw = RunMethodInternal("inertia_weighted", samples);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const double scale = std::max(1.0, WrenchMagnitude(samples[k].problem));
+      worst = std::max(worst, (eh[k] - iw[k]).cwiseAbs().maxCoeff() / scale);
+    }
+    return worst;
+  };
+  const double coarse = deviation("0.001"), fine = deviation("0.0005");
+  EXPECT_LE(coarse, 1e-4);
+  EXPECT_GE(fine / coarse, 0.4);
+  EXPECT_LE(fine / coarse, 0.6);
+}
+
+// The squeeze lies in Ker(G), so the beam moves as without it (the runs agree to the round-off
+// the controllers damp), the readings differ by exactly the squeeze, and erhart_hirche's h_I,
+// linear in the commands, differs by it too: f_I,1x − f_I,1x(no squeeze) = +3 N, f_I,2x: −3 N,
+// and by the opposing torques ±2 N m after 0.6 T.
+TEST(BeamMethods, ErhartHircheSeesTheInjectedSqueeze) {
+  const auto& with = Disagreeing();
+  const auto& without = Paper();
+  ASSERT_EQ(with.size(), without.size());
+  const auto a = RunMethodInternal("erhart_hirche", with);
+  const auto b = RunMethodInternal("erhart_hirche", without);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    Wrenches injected = Wrenches::Zero(6, 2);
+    injected(0, 0) = 3.0;
+    injected(0, 1) = -3.0;
+    if (with[k].time_s > 0.6 * kT + 1e-9) {
+      injected(5, 0) = 2.0;
+      injected(5, 1) = -2.0;
+    }
+    worst = std::max(worst, (a[k] - b[k] - injected).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-9);
+}
+
 }  // namespace
 }  // namespace wb::testing

@@ -1,6 +1,7 @@
 /// \file
 /// What the decomposition methods report on the cooperative-arms scene [Verginis Sec. IV],
-/// where the reference is Verginis eq. 11 rather than a Donner2018 Def. 1 truth.
+/// where the reference is Verginis eq. 11 rather than a Donner2018 Def. 1 truth, and equals
+/// two contenders' formulas (inertia_weighted, erhart_hirche), so it is no truth at all.
 
 #include <gtest/gtest.h>
 
@@ -31,8 +32,8 @@ TEST(CooperativeArmsMethods, InertiaWeightedReproducesEq11) {
     const auto pinv = RunMethod("pinv", v);
     double worst = 0.0, ref = 0.0, pinv_max = 0.0;
     for (std::size_t k = 0; k < v.size(); ++k) {
-      worst = std::max(worst, std::abs(iw[k].F_I - v[k].F_I_truth));
-      ref = std::max(ref, v[k].F_I_truth);
+      worst = std::max(worst, std::abs(iw[k].F_I - v[k].F_I_reference));
+      ref = std::max(ref, v[k].F_I_reference);
       pinv_max = std::max(pinv_max, pinv[k].F_I);
     }
     std::printf("%s: eq. 11 max F_I %.4g N, |inertia_weighted - eq. 11| <= %.3g N, pinv max %.3g\n",
@@ -43,6 +44,32 @@ TEST(CooperativeArmsMethods, InertiaWeightedReproducesEq11) {
     }
     if (std::string(scenario) == "g1") {
       EXPECT_GT(pinv_max, 0.1);  // pinv reports G*_1's split as internal
+    }
+  }
+}
+
+// erhart_hirche, given each agent's free acceleration α_i = M_i⁻¹(u_i − g_i), computes eq. 11
+// itself [Erhart2016 eq. 53 is the same Gauss-principle constraint wrench], up to what the
+// sample carries: its twist is read after the step, while eq. 11 used the one before (the
+// centripetal terms differ by O(|ω| |ω̇| |r| dt)), and nothing else. The bound asked for is
+// 1e-3 N, under 0.3 % of the 0.35 N g2/g3 references, far below any ranking difference
+// (measured: 2.3e-6 N on g2/g3, 3.7e-4 N on g1 during the first samples). Fed the plate's
+// rigid accelerations, as before, it reported F_I = 0 against references of 0.35 N.
+TEST(CooperativeArmsMethods, ErhartHircheReproducesEq11) {
+  for (const char* scenario : {"g1", "g2", "g3"}) {
+    auto scene = MakeScene("cooperative_arms", {{"scenario", scenario}, {"duration_s", "1"}});
+    const auto v = RecordAll(*scene);
+    const auto eh = RunMethod("erhart_hirche", v);
+    double worst = 0.0, ref = 0.0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      worst = std::max(worst, std::abs(eh[k].F_I - v[k].F_I_reference));
+      ref = std::max(ref, v[k].F_I_reference);
+    }
+    std::printf("%s: eq. 11 max F_I %.4g N, |erhart_hirche - eq. 11| <= %.3g N\n", scenario, ref,
+                worst);
+    EXPECT_LE(worst, 1e-3) << scenario;
+    if (std::string(scenario) != "g1") {
+      EXPECT_GT(ref, 0.1) << scenario;
     }
   }
 }

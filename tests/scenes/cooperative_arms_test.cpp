@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "framework/catalog.hpp"
 #include "tests/scenes/scene_test_util.hpp"
 
 namespace wb::testing {
@@ -23,7 +24,7 @@ ArmsRun Record(const char* scenario) {
   ArmsRun run;
   const auto v = RecordAll(*scene);
   run.samples = v.size();
-  for (const Sample& s : v) run.max_internal = std::max(run.max_internal, s.h_I_truth.norm());
+  for (const Sample& s : v) run.max_internal = std::max(run.max_internal, s.h_I_reference.norm());
   return run;
 }
 
@@ -40,6 +41,26 @@ TEST(CooperativeArmsScene, OnlyInertiaWeightedDistributionIsInternalForceFree) {
   // masses 3–4.5 kg: internal forces of the order of the load; 0.1 N is far above round-off.
   EXPECT_GT(g2.max_internal, 0.1);
   EXPECT_GT(g3.max_internal, 0.1);
+}
+
+// Verginis eq. 11 equals the formulas of inertia_weighted and erhart_hirche (scene header), so
+// it is stored as a reference, never as a truth that would rank those methods first.
+TEST(CooperativeArmsScene, HasAReferenceAndNoTruth) {
+  auto scene = MakeScene("cooperative_arms", {{"scenario", "g2"}, {"duration_s", "0.2"}});
+  const auto v = RecordAll(*scene);
+  ASSERT_FALSE(v.empty());
+  for (const Sample& s : v) {
+    EXPECT_TRUE(std::isnan(s.F_I_truth));
+    EXPECT_TRUE(std::isnan(s.T_I_truth));
+    EXPECT_EQ(s.h_I_truth.size(), 0);
+    EXPECT_TRUE(std::isfinite(s.F_I_reference));
+    EXPECT_EQ(s.h_I_reference.cols(), 4);
+  }
+  const SceneInfo& info = FindScene(BuiltinScenes(), "cooperative_arms")->info;
+  EXPECT_FALSE(info.reference.empty());
+  ASSERT_NE(FindRowRelation(info, "g2", "inertia_weighted"), nullptr);
+  EXPECT_EQ(FindRowRelation(info, "g2", "inertia_weighted")->kind, RowKind::kReferenceFormula);
+  EXPECT_EQ(FindRowRelation(info, "g2", "pinv"), nullptr);
 }
 
 TEST(CooperativeArmsScene, RigidGraspAndDeterminism) {

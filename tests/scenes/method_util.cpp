@@ -27,6 +27,21 @@ std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sam
   return out;
 }
 
+std::vector<Wrenches> RunMethodInternal(const std::string& id, const std::vector<Sample>& samples,
+                                        const ParamValues& params) {
+  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), id, params);
+  std::vector<Wrenches> out;
+  out.reserve(samples.size());
+  Decomposition d;
+  for (const Sample& s : samples) {
+    d.status = Status::kOk;
+    const Status st = m->Decompose(s.problem, &d);
+    EXPECT_EQ(st, Status::kOk) << id << " at t = " << s.time_s << ": " << d.message;
+    out.push_back(d.h_I);
+  }
+  return out;
+}
+
 bool MethodAvailable(const std::string& id) {
   const MethodEntry* e = FindMethod(BuiltinMethods(), id);
   return e != nullptr && e->available;

@@ -15,6 +15,11 @@ namespace wb::testing {
 std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sample>& samples,
                                     const ParamValues& params = {});
 
+/// The internal wrench h_I that method `id` reports on each sample; a non-ok status is a test
+/// failure.
+std::vector<Wrenches> RunMethodInternal(const std::string& id, const std::vector<Sample>& samples,
+                                        const ParamValues& params = {});
+
 /// True when `id` is in the built-in method catalogue and available.
 bool MethodAvailable(const std::string& id);
 

@@ -109,5 +109,30 @@ TEST(WalkerMethods, ObstacleOthersInflateDisagreement) {
   }
 }
 
+// erhart_hirche is given each agent's own commanded acceleration (walker_scene.hpp,
+// "Commanded accelerations"), so it sees the stand-off: on the x axis through both effectors
+// its internal force is |m_2 f_1x − m_1 f_2x| / (m_1 + m_2) on the measured forces (the inertia
+// feedforward terms cancel, both points sharing the walker's x acceleration). Fed the walker's
+// rigid acceleration instead, as before, it reported F_I ≡ 0 here against a truth of 10 N.
+TEST(WalkerMethods, ErhartHircheSeesTheObstacleStandOff) {
+  const auto& samples = Obstacle();
+  const auto d = RunMethod("erhart_hirche", samples);
+  const double m1 = samples.front().problem.mass(0), m2 = samples.front().problem.mass(1);
+  double truth_sum = 0.0, eh_sum = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    const Problem& p = samples[k].problem;
+    // The identity is exact up to round-off of the readings (1e-9 relative, as above).
+    const double round_off = 1e-9 * std::max(1.0, WrenchMagnitude(p));
+    const double expected = std::abs(m2 * p.h(0, 0) - m1 * p.h(0, 1)) / (m1 + m2);
+    EXPECT_NEAR(d[k].F_I, expected, round_off) << "t = " << samples[k].time_s;
+    // A weighted mean of |f_1x|, |f_2x| where they oppose, so never below the truth.
+    EXPECT_GE(d[k].F_I, samples[k].F_I_truth - round_off) << "t = " << samples[k].time_s;
+    truth_sum += samples[k].F_I_truth;
+    eh_sum += d[k].F_I;
+  }
+  EXPECT_GT(truth_sum, 0.0);
+  EXPECT_GE(eh_sum, truth_sum);
+}
+
 }  // namespace
 }  // namespace wb::testing
