@@ -78,8 +78,11 @@ int RunQuery(const QueryOptions& opt) {
       header = columns;
       header_printed = false;
     }
+    // csv and tsv are read by programs: every digit, and NULL as an empty field.
+    const bool exact = opt.format != "table";
     std::vector<std::string> row;
-    for (const auto& value : v) row.push_back(FormatDbValue(value));
+    for (const auto& value : v)
+      row.push_back(exact ? FormatDbValueExact(value) : FormatDbValue(value));
     rows.push_back(std::move(row));
     if (opt.format != "table" && rows.size() >= 1000) flush();  // stream large CSV output
   });

@@ -18,6 +18,7 @@ struct ReportCommandOptions {
   std::string format = "table";
   std::string metrics;
   bool by_run = false;
+  bool means = false;
   std::string plots;
   std::string plot_formats = "png,svg";
   int plot_runs = 4;
@@ -52,7 +53,7 @@ int RunReport(const ReportCommandOptions& opt) {
   report.experiment = opt.experiment;
   report.format = opt.format;
   report.metrics = SplitList(opt.metrics);
-  report.by_run = opt.by_run;
+  if (opt.by_run || opt.means) report.by_run = opt.by_run;
   WriteReport(db, report, std::cout);
   return 0;
 }
@@ -68,13 +69,17 @@ void AddReportCommand(CLI::App& app, CliState& state) {
       ->check(CLI::IsMember({"table", "markdown", "csv", "html"}))
       ->capture_default_str();
   report->add_option("--metrics", opt->metrics, "comma-separated metric columns");
-  report->add_flag("--by-run", opt->by_run, "one row per (method, run) instead of run means");
+  auto* by_run = report->add_flag(
+      "--by-run", opt->by_run,
+      "one row per (method, run) instead of run means (default: the experiment's report.by_run)");
+  report->add_flag("--means", opt->means, "one row per method, the mean over the entry's runs")
+      ->excludes(by_run);
   report->add_option("--plots", opt->plots, "render plots (PNG, SVG) into this directory");
   report->add_option("--plot-format", opt->plot_formats, "comma-separated: png, svg")
       ->capture_default_str();
   report
       ->add_option("--plot-runs", opt->plot_runs,
-                   "time-series plots for at most this many runs per scene/scenario")
+                   "time-series plots for at most this many runs per scene entry and scenario")
       ->capture_default_str();
   report->add_option("--gnuplot", opt->gnuplot, "gnuplot executable")->capture_default_str();
   report->callback([opt, &state] { state.exit_code = RunReport(*opt); });

@@ -88,6 +88,7 @@ int RunRun(const RunCommandOptions& opt) {
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const auto& run = plan.runs[i];
       std::cout << "run " << i << ": " << run.scene
+                << (run.entry == run.scene ? "" : " [" + run.entry + "]")
                 << (run.scenario.empty() ? "" : " / " + run.scenario) << "  " << run.label << "  (~"
                 << static_cast<long long>(run.expected_samples) << " samples)\n";
     }

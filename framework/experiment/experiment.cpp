@@ -364,6 +364,29 @@ std::string EscapeTomlString(const std::string& s) {
   return out + "\"";
 }
 
+/// Gives every scene entry without a `label` its default (the id when no other entry has it,
+/// else `id#k` for the k-th entry with that id) and reports labels used twice.
+void LabelSceneEntries(std::vector<SceneSpec>* scenes, SpecReader* r) {
+  std::map<std::string, int> entries_with_id;
+  for (const SceneSpec& s : *scenes) ++entries_with_id[s.id];
+  std::map<std::string, int> seen_with_id;
+  for (SceneSpec& s : *scenes) {
+    const int k = ++seen_with_id[s.id];
+    if (!s.label.empty()) continue;
+    s.label = entries_with_id[s.id] == 1 ? s.id : s.id + "#" + std::to_string(k);
+  }
+  std::map<std::string, const SceneSpec*> by_label;
+  for (const SceneSpec& s : *scenes) {
+    const auto [it, fresh] = by_label.emplace(s.label, &s);
+    if (!fresh) {
+      r->Issue(s.label_location, s.key_path + ".label",
+               "scene entries " + it->second->key_path + " and " + s.key_path +
+                   " are both labelled '" + s.label + "'",
+               "give each [[scenes]] entry a distinct 'label'");
+    }
+  }
+}
+
 /// Element of an array of tables selected by index or by `label`/`id`.
 toml::node* SelectElement(toml::array& array, const std::string& segment) {
   if (IsIndex(segment)) return array.get(std::strtoul(segment.c_str(), nullptr, 10));
@@ -646,11 +669,17 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
                   std::string("expected a table with an 'id', got ") + TomlTypeName(element));
           continue;
         }
-        r.CheckKeys(*entry, path, {"id", "scenarios", "params", "sweep", "paired"});
+        r.CheckKeys(*entry, path, {"id", "label", "scenarios", "params", "sweep", "paired"});
         SceneSpec scene;
         scene.key_path = path.substr(0, path.size() - 1);
         scene.id = r.String(*entry, "id", path, true).value_or("");
         scene.location = entry->get("id") ? Where(*entry->get("id")) : Where(*entry);
+        scene.label = r.String(*entry, "label", path, false).value_or("");
+        scene.label_location = entry->get("label") ? Where(*entry->get("label")) : scene.location;
+        if (entry->get("label") != nullptr && scene.label.empty()) {
+          r.Issue(scene.label_location, path + "label", "the label is empty",
+                  "leave the key out to name the entry after its id");
+        }
         if (const toml::node* sc = entry->get("scenarios")) {
           scene.scenarios_location = Where(*sc);
           scene.scenarios =
@@ -665,6 +694,7 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
       }
     }
   }
+  LabelSceneEntries(&spec.scenes, &r);
   if (spec.scenes.empty()) {
     r.Issue(Where(root), "scenes", "the experiment names no scene",
             "add a [[scenes]] table with an id (bench list scenes)");
@@ -773,6 +803,7 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
           for (int rep = 0; rep < spec.repetitions; ++rep) {
             SceneRunPlan run;
             run.scene = s.id;
+            run.entry = s.label;
             run.key_path = s.key_path;
             run.values = s.params;
             if (!scenario.empty()) {
@@ -808,8 +839,9 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
               if (key == "scenario") continue;
               run.label += "," + key + "=" + FormatParamValue(value.value);
             }
-            if (!labels.insert(run.scene + "/" + run.scenario + "/" + run.label).second) {
-              run.label += ",entry=" + std::to_string(si);
+            // Only a value listed twice in one sweep repeats a label within the entry.
+            if (!labels.insert(run.entry + '\x1f' + run.scenario + '\x1f' + run.label).second) {
+              run.label += ",point=" + std::to_string(plan.runs.size());
             }
             run.run_key =
                 Sha256Hex("scene=" + run.scene + "\n" + ParamsText(run.effective, run.values) +

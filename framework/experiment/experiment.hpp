@@ -45,7 +45,12 @@ struct SweepSpec {
 
 /// A `[[scenes]]` entry.
 struct SceneSpec {
-  std::string id;                      ///< catalogue id
+  std::string id;  ///< catalogue id
+  /// The entry's name in reports and in the database (`summary.entry`): `label` from the file,
+  /// else the id when no other entry has it, else `id#k` for the k-th entry (1-based) with that
+  /// id. Unique among the experiment's scene entries.
+  std::string label;
+  SourceLocation label_location;       ///< of `label` (of `id` when defaulted)
   std::string key_path;                ///< "scenes[0]"
   SourceLocation location;             ///< of the entry's `id`
   std::vector<std::string> scenarios;  ///< explicit scenarios; empty = every scenario of the scene
@@ -116,6 +121,7 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
 /// One scene run: a scene with every parameter fixed, a seed and a repetition.
 struct SceneRunPlan {
   std::string scene;                             ///< scene id
+  std::string entry;                             ///< label of its scene entry (SceneSpec::label)
   std::string scenario;                          ///< the created scene's scenario ("" when none)
   ParamValues values;                            ///< what the scene is created from
   std::string key_path;                          ///< of the scene entry, for messages
@@ -124,7 +130,7 @@ struct SceneRunPlan {
   std::uint64_t seed = 0;                        ///< seed given to Scene::Record
   std::uint64_t base_seed = 0;                   ///< the `seeds` entry it derives from
   int repetition = 0;                            ///< 0-based
-  std::string label;              ///< "seed=1" plus swept values; unique within scene and scenario
+  std::string label;              ///< "seed=1" plus swept values; unique within entry and scenario
   std::string run_key;            ///< content key (scene, effective params, seed, code version)
   double expected_samples = 1.0;  ///< estimate for progress (duration_s / dt_s + 1)
   bool time_series = true;        ///< the scene's info().time_series

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "framework/core/error.hpp"
+#include "framework/experiment/experiment.hpp"
 
 namespace wb {
 namespace {
@@ -43,19 +44,26 @@ std::string ToText(const DbValue& v) { return FormatDbValue(v, ""); }
 
 /// One cell with its aggregates.
 struct CellRow {
-  std::string experiment, scene, scenario, method, run;
+  std::string experiment, entry, scene, scenario, method, run;
   long long position = 0;
   long long cell_id = 0;
   long long scene_run_id = 0;
   long long effectors = 0;
   std::map<std::string, double> values;
+
+  /// The value of `metric`, NaN when the cell has none.
+  double Value(const std::string& metric) const {
+    const auto it = values.find(metric);
+    return it == values.end() ? kNaN : it->second;
+  }
 };
 
 /// Cells of `experiment` (all when empty), in experiment order, with their aggregates.
 std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment) {
   std::string sql =
-      "SELECT ec.experiment, sr.scene, sr.scenario, ec.method_label, ec.run_label, ec.position, "
-      "c.cell_id, sr.scene_run_id, sr.effectors, a.metric, a.value FROM experiment_cells ec "
+      "SELECT ec.experiment, ec.entry, sr.scene, sr.scenario, ec.method_label, ec.run_label, "
+      "ec.position, c.cell_id, sr.scene_run_id, sr.effectors, a.metric, a.value "
+      "FROM experiment_cells ec "
       "JOIN cells c ON c.cell_key = ec.cell_key "
       "JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id "
       "JOIN aggregates a ON a.cell_id = c.cell_id";
@@ -64,33 +72,36 @@ std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment) {
   std::vector<CellRow> rows;
   std::map<std::pair<std::string, long long>, std::size_t> index;
   db.Query(sql, [&](const std::vector<std::string>&, const std::vector<DbValue>& v) {
-    const auto key = std::make_pair(ToText(v[0]), std::get<long long>(v[5]));
+    const auto key = std::make_pair(ToText(v[0]), std::get<long long>(v[6]));
     auto it = index.find(key);
     if (it == index.end()) {
       CellRow row;
       row.experiment = ToText(v[0]);
-      row.scene = ToText(v[1]);
-      row.scenario = ToText(v[2]);
-      row.method = ToText(v[3]);
-      row.run = ToText(v[4]);
-      row.position = std::get<long long>(v[5]);
-      row.cell_id = std::get<long long>(v[6]);
-      row.scene_run_id = std::get<long long>(v[7]);
-      row.effectors = std::get<long long>(v[8]);
+      row.entry = ToText(v[1]);
+      row.scene = ToText(v[2]);
+      row.scenario = ToText(v[3]);
+      row.method = ToText(v[4]);
+      row.run = ToText(v[5]);
+      row.position = std::get<long long>(v[6]);
+      row.cell_id = std::get<long long>(v[7]);
+      row.scene_run_id = std::get<long long>(v[8]);
+      row.effectors = std::get<long long>(v[9]);
       it = index.emplace(key, rows.size()).first;
       rows.push_back(std::move(row));
     }
-    rows[it->second].values[ToText(v[9])] = ToReal(v[10]);
+    rows[it->second].values[ToText(v[10])] = ToReal(v[11]);
   });
   return rows;
 }
 
-/// Cells grouped by (experiment, scene, scenario), groups in order of first appearance.
+/// Cells grouped by (experiment, scene entry, scenario), groups in order of first appearance.
+/// Only cells of one entry belong together: two entries of the same scene differ in fixed
+/// parameters (a sweep with no squeeze and a run with one, say) and are never averaged.
 std::vector<std::vector<const CellRow*>> GroupCells(const std::vector<CellRow>& cells) {
   std::vector<std::vector<const CellRow*>> groups;
   std::map<std::string, std::size_t> index;
   for (const auto& c : cells) {
-    const std::string key = c.experiment + '\x1f' + c.scene + '\x1f' + c.scenario;
+    const std::string key = c.experiment + '\x1f' + c.entry + '\x1f' + c.scenario;
     auto it = index.find(key);
     if (it == index.end()) {
       it = index.emplace(key, groups.size()).first;
@@ -101,20 +112,15 @@ std::vector<std::vector<const CellRow*>> GroupCells(const std::vector<CellRow>& 
   return groups;
 }
 
+/// "beam" when the entry is named after its scene (or `beam#2`), else "sweep (scene beam)".
+std::string EntryTitle(const std::string& entry, const std::string& scene) {
+  if (entry == scene || entry.rfind(scene + "#", 0) == 0) return entry;
+  return entry + " (scene " + scene + ")";
+}
+
 bool IsCount(const std::string& metric) {
   return metric == "samples" || metric == "failures" || metric == "not_applicable" ||
          metric == "iterations_max" || metric == "runs";
-}
-
-std::string FormatMetric(const std::string& metric, double v) {
-  if (!std::isfinite(v)) return "-";
-  char buf[32];
-  if (IsCount(metric) && std::floor(v) == v) {
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-  }
-  return buf;
 }
 
 double MeanFinite(const std::vector<double>& values) {
@@ -130,24 +136,212 @@ double MeanFinite(const std::vector<double>& values) {
 }
 
 /// The truth's value in a method column, or NaN.
-double TruthValue(const std::map<std::string, double>& values, const std::string& metric) {
+double TruthValue(const CellRow& cell, const std::string& metric) {
   static const std::map<std::string, std::string> kTruthOf = {{"F_I_mean", "F_I_truth_mean"},
                                                               {"F_I_max", "F_I_truth_max"},
                                                               {"T_I_mean", "T_I_truth_mean"},
                                                               {"T_I_max", "T_I_truth_max"},
                                                               {"samples", "samples"}};
   const auto it = kTruthOf.find(metric);
-  if (it == kTruthOf.end()) return kNaN;
-  const auto v = values.find(it->second);
-  return v == values.end() ? kNaN : v->second;
+  return it == kTruthOf.end() ? kNaN : cell.Value(it->second);
 }
 
-/// A rendered table: title, header, rows of cells.
-struct Table {
-  std::string experiment, scene, scenario;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
+// ---- noise floor ------------------------------------------------------------------------------
+
+// Values below kNoiseFloorRelative × the applied wrench scale are shown as 0 in human formats.
+// Double-precision round-off in a decomposition of wrenches of size W is about κ ε W (ε = 2.2e-16,
+// κ the condition of the grasp): 1e-9 W lies above it for κ up to ~4e6, and far below any
+// physically meaningful internal force. The experiment's [measures] tolerances (1e-3 N by
+// default) are not used: they decide what counts as disagreement (false_disagreement_rate) and
+// would hide real differences between methods, such as a solver's 1e-6 N convergence error.
+constexpr double kNoiseFloorRelative = 1e-9;
+
+/// The noise floor of one table: kNoiseFloorRelative × the largest applied ½Σ‖f_i‖ (N) and
+/// ½Σ‖t_o,i‖ (N m) over the table's runs (`applied_F_max`, `applied_T_max`), and
+/// kNoiseFloorRelative itself for γ ∈ [0, 1].
+struct NoiseFloor {
+  double force_N = 0.0;
+  double torque_Nm = 0.0;
+
+  /// The floor of `metric` in its unit; 0 for metrics without one (counts, rates, ratios,
+  /// times, J(h_M) whose unit is mixed).
+  double For(const std::string& metric) const {
+    if (metric == "gamma_mean") return kNoiseFloorRelative;
+    if (metric.find("inflation") != std::string::npos) return 0.0;
+    if (metric.rfind("plausibility_violation", 0) == 0) return std::max(force_N, torque_Nm);
+    if (metric.rfind("F_I_", 0) == 0) return force_N;
+    if (metric.rfind("T_I_", 0) == 0) return torque_Nm;
+    return 0.0;
+  }
 };
+
+NoiseFloor TableNoiseFloor(const std::vector<const CellRow*>& cells) {
+  NoiseFloor floor;
+  for (const CellRow* c : cells) {
+    const double f = c->Value("applied_F_max");
+    const double t = c->Value("applied_T_max");
+    if (std::isfinite(f)) floor.force_N = std::max(floor.force_N, kNoiseFloorRelative * f);
+    if (std::isfinite(t)) floor.torque_Nm = std::max(floor.torque_Nm, kNoiseFloorRelative * t);
+  }
+  return floor;
+}
+
+// ---- numbers as text --------------------------------------------------------------------------
+
+/// Human formats (table, markdown, html): 4 significant digits, counts as integers, values
+/// below the noise floor as 0, NaN as "-".
+std::string FormatHuman(const std::string& metric, double v, const NoiseFloor& floor) {
+  if (!std::isfinite(v)) return "-";
+  if (std::abs(v) < floor.For(metric)) return "0";
+  char buf[32];
+  if (IsCount(metric) && std::floor(v) == v) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+  }
+  return buf;
+}
+
+/// Machine formats (csv): the shortest text that reads back as the same double, NULL empty.
+std::string FormatMachine(double v) { return FormatRealExact(v); }
+
+/// "1.2e-08" with 2 significant digits, for captions.
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", v);
+  return buf;
+}
+
+/// The caption stating the floor, or "" when the table shows no metric that has one.
+std::string FloorCaption(const NoiseFloor& floor, const std::vector<std::string>& metrics) {
+  bool force = false, torque = false, gamma = false, plausibility = false;
+  for (const auto& m : metrics) {
+    const double f = floor.For(m);
+    if (f <= 0.0) continue;
+    gamma = gamma || m == "gamma_mean";
+    plausibility = plausibility || m.rfind("plausibility_violation", 0) == 0;
+    force = force || (m.rfind("F_I_", 0) == 0);
+    torque = torque || (m.rfind("T_I_", 0) == 0);
+  }
+  std::vector<std::string> parts;
+  if (force || plausibility) parts.push_back(Short(floor.force_N) + " N");
+  if (torque || plausibility) parts.push_back(Short(floor.torque_Nm) + " N m");
+  if (gamma) parts.push_back(Short(kNoiseFloorRelative) + " (gamma)");
+  if (parts.empty()) return "";
+  std::string text = "noise floor (1e-9 x applied load): below ";
+  for (std::size_t k = 0; k < parts.size(); ++k) text += (k == 0 ? "" : ", ") + parts[k];
+  return text + " shown as 0";
+}
+
+// ---- tables -----------------------------------------------------------------------------------
+
+/// A table row before formatting: the method (or "truth"), the run label or the run count,
+/// and one value per metric.
+struct TableRow {
+  std::string method;
+  std::string run;
+  std::vector<double> values;
+};
+
+/// One entry's comparison table: methods × metrics.
+struct Table {
+  std::string experiment, entry, scene, scenario;
+  bool by_run = false;
+  std::vector<std::string> metrics;
+  std::vector<TableRow> rows;
+  NoiseFloor floor;
+
+  std::string Title() const {
+    return experiment + " / " + EntryTitle(entry, scene) +
+           (scenario.empty() ? std::string() : " / " + scenario);
+  }
+  std::vector<std::string> Header() const {
+    std::vector<std::string> header = {"method", by_run ? "run" : "runs"};
+    header.insert(header.end(), metrics.begin(), metrics.end());
+    return header;
+  }
+  /// A row's cells in a human format.
+  std::vector<std::string> HumanCells(const TableRow& row) const {
+    std::vector<std::string> cells = {row.method, row.run};
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      cells.push_back(FormatHuman(metrics[k], row.values[k], floor));
+    }
+    return cells;
+  }
+};
+
+/// The mean over runs of each metric (counts add up over runs).
+std::vector<double> CombineRuns(const std::vector<std::vector<double>>& per_run,
+                                const std::vector<std::string>& metrics) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    std::vector<double> values;
+    for (const auto& run : per_run) values.push_back(run[k]);
+    double v = MeanFinite(values);
+    if (IsCount(metrics[k]) && std::isfinite(v)) v *= static_cast<double>(values.size());
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<double> MethodValues(const CellRow& c, const std::vector<std::string>& metrics) {
+  std::vector<double> values;
+  for (const auto& m : metrics) values.push_back(c.Value(m));
+  return values;
+}
+
+std::vector<double> TruthValues(const CellRow& c, const std::vector<std::string>& metrics) {
+  std::vector<double> values;
+  for (const auto& m : metrics) values.push_back(TruthValue(c, m));
+  return values;
+}
+
+/// One row per (method, run), then the truth of each run (from the run's first cell).
+void AddRunRows(const std::vector<const CellRow*>& group, Table* t) {
+  for (const CellRow* c : group)
+    t->rows.push_back({c->method, c->run, MethodValues(*c, t->metrics)});
+  std::set<std::string> seen;
+  for (const CellRow* c : group) {
+    if (seen.insert(c->run).second)
+      t->rows.push_back({"truth", c->run, TruthValues(*c, t->metrics)});
+  }
+}
+
+/// One row per method with the mean over the entry's runs, then the truth's mean.
+void AddMeanRows(const std::vector<const CellRow*>& group, Table* t) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const CellRow*>> by_method;
+  for (const CellRow* c : group) {
+    if (by_method.count(c->method) == 0) order.push_back(c->method);
+    by_method[c->method].push_back(c);
+  }
+  for (const auto& method : order) {
+    std::vector<std::vector<double>> per_run;
+    for (const CellRow* c : by_method[method]) per_run.push_back(MethodValues(*c, t->metrics));
+    t->rows.push_back({method, std::to_string(per_run.size()), CombineRuns(per_run, t->metrics)});
+  }
+  std::vector<std::vector<double>> truth;
+  for (const CellRow* c : by_method[order.front()]) truth.push_back(TruthValues(*c, t->metrics));
+  t->rows.push_back({"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics)});
+}
+
+Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std::string>& metrics,
+                 bool by_run) {
+  Table t;
+  t.experiment = group.front()->experiment;
+  t.entry = group.front()->entry;
+  t.scene = group.front()->scene;
+  t.scenario = group.front()->scenario;
+  t.by_run = by_run;
+  t.metrics = metrics;
+  t.floor = TableNoiseFloor(group);
+  if (by_run) {
+    AddRunRows(group, &t);
+  } else {
+    AddMeanRows(group, &t);
+  }
+  return t;
+}
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -182,71 +376,121 @@ std::size_t Width(const std::string& s) {
   return w;
 }
 
+/// CSV: one line per row with the table's identity in front; a header line whenever the columns
+/// change (the first table, or an experiment shown by run after one shown by means).
+void PrintCsv(const std::vector<Table>& tables, std::ostream& out) {
+  std::vector<std::string> last_header;
+  for (const auto& t : tables) {
+    const std::vector<std::string> header = t.Header();
+    if (header != last_header) {
+      out << "experiment,scene,entry,scenario";
+      for (const auto& h : header) out << ',' << CsvField(h);
+      out << '\n';
+      last_header = header;
+    }
+    for (const auto& row : t.rows) {
+      out << CsvField(t.experiment) << ',' << CsvField(t.scene) << ',' << CsvField(t.entry) << ','
+          << CsvField(t.scenario) << ',' << CsvField(row.method) << ',' << CsvField(row.run);
+      for (double v : row.values) out << ',' << FormatMachine(v);
+      out << '\n';
+    }
+  }
+}
+
+void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
+  out << (first ? "" : "\n") << "### " << t.Title() << "\n\n";
+  const std::string caption = FloorCaption(t.floor, t.metrics);
+  if (!caption.empty()) out << caption << "\n\n";
+  out << '|';
+  const auto header = t.Header();
+  for (const auto& h : header) out << ' ' << h << " |";
+  out << "\n|";
+  for (std::size_t k = 0; k < header.size(); ++k) out << (k == 0 ? " :--- |" : " ---: |");
+  out << '\n';
+  for (const auto& row : t.rows) {
+    out << '|';
+    for (const auto& cell : t.HumanCells(row)) out << ' ' << cell << " |";
+    out << '\n';
+  }
+}
+
+void PrintHtml(const Table& t, std::ostream& out) {
+  out << "<h3>" << HtmlEscape(t.Title()) << "</h3>\n<table border=\"1\">\n";
+  const std::string caption = FloorCaption(t.floor, t.metrics);
+  if (!caption.empty()) out << "<caption>" << HtmlEscape(caption) << "</caption>\n";
+  out << "<tr>";
+  for (const auto& h : t.Header()) out << "<th>" << HtmlEscape(h) << "</th>";
+  out << "</tr>\n";
+  for (const auto& row : t.rows) {
+    const auto cells = t.HumanCells(row);
+    out << "<tr>";
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      out << (k == 0 ? "<td>" : "<td align=\"right\">") << HtmlEscape(cells[k]) << "</td>";
+    }
+    out << "</tr>\n";
+  }
+  out << "</table>\n";
+}
+
+/// Aligned text: the first two columns left-aligned, the metrics right-aligned.
+void PrintText(const Table& t, bool first, std::ostream& out) {
+  std::vector<std::vector<std::string>> lines = {t.Header()};
+  for (const auto& row : t.rows) lines.push_back(t.HumanCells(row));
+  std::vector<std::size_t> widths(lines.front().size(), 0);
+  for (const auto& cells : lines) {
+    for (std::size_t k = 0; k < cells.size(); ++k) widths[k] = std::max(widths[k], Width(cells[k]));
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      const std::string pad(widths[k] - Width(cells[k]), ' ');
+      out << (k == 0 ? "" : "  ") << (k < 2 ? cells[k] + pad : pad + cells[k]);
+    }
+    out << '\n';
+  };
+  out << (first ? "" : "\n") << "== " << t.Title() << " ==\n";
+  const std::string caption = FloorCaption(t.floor, t.metrics);
+  if (!caption.empty()) out << caption << '\n';
+  line(lines.front());
+  std::size_t total = 0;
+  for (auto w : widths) total += w + 2;
+  out << std::string(total - 2, '-') << '\n';
+  for (std::size_t k = 1; k < lines.size(); ++k) line(lines[k]);
+}
+
 void PrintTables(const std::vector<Table>& tables, const std::string& format, std::ostream& out) {
+  if (format == "csv") return PrintCsv(tables, out);
+  if (format == "html" && !tables.empty()) {
+    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>WrenchBench "
+           "report</title></head><body>\n";
+  }
   bool first = true;
   for (const auto& t : tables) {
-    const std::string title =
-        t.experiment + " / " + t.scene + (t.scenario.empty() ? std::string() : " / " + t.scenario);
-    if (format == "csv") {
-      if (first) {
-        out << "experiment,scene,scenario";
-        for (const auto& h : t.header) out << ',' << CsvField(h);
-        out << '\n';
-      }
-      for (const auto& row : t.rows) {
-        out << CsvField(t.experiment) << ',' << CsvField(t.scene) << ',' << CsvField(t.scenario);
-        for (const auto& cell : row) out << ',' << CsvField(cell);
-        out << '\n';
-      }
-    } else if (format == "markdown") {
-      out << (first ? "" : "\n") << "### " << title << "\n\n|";
-      for (const auto& h : t.header) out << ' ' << h << " |";
-      out << "\n|";
-      for (std::size_t k = 0; k < t.header.size(); ++k) out << (k == 0 ? " :--- |" : " ---: |");
-      out << '\n';
-      for (const auto& row : t.rows) {
-        out << '|';
-        for (const auto& cell : row) out << ' ' << cell << " |";
-        out << '\n';
-      }
+    if (format == "markdown") {
+      PrintMarkdown(t, first, out);
     } else if (format == "html") {
-      if (first)
-        out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>WrenchBench "
-               "report</title></head><body>\n";
-      out << "<h3>" << HtmlEscape(title) << "</h3>\n<table border=\"1\">\n<tr>";
-      for (const auto& h : t.header) out << "<th>" << HtmlEscape(h) << "</th>";
-      out << "</tr>\n";
-      for (const auto& row : t.rows) {
-        out << "<tr>";
-        for (std::size_t k = 0; k < row.size(); ++k) {
-          out << (k == 0 ? "<td>" : "<td align=\"right\">") << HtmlEscape(row[k]) << "</td>";
-        }
-        out << "</tr>\n";
-      }
-      out << "</table>\n";
-    } else {  // aligned text
-      std::vector<std::size_t> widths(t.header.size(), 0);
-      for (std::size_t k = 0; k < t.header.size(); ++k) widths[k] = Width(t.header[k]);
-      for (const auto& row : t.rows) {
-        for (std::size_t k = 0; k < row.size(); ++k) widths[k] = std::max(widths[k], Width(row[k]));
-      }
-      auto line = [&](const std::vector<std::string>& cells) {
-        for (std::size_t k = 0; k < cells.size(); ++k) {
-          const std::string pad(widths[k] - Width(cells[k]), ' ');
-          out << (k == 0 ? "" : "  ") << (k < 2 ? cells[k] + pad : pad + cells[k]);
-        }
-        out << '\n';
-      };
-      out << (first ? "" : "\n") << "== " << title << " ==\n";
-      line(t.header);
-      std::size_t total = 0;
-      for (auto w : widths) total += w + 2;
-      out << std::string(total - 2, '-') << '\n';
-      for (const auto& row : t.rows) line(row);
+      PrintHtml(t, out);
+    } else {
+      PrintText(t, first, out);
     }
     first = false;
   }
   if (format == "html" && !tables.empty()) out << "</body></html>\n";
+}
+
+/// `report.by_run` of the newest stored definition of `experiment` (its effective TOML in
+/// `experiments.config_toml`); false when none is stored or it cannot be read.
+bool StoredByRun(ResultsDb& db, const std::string& experiment) {
+  std::string toml;
+  db.Query("SELECT config_toml FROM experiments WHERE name = " + SqlQuote(experiment) +
+               " ORDER BY started_at DESC, experiment_id DESC LIMIT 1",
+           [&](const auto&, const std::vector<DbValue>& v) { toml = ToText(v[0]); });
+  if (toml.empty()) return false;
+  try {
+    return ParseExperiment(toml, "experiments.config_toml of '" + experiment + "'", {})
+        .report.by_run;
+  } catch (const InputError&) {
+    return false;  // a definition this build cannot read: the default layout
+  }
 }
 
 // ---- plots ------------------------------------------------------------------------------------
@@ -270,12 +514,7 @@ std::string GnuplotString(const std::string& s) {
   return out + "\"";
 }
 
-std::string Num(double v) {
-  if (!std::isfinite(v)) return "NaN";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string Num(double v) { return std::isfinite(v) ? FormatRealExact(v) : "NaN"; }
 
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
@@ -356,6 +595,248 @@ std::string CommonStyle() {
   return "set grid\nset key outside right top noenhanced\nset style data lines\n";
 }
 
+// ---- sweep plots ------------------------------------------------------------------------------
+
+/// Scene parameters of runs: run id → name → value text.
+using RunParams = std::map<long long, std::map<std::string, std::string>>;
+
+RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs) {
+  std::string run_list;
+  for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
+  RunParams params;
+  db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
+               run_list + ")",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             params[std::get<long long>(v[0])][ToText(v[1])] = ToText(v[2]);
+           });
+  return params;
+}
+
+std::string ParamOf(const RunParams& params, long long run, const std::string& key) {
+  const auto r = params.find(run);
+  if (r == params.end()) return "";
+  const auto v = r->second.find(key);
+  return v == r->second.end() ? "" : v->second;
+}
+
+/// Keys whose value differs between the runs of one entry: within an entry the fixed parameters
+/// are equal, so these are its swept keys (and parameters a scene derives from them).
+std::vector<std::string> VaryingKeys(const RunParams& params, const std::vector<long long>& runs) {
+  std::map<std::string, std::set<std::string>> values;
+  for (long long run : runs) {
+    const auto r = params.find(run);
+    if (r == params.end()) continue;
+    for (const auto& [key, value] : r->second) values[key].insert(value);
+  }
+  std::vector<std::string> keys;
+  for (const auto& [key, distinct] : values) {
+    if (distinct.size() > 1) keys.push_back(key);
+  }
+  return keys;
+}
+
+/// True when, over `runs`, each value of `a` comes with a single value of `b` (b moves with a).
+bool Determines(const RunParams& params, const std::vector<long long>& runs, const std::string& a,
+                const std::string& b) {
+  std::map<std::string, std::string> seen;
+  for (long long run : runs) {
+    const auto [it, fresh] = seen.emplace(ParamOf(params, run, a), ParamOf(params, run, b));
+    if (!fresh && it->second != ParamOf(params, run, b)) return false;
+  }
+  return true;
+}
+
+bool IsNumericKey(const RunParams& params, const std::vector<long long>& runs,
+                  const std::string& key) {
+  for (long long run : runs) {
+    if (!std::isfinite(ToReal(DbValue{ParamOf(params, run, key)}))) return false;
+  }
+  return true;
+}
+
+/// An x axis of sweep plots: a swept numeric key, and the other swept keys that are held fixed
+/// along each curve (keys paired with `key` move with it and are not among them).
+struct SweepAxisPlan {
+  std::string key;
+  std::vector<std::string> paired;  ///< keys that move with `key` (each determines the other)
+  std::vector<std::string> held;
+};
+
+/// One axis per swept numeric key; a key paired with an earlier axis (each determines the
+/// other) would repeat that plot and gets none.
+std::vector<SweepAxisPlan> PlanSweepAxes(const RunParams& params,
+                                         const std::vector<long long>& runs) {
+  const std::vector<std::string> varying = VaryingKeys(params, runs);
+  std::vector<SweepAxisPlan> axes;
+  for (const auto& key : varying) {
+    if (!IsNumericKey(params, runs, key)) continue;
+    bool paired_with_earlier = false;
+    for (const auto& axis : axes) {
+      paired_with_earlier = paired_with_earlier || (Determines(params, runs, axis.key, key) &&
+                                                    Determines(params, runs, key, axis.key));
+    }
+    if (paired_with_earlier) continue;
+    SweepAxisPlan axis{key, {}, {}};
+    for (const auto& other : varying) {
+      if (other == key) continue;
+      if (Determines(params, runs, key, other)) {
+        if (Determines(params, runs, other, key)) axis.paired.push_back(other);
+        continue;
+      }
+      // Of held keys paired among themselves the first one names the curve.
+      bool named = false;
+      for (const auto& held : axis.held) {
+        named = named ||
+                (Determines(params, runs, held, other) && Determines(params, runs, other, held));
+      }
+      if (!named) axis.held.push_back(other);
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+/// "alpha_peak=0.5,m_star_min_kg=2": the held keys' values of a run.
+std::string HeldLabel(const RunParams& params, long long run,
+                      const std::vector<std::string>& held) {
+  std::string label;
+  for (const auto& key : held) {
+    label += (label.empty() ? "" : ",") + key + "=" + ParamOf(params, run, key);
+  }
+  return label;
+}
+
+/// One curve of a sweep plot: a method at fixed values of the held keys; x → the F and T
+/// values of its runs there (several with seeds or repetitions, then averaged).
+struct SweepCurve {
+  std::string title;
+  std::size_t method_index = 0;
+  std::size_t held_index = 0;
+  std::map<double, std::pair<std::vector<double>, std::vector<double>>> points;
+};
+
+std::vector<SweepCurve> SweepCurves(const std::vector<const CellRow*>& group,
+                                    const RunParams& params, const SweepAxisPlan& axis,
+                                    const std::string& f_metric, const std::string& t_metric) {
+  std::vector<std::string> methods, helds;
+  std::map<std::pair<std::string, std::string>, SweepCurve> curves;
+  for (const CellRow* c : group) {
+    const std::string held = HeldLabel(params, c->scene_run_id, axis.held);
+    if (std::find(methods.begin(), methods.end(), c->method) == methods.end()) {
+      methods.push_back(c->method);
+    }
+    if (std::find(helds.begin(), helds.end(), held) == helds.end()) helds.push_back(held);
+    auto& p = curves[{c->method, held}]
+                  .points[ToReal(DbValue{ParamOf(params, c->scene_run_id, axis.key)})];
+    p.first.push_back(c->Value(f_metric));
+    p.second.push_back(c->Value(t_metric));
+  }
+  std::vector<SweepCurve> out;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    for (std::size_t h = 0; h < helds.size(); ++h) {
+      const auto it = curves.find({methods[m], helds[h]});
+      if (it == curves.end()) continue;
+      SweepCurve curve = it->second;
+      curve.title = methods[m] + (helds[h].empty() ? "" : " " + helds[h]);
+      curve.method_index = m;
+      curve.held_index = h;
+      out.push_back(std::move(curve));
+    }
+  }
+  return out;
+}
+
+/// F_I and T_I error (or, without truth, the means) of one entry against one swept key, one
+/// curve per method and combination of the held keys: colour by method, dash and point type by
+/// combination.
+void PlotSweepAxis(const std::vector<const CellRow*>& group, const RunParams& params,
+                   const SweepAxisPlan& axis, const std::string& prefix, Plotter* plotter) {
+  bool has_truth = false;
+  for (const CellRow* c : group) has_truth = has_truth || std::isfinite(c->Value("F_I_rmse"));
+  const std::string f_metric = has_truth ? "F_I_rmse" : "F_I_mean";
+  const std::string t_metric = has_truth ? "T_I_rmse" : "T_I_mean";
+  const std::vector<SweepCurve> curves = SweepCurves(group, params, axis, f_metric, t_metric);
+  std::ostringstream data;
+  for (const auto& curve : curves) {
+    data << "# " << curve.title << "\n";
+    for (const auto& [x, ys] : curve.points) {
+      data << Num(x) << ' ' << Num(MeanFinite(ys.first)) << ' ' << Num(MeanFinite(ys.second))
+           << '\n';
+    }
+    data << "\n\n";
+  }
+  std::string held_note;
+  for (const auto& key : axis.held) held_note += (held_note.empty() ? "" : ", ") + key;
+  std::string x_label = axis.key;
+  for (const auto& key : axis.paired) x_label += " = " + key;
+  std::ostringstream body;
+  body << CommonStyle() << "set style data linespoints\nset multiplot layout 2,1 title "
+       << GnuplotString(prefix + ": " + (has_truth ? "error" : "disagreement") + " vs " + axis.key +
+                        (held_note.empty() ? "" : " (one curve per " + held_note + ")"))
+       << " noenhanced\nset xlabel " << GnuplotString(x_label) << " noenhanced\n";
+  // The curves are the same in both panels: one key, beside the upper one, leaves them wide.
+  if (curves.size() > 8) body << "set key font ',8' spacing 0.9\n";
+  // Both panels end where the key begins (about 6 px per character of its longest title).
+  std::size_t longest = 0;
+  for (const auto& curve : curves) longest = std::max(longest, curve.title.size());
+  const double right =
+      std::clamp(1.0 - (6.0 * static_cast<double>(longest) + 80.0) / 1000.0, 0.5, 0.85);
+  body << "set lmargin at screen 0.08\nset rmargin at screen " << Num(right) << "\n";
+  for (int panel = 0; panel < 2; ++panel) {
+    if (panel == 1) body << "unset key\n";
+    body << "set ylabel " << GnuplotString(panel == 0 ? f_metric + " [N]" : t_metric + " [N m]")
+         << " noenhanced\nplot ";
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+      body << (k == 0 ? "" : ", ") << "DATA index " << k << " using 1:" << panel + 2 << " title "
+           << GnuplotString(curves[k].title) << " lc " << curves[k].method_index + 1 << " dt "
+           << curves[k].held_index % 5 + 1 << " pt " << curves[k].held_index % 13 + 1;
+    }
+    body << "\n";
+  }
+  body << "unset multiplot\n";
+  plotter->Render(prefix + "_vs_" + axis.key, data.str(), body.str(), true);
+}
+
+/// Median solve time against n (log-log) for the entries of one experiment that have several n:
+/// one curve per method, and per entry when more than one entry has them.
+void PlotSolveTimeVsN(const std::string& experiment,
+                      const std::vector<std::vector<const CellRow*>>& groups, Plotter* plotter) {
+  std::vector<const std::vector<const CellRow*>*> scaling;
+  for (const auto& group : groups) {
+    std::set<long long> ns;
+    for (const CellRow* c : group) ns.insert(c->effectors);
+    if (group.front()->experiment == experiment && ns.size() > 1) scaling.push_back(&group);
+  }
+  if (scaling.empty()) return;
+  std::vector<std::string> order;
+  std::map<std::string, std::map<long long, std::vector<double>>> points;
+  for (const auto* group : scaling) {
+    for (const CellRow* c : *group) {
+      const std::string title =
+          c->method + (scaling.size() > 1
+                           ? " (" + c->entry + (c->scenario.empty() ? "" : ", " + c->scenario) + ")"
+                           : "");
+      if (points.count(title) == 0) order.push_back(title);
+      points[title][c->effectors].push_back(c->Value("solve_ns_median"));
+    }
+  }
+  std::ostringstream data;
+  for (const auto& title : order) {
+    data << "# " << title << "\n";
+    for (const auto& [n, ys] : points[title]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
+    data << "\n\n";
+  }
+  std::ostringstream body;
+  body << CommonStyle() << "set style data linespoints\nset logscale xy\nset title "
+       << GnuplotString(experiment + ": median solve time vs n") << " noenhanced\n"
+       << "set xlabel 'effectors n'\nset ylabel 'solve time [ns]'\nplot ";
+  for (std::size_t m = 0; m < order.size(); ++m) {
+    body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
+         << GnuplotString(order[m]);
+  }
+  plotter->Render(experiment + "_solve_ns_vs_n", data.str(), body.str());
+}
+
 }  // namespace
 
 const std::vector<std::string>& DefaultReportMetrics() {
@@ -409,69 +890,15 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
     }
   }
 
+  std::map<std::string, bool> by_run;  // experiment → one row per run
   std::vector<Table> tables;
   for (const auto& group : GroupCells(cells)) {
-    Table t;
-    t.experiment = group.front()->experiment;
-    t.scene = group.front()->scene;
-    t.scenario = group.front()->scenario;
-    t.header.push_back("method");
-    t.header.push_back(options.by_run ? "run" : "runs");
-    for (const auto& m : metrics) t.header.push_back(m);
-
-    if (options.by_run) {
-      std::string last_run;
-      for (const CellRow* c : group) {
-        std::vector<std::string> row = {c->method, c->run};
-        for (const auto& m : metrics) {
-          const auto it = c->values.find(m);
-          row.push_back(FormatMetric(m, it == c->values.end() ? kNaN : it->second));
-        }
-        t.rows.push_back(std::move(row));
-      }
-      // Truth per run, from the run's first cell.
-      std::set<std::string> seen;
-      for (const CellRow* c : group) {
-        if (!seen.insert(c->run).second) continue;
-        std::vector<std::string> row = {"truth", c->run};
-        for (const auto& m : metrics) row.push_back(FormatMetric(m, TruthValue(c->values, m)));
-        t.rows.push_back(std::move(row));
-      }
-    } else {
-      std::vector<std::string> order;
-      std::map<std::string, std::vector<const CellRow*>> by_method;
-      for (const CellRow* c : group) {
-        if (by_method.count(c->method) == 0) order.push_back(c->method);
-        by_method[c->method].push_back(c);
-      }
-      for (const auto& method : order) {
-        const auto& list = by_method[method];
-        std::vector<std::string> row = {method, std::to_string(list.size())};
-        for (const auto& m : metrics) {
-          std::vector<double> values;
-          for (const CellRow* c : list) {
-            const auto it = c->values.find(m);
-            values.push_back(it == c->values.end() ? kNaN : it->second);
-          }
-          // Counts add up over runs; everything else is the mean over runs.
-          double v = MeanFinite(values);
-          if (IsCount(m) && std::isfinite(v)) v *= static_cast<double>(values.size());
-          row.push_back(FormatMetric(m, v));
-        }
-        t.rows.push_back(std::move(row));
-      }
-      const auto& reference = by_method[order.front()];
-      std::vector<std::string> row = {"truth", std::to_string(reference.size())};
-      for (const auto& m : metrics) {
-        std::vector<double> values;
-        for (const CellRow* c : reference) values.push_back(TruthValue(c->values, m));
-        double v = MeanFinite(values);
-        if (IsCount(m) && std::isfinite(v)) v *= static_cast<double>(values.size());
-        row.push_back(FormatMetric(m, v));
-      }
-      t.rows.push_back(std::move(row));
+    const std::string& experiment = group.front()->experiment;
+    if (by_run.count(experiment) == 0) {
+      by_run[experiment] =
+          options.by_run.has_value() ? *options.by_run : StoredByRun(db, experiment);
     }
-    tables.push_back(std::move(t));
+    tables.push_back(BuildTable(group, metrics, by_run[experiment]));
   }
   PrintTables(tables, options.format, out);
 }
@@ -482,7 +909,7 @@ std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {
 
   for (const auto& group : GroupCells(cells)) {
     const std::string prefix =
-        group.front()->experiment + "_" + group.front()->scene +
+        group.front()->experiment + "_" + group.front()->entry +
         (group.front()->scenario.empty() ? "" : "_" + group.front()->scenario);
     // Runs in order, with their cells.
     std::vector<long long> runs;
@@ -579,103 +1006,20 @@ std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {
       }
     }
 
-    // Error vs each swept numeric parameter.
+    // Error against each swept key of the entry, the other swept keys held fixed per curve.
     if (runs.size() > 1) {
-      std::map<std::string, std::map<long long, std::string>> params;  // name → run → value
-      std::string run_list;
-      for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
-      db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
-                   run_list + ")",
-               [&](const auto&, const std::vector<DbValue>& v) {
-                 params[ToText(v[1])][std::get<long long>(v[0])] = ToText(v[2]);
-               });
-      for (const auto& [param, values] : params) {
-        std::set<std::string> distinct;
-        bool numeric = true;
-        for (const auto& [run, text] : values) {
-          distinct.insert(text);
-          numeric = numeric && std::isfinite(ToReal(DbValue{text}));
-        }
-        if (distinct.size() < 2 || !numeric) continue;
-        // method → x → values of (F_I_rmse, T_I_rmse) or, without truth, (F_I_mean, T_I_mean).
-        bool has_truth = false;
-        for (const CellRow* c : group) {
-          const auto it = c->values.find("F_I_rmse");
-          has_truth = has_truth || (it != c->values.end() && std::isfinite(it->second));
-        }
-        const std::string f_metric = has_truth ? "F_I_rmse" : "F_I_mean";
-        const std::string t_metric = has_truth ? "T_I_rmse" : "T_I_mean";
-        std::vector<std::string> order;
-        std::map<std::string, std::map<double, std::pair<std::vector<double>, std::vector<double>>>>
-            points;
-        for (const CellRow* c : group) {
-          const auto v = values.find(c->scene_run_id);
-          if (v == values.end()) continue;
-          if (points.count(c->method) == 0) order.push_back(c->method);
-          auto& p = points[c->method][ToReal(DbValue{v->second})];
-          p.first.push_back(c->values.count(f_metric) ? c->values.at(f_metric) : kNaN);
-          p.second.push_back(c->values.count(t_metric) ? c->values.at(t_metric) : kNaN);
-        }
-        std::ostringstream data;
-        for (const auto& method : order) {
-          data << "# " << method << "\n";
-          for (const auto& [x, ys] : points[method]) {
-            data << Num(x) << ' ' << Num(MeanFinite(ys.first)) << ' ' << Num(MeanFinite(ys.second))
-                 << '\n';
-          }
-          data << "\n\n";
-        }
-        std::ostringstream body;
-        body << CommonStyle() << "set style data linespoints\nset multiplot layout 2,1 title "
-             << GnuplotString(prefix + ": " + (has_truth ? "error" : "disagreement") + " vs " +
-                              param)
-             << " noenhanced\nset xlabel " << GnuplotString(param) << " noenhanced\n";
-        for (int panel = 0; panel < 2; ++panel) {
-          body << "set ylabel "
-               << GnuplotString(panel == 0 ? f_metric + " [N]" : t_metric + " [N m]")
-               << " noenhanced\nplot ";
-          for (std::size_t m = 0; m < order.size(); ++m) {
-            body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:" << panel + 2
-                 << " title " << GnuplotString(order[m]);
-          }
-          body << "\n";
-        }
-        body << "unset multiplot\n";
-        plotter.Render(prefix + "_vs_" + param, data.str(), body.str(), true);
+      const RunParams params = LoadRunParams(db, runs);
+      for (const auto& axis : PlanSweepAxes(params, runs)) {
+        PlotSweepAxis(group, params, axis, prefix, &plotter);
       }
     }
   }
 
   // Solve time vs n (log-log) from the runs of each experiment.
-  std::map<std::string, std::vector<const CellRow*>> by_experiment;
-  for (const auto& c : cells) by_experiment[c.experiment].push_back(&c);
-  for (const auto& [experiment, list] : by_experiment) {
-    std::set<long long> ns;
-    for (const CellRow* c : list) ns.insert(c->effectors);
-    if (ns.size() < 2) continue;
-    std::vector<std::string> order;
-    std::map<std::string, std::map<long long, std::vector<double>>> points;
-    for (const CellRow* c : list) {
-      if (points.count(c->method) == 0) order.push_back(c->method);
-      const auto it = c->values.find("solve_ns_median");
-      points[c->method][c->effectors].push_back(it == c->values.end() ? kNaN : it->second);
-    }
-    std::ostringstream data;
-    for (const auto& method : order) {
-      data << "# " << method << "\n";
-      for (const auto& [n, ys] : points[method]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
-      data << "\n\n";
-    }
-    std::ostringstream body;
-    body << CommonStyle() << "set style data linespoints\nset logscale xy\nset title "
-         << GnuplotString(experiment + ": median solve time vs n") << " noenhanced\n"
-         << "set xlabel 'effectors n'\nset ylabel 'solve time [ns]'\nplot ";
-    for (std::size_t m = 0; m < order.size(); ++m) {
-      body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
-           << GnuplotString(order[m]);
-    }
-    plotter.Render(experiment + "_solve_ns_vs_n", data.str(), body.str());
-  }
+  const auto groups = GroupCells(cells);
+  std::set<std::string> experiments;
+  for (const auto& c : cells) experiments.insert(c.experiment);
+  for (const auto& experiment : experiments) PlotSolveTimeVsN(experiment, groups, &plotter);
 
   // Solve time vs n from `bench timing` (Google Benchmark), when there are timings.
   if (options.experiment.empty()) {

@@ -5,6 +5,7 @@
 /// aligned text table, Markdown, CSV or HTML; and plots of the paper's figure kinds rendered
 /// with gnuplot to PNG and SVG.
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -21,7 +22,9 @@ struct ReportOptions {
   std::string experiment;            ///< experiment name; empty = every experiment
   std::string format = "table";      ///< table | markdown | csv | html
   std::vector<std::string> metrics;  ///< columns; empty = DefaultReportMetrics()
-  bool by_run = false;               ///< one row per (method, run) instead of the mean over runs
+  /// One row per (method, run) instead of the mean over each entry's runs; unset: as the
+  /// experiment's `report.by_run` (from its newest stored definition).
+  std::optional<bool> by_run;
 };
 
 /// Writes the comparison tables. Throws InputError for an unknown format, metric or experiment.

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,7 +19,7 @@ namespace {
 // How long a connection waits for another one's lock before SQLITE_BUSY reaches the user.
 constexpr int kBusyTimeoutMs = 60000;
 
-// Schema version 1. Every change to a table or the view bumps kSchemaVersion and is documented
+// Schema version 2. Every change to a table or the view bumps kSchemaVersion and is documented
 // in results/README.md.
 constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE IF NOT EXISTS schema_info (
@@ -80,6 +81,8 @@ CREATE TABLE IF NOT EXISTS run_series (
   F_I_truth REAL,
   T_I_truth REAL,
   energy_flow_internal REAL,
+  F_I_reference REAL,
+  T_I_reference REAL,
   PRIMARY KEY (scene_run_id, sample_index)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS run_series_effectors (
@@ -127,11 +130,12 @@ CREATE TABLE IF NOT EXISTS cells (
 CREATE INDEX IF NOT EXISTS cells_by_run ON cells (scene_run_id);
 CREATE TABLE IF NOT EXISTS experiment_cells (
   experiment TEXT NOT NULL,
+  entry TEXT NOT NULL,
   cell_key TEXT NOT NULL,
   run_label TEXT NOT NULL,
   method_label TEXT NOT NULL,
   position INTEGER NOT NULL,
-  PRIMARY KEY (experiment, cell_key)
+  PRIMARY KEY (experiment, entry, cell_key)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS aggregates (
   cell_id INTEGER NOT NULL REFERENCES cells ON DELETE CASCADE,
@@ -180,7 +184,7 @@ CREATE TABLE IF NOT EXISTS timings (
   UNIQUE (recorded_at, host, benchmark, aggregate)
 );
 CREATE VIEW IF NOT EXISTS summary AS
-  SELECT ec.experiment AS experiment, ec.run_label AS run, sr.scene AS scene,
+  SELECT ec.experiment AS experiment, ec.entry AS entry, ec.run_label AS run, sr.scene AS scene,
          sr.scenario AS scenario, ec.method_label AS method, a.metric AS metric, a.value AS value
   FROM experiment_cells ec
   JOIN cells c ON c.cell_key = ec.cell_key
@@ -370,6 +374,19 @@ std::string FormatDbValue(const DbValue& value, const std::string& null_text) {
     return buf;
   }
   return std::get<std::string>(value);
+}
+
+std::string FormatRealExact(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+std::string FormatDbValueExact(const DbValue& value) {
+  if (const auto* d = std::get_if<double>(&value)) return FormatRealExact(*d);
+  return FormatDbValue(value, "");
 }
 
 std::string UtcNow() {
@@ -640,22 +657,26 @@ void ResultsDb::FinishExperiment(std::int64_t experiment_id, const ExperimentOut
 void ResultsDb::SetMembership(const std::string& name, const std::vector<MembershipRow>& rows) {
   impl_->EnsureTemp();
   impl_->Transaction(true, [&] {
-    impl_->Exec("CREATE TEMP TABLE IF NOT EXISTS current_cells (cell_key TEXT PRIMARY KEY)");
+    impl_->Exec(
+        "CREATE TEMP TABLE IF NOT EXISTS current_cells (entry TEXT NOT NULL, cell_key TEXT NOT "
+        "NULL, PRIMARY KEY (entry, cell_key))");
     impl_->Exec("DELETE FROM temp.current_cells");
-    Statement key(impl_->db, "INSERT OR IGNORE INTO temp.current_cells (cell_key) VALUES (?1)");
+    Statement key(impl_->db,
+                  "INSERT OR IGNORE INTO temp.current_cells (entry, cell_key) VALUES (?1, ?2)");
     Statement upsert(impl_->db,
-                     "INSERT OR REPLACE INTO experiment_cells (experiment, cell_key, run_label, "
-                     "method_label, position) VALUES (?1, ?2, ?3, ?4, ?5)");
+                     "INSERT OR REPLACE INTO experiment_cells (experiment, entry, cell_key, "
+                     "run_label, method_label, position) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     for (const auto& row : rows) {
-      key.Bind(1, row.cell_key);
+      key.Bind(1, row.entry).Bind(2, row.cell_key);
       key.Run();
-      upsert.Bind(1, name).Bind(2, row.cell_key).Bind(3, row.run_label);
-      upsert.Bind(4, row.method_label).Bind(5, row.position);
+      upsert.Bind(1, name).Bind(2, row.entry).Bind(3, row.cell_key).Bind(4, row.run_label);
+      upsert.Bind(5, row.method_label).Bind(6, row.position);
       upsert.Run();
     }
     Statement stale(impl_->db,
-                    "DELETE FROM experiment_cells WHERE experiment = ?1 AND cell_key NOT IN "
-                    "(SELECT cell_key FROM temp.current_cells)");
+                    "DELETE FROM experiment_cells WHERE experiment = ?1 AND NOT EXISTS (SELECT 1 "
+                    "FROM temp.current_cells k WHERE k.entry = experiment_cells.entry AND "
+                    "k.cell_key = experiment_cells.cell_key)");
     stale.Bind(1, name);
     stale.Run();
   });
@@ -911,8 +932,9 @@ SELECT m.scene_run_id, p.name, p.value FROM src.scene_run_params p
   JOIN src.scene_runs s ON s.scene_run_id = p.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, T_I_truth,
-  energy_flow_internal)
-SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal
+  energy_flow_internal, F_I_reference, T_I_reference)
+SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal,
+  r.F_I_reference, r.T_I_reference
 FROM src.run_series r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series_effectors (scene_run_id, sample_index, effector, alpha_f, alpha_t,
@@ -967,8 +989,9 @@ SELECT m.cell_id, f.first_sample, f.status, f.message, f.count FROM src.failures
   JOIN src.cells s ON s.cell_id = f.cell_id
   JOIN temp.merge_new n ON n.cell_key = s.cell_key
   JOIN main.cells m ON m.cell_key = s.cell_key;
-INSERT OR IGNORE INTO experiment_cells (experiment, cell_key, run_label, method_label, position)
-SELECT experiment, cell_key, run_label, method_label, position FROM src.experiment_cells;
+INSERT OR IGNORE INTO experiment_cells (experiment, entry, cell_key, run_label, method_label,
+  position)
+SELECT experiment, entry, cell_key, run_label, method_label, position FROM src.experiment_cells;
 INSERT OR IGNORE INTO timings (recorded_at, benchmark, method, n, aggregate, iterations,
   real_time_ns, cpu_time_ns, git_commit, code_version, build_type, compiler, host)
 SELECT recorded_at, benchmark, method, n, aggregate, iterations, real_time_ns, cpu_time_ns,

@@ -21,7 +21,7 @@
 namespace wb {
 
 /// Version of the schema written by this build (results/README.md documents each version).
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 /// Reproducibility record of one `bench run` invocation (table `experiments`).
 struct ExperimentRecord {
@@ -134,6 +134,7 @@ struct MembershipRow {
   std::string run_label;      ///< `run` column of `summary`
   std::string method_label;   ///< `method` column of `summary`
   std::int64_t position = 0;  ///< order in the experiment
+  std::string entry;          ///< `entry` column of `summary`: the label of its scene entry
 };
 
 /// One Google Benchmark result (table `timings`).
@@ -154,6 +155,14 @@ using DbValue = std::variant<std::monostate, long long, double, std::string>;
 
 /// Formats a value for tables: NULL as "NULL" (or `null_text`), reals with 6 significant digits.
 std::string FormatDbValue(const DbValue& value, const std::string& null_text = "NULL");
+
+/// Formats a value for machine formats (CSV, TSV): NULL as the empty string, reals as the
+/// shortest text that reads back as the same double (FormatRealExact).
+std::string FormatDbValueExact(const DbValue& value);
+
+/// The shortest decimal text that reads back (strtod) as exactly `v`; "" for NaN, "inf"/"-inf"
+/// for infinities.
+std::string FormatRealExact(double v);
 
 /// Current time, ISO 8601 UTC with milliseconds.
 std::string UtcNow();

@@ -34,6 +34,8 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "F_I_truth_max",
                                                  "T_I_truth_mean",
                                                  "T_I_truth_max",
+                                                 "applied_F_max",
+                                                 "applied_T_max",
                                                  "F_I_rmse",
                                                  "T_I_rmse",
                                                  "F_I_error_max",
@@ -52,7 +54,7 @@ const std::vector<std::string>& AggregateMetricNames() {
   return names;
 }
 
-std::pair<double, double> DisagreementTolerances(const Problem& p, const MeasureSpec& spec) {
+std::pair<double, double> AppliedScale(const Problem& p) {
   double f_scale = 0.0;
   double t_scale = 0.0;
   for (Eigen::Index i = 0; i < p.n(); ++i) {
@@ -60,13 +62,21 @@ std::pair<double, double> DisagreementTolerances(const Problem& p, const Measure
     f_scale += f.norm();
     t_scale += (p.r.col(i).cross(f) + p.h.col(i).tail<3>()).norm();
   }
-  return {spec.tolerance_abs_N + spec.tolerance_rel * 0.5 * f_scale,
-          spec.tolerance_abs_Nm + spec.tolerance_rel * 0.5 * t_scale};
+  return {0.5 * f_scale, 0.5 * t_scale};
+}
+
+std::pair<double, double> DisagreementTolerances(const Problem& p, const MeasureSpec& spec) {
+  const auto [f_scale, t_scale] = AppliedScale(p);
+  return {spec.tolerance_abs_N + spec.tolerance_rel * f_scale,
+          spec.tolerance_abs_Nm + spec.tolerance_rel * t_scale};
 }
 
 void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const SampleMeasures& m,
                           std::int64_t solve_ns) {
   ++samples_;
+  const auto [f_scale, t_scale] = AppliedScale(sample.problem);
+  applied_F_max_ = std::max(applied_F_max_, f_scale);
+  applied_T_max_ = std::max(applied_T_max_, t_scale);
   const bool has_F_truth = std::isfinite(sample.F_I_truth);
   const bool has_T_truth = std::isfinite(sample.T_I_truth);
   if (has_F_truth) {
@@ -152,6 +162,8 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"F_I_truth_max", F_truth_count_ > 0 ? F_truth_max_ : kNaN},
       {"T_I_truth_mean", Ratio(T_truth_sum_, static_cast<double>(T_truth_count_))},
       {"T_I_truth_max", T_truth_count_ > 0 ? T_truth_max_ : kNaN},
+      {"applied_F_max", samples_ > 0 ? applied_F_max_ : kNaN},
+      {"applied_T_max", samples_ > 0 ? applied_T_max_ : kNaN},
       {"F_I_rmse", std::sqrt(Ratio(F_sq_err_, static_cast<double>(F_err_count_)))},
       {"T_I_rmse", std::sqrt(Ratio(T_sq_err_, static_cast<double>(T_err_count_)))},
       {"F_I_error_max", F_err_count_ > 0 ? F_err_max_ : kNaN},

@@ -20,6 +20,10 @@ namespace wb {
 /// Every metric a cell stores, in presentation order.
 const std::vector<std::string>& AggregateMetricNames();
 
+/// The applied wrench scale of one sample: ½Σ‖f_i‖ and ½Σ‖r_i × f_i + t_i‖, i.e. F_I and T_I of
+/// [Donner2018 eq. 28] when the whole applied wrench is taken as internal.
+std::pair<double, double> AppliedScale(const Problem& p);
+
 /// Tolerances of "F_I ≈ 0" and "T_I ≈ 0" for one sample: abs + rel · ½Σ‖f_i‖ and
 /// abs + rel · ½Σ‖r_i × f_i + t_i‖ (the largest F_I / T_I any decomposition can report).
 std::pair<double, double> DisagreementTolerances(const Problem& p, const MeasureSpec& spec);
@@ -52,6 +56,8 @@ class CellAccumulator {
   // Truth over every sample that has it (method-independent).
   double F_truth_sum_ = 0, T_truth_sum_ = 0, F_truth_max_ = 0, T_truth_max_ = 0;
   std::int64_t F_truth_count_ = 0, T_truth_count_ = 0;
+  // Largest applied scale (AppliedScale) over every sample (method-independent).
+  double applied_F_max_ = 0, applied_T_max_ = 0;
   // Means of F_I/T_I over the ok samples that have a truth (for inflation).
   double F_sum_with_truth_ = 0, T_sum_with_truth_ = 0, F_truth_sum_ok_ = 0, T_truth_sum_ok_ = 0;
   double F_sq_err_ = 0, T_sq_err_ = 0, F_err_max_ = 0, T_err_max_ = 0;

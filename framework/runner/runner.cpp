@@ -376,9 +376,9 @@ RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods
   membership.reserve(plan.cell_count());
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     for (std::size_t j = 0; j < plan.methods.size(); ++j) {
-      membership.push_back(MembershipRow{plan.cell_key(i, j), plan.runs[i].label,
-                                         plan.methods[j].label,
-                                         static_cast<std::int64_t>(membership.size())});
+      membership.push_back(
+          MembershipRow{plan.cell_key(i, j), plan.runs[i].label, plan.methods[j].label,
+                        static_cast<std::int64_t>(membership.size()), plan.runs[i].entry});
     }
   }
   db.SetMembership(plan.spec.name, membership);

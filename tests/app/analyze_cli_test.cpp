@@ -46,7 +46,7 @@ class AnalyzeCliTest : public ::testing::Test {
     std::getline(lines, line);  // header
     while (std::getline(lines, line)) {
       const auto comma = line.find(',');
-      if (comma == std::string::npos || line.substr(comma + 1) == "NULL") continue;
+      if (comma == std::string::npos || line.substr(comma + 1).empty()) continue;  // NULL
       m[line.substr(0, comma)] = std::stod(line.substr(comma + 1));
     }
     return m;

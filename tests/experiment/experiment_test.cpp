@@ -322,6 +322,60 @@ TEST(PlanExperiment, ScenarioChecks) {
   EXPECT_NE(issues[1].message.find("has no scenarios"), std::string::npos);
 }
 
+TEST(PlanExperiment, SceneEntriesAreLabelledUniquely) {
+  const ExperimentPlan plan = Plan(R"toml(
+methods = ["split"]
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[scenes.params]
+squeeze_N = 4.0
+[[scenes]]
+id = "snapshot"
+[[scenes]]
+id = "fake"
+label = "squeeze"
+scenarios = ["squeeze"]
+)toml",
+                                   {"scenes.squeeze.params.squeeze_N=5"});
+  ASSERT_EQ(plan.spec.scenes.size(), 4U);
+  // An id used once names its entry; a repeated id is numbered by its occurrence.
+  EXPECT_EQ(plan.spec.scenes[0].label, "fake#1");
+  EXPECT_EQ(plan.spec.scenes[1].label, "fake#2");
+  EXPECT_EQ(plan.spec.scenes[2].label, "snapshot");
+  EXPECT_EQ(plan.spec.scenes[3].label, "squeeze");
+  ASSERT_EQ(plan.runs.size(), 4U);
+  std::vector<std::string> entries;
+  for (const auto& run : plan.runs) entries.push_back(run.entry);
+  EXPECT_EQ(entries, (std::vector<std::string>{"fake#1", "fake#2", "snapshot", "squeeze"}));
+  // The same scenario and seed in two entries: the labels alone are equal, the entries differ.
+  EXPECT_EQ(plan.runs[0].label, plan.runs[1].label);
+  // --set selects an entry by its label.
+  EXPECT_EQ(plan.runs[3].effective.at("squeeze_N"), "5");
+}
+
+TEST(ParseExperiment, SceneLabelsMustBeDistinctAndNonEmpty) {
+  const auto issues = IssuesOf([] {
+    ParseExperiment(
+        "methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\nlabel = \"a\"\n[[scenes]]\nid = "
+        "\"snapshot\"\nlabel = \"a\"\n[[scenes]]\nid = \"fake\"\nlabel = \"\"\n",
+        "x.toml", {});
+  });
+  ASSERT_EQ(issues.size(), 2U);
+  const InputIssue* empty = Find(issues, "scenes[2].label");
+  ASSERT_NE(empty, nullptr);
+  EXPECT_NE(empty->message.find("empty"), std::string::npos);
+  EXPECT_EQ(empty->line, 10);
+  const InputIssue* twice = Find(issues, "scenes[1].label");
+  ASSERT_NE(twice, nullptr);
+  EXPECT_NE(twice->message.find("scenes[0] and scenes[1] are both labelled 'a'"), std::string::npos)
+      << twice->message;
+  EXPECT_EQ(twice->line, 7);
+}
+
 TEST(PlanExperiment, DuplicateMethodLabelsAreRejected) {
   const auto issues =
       IssuesOf([] { Plan("methods = [\"split\", \"split\"]\n[[scenes]]\nid = \"fake\"\n"); });

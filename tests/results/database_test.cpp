@@ -77,8 +77,8 @@ TEST_F(DatabaseTest, CreatesAVersionedSchemaInWalMode) {
   const auto columns = Rows(db, "SELECT name FROM pragma_table_info('summary') ORDER BY cid");
   std::vector<std::string> names;
   for (const auto& r : columns) names.push_back(r[0]);
-  EXPECT_EQ(names, (std::vector<std::string>{"experiment", "run", "scene", "scenario", "method",
-                                             "metric", "value"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"experiment", "entry", "run", "scene", "scenario",
+                                             "method", "metric", "value"}));
 }
 
 TEST_F(DatabaseTest, ReadOnlyQueriesRefuseWrites) {
@@ -185,15 +185,30 @@ TEST_F(DatabaseTest, OneExperimentStartedTwiceAtOnceGetsTwoRows) {
             (std::vector<std::vector<std::string>>{{"5"}}));
 }
 
+TEST_F(DatabaseTest, ACellInTwoSceneEntriesBelongsToBoth) {
+  ResultsDb db(Db("a.db"), ResultsDb::Mode::kReadWrite);
+  db.CommitCell(Cell("cell-1", 1.0), -1, -1);
+  // Two entries whose sweeps cross at the same run share its cell.
+  db.SetMembership("e", {{"cell-1", "seed=1", "split", 0, "m_sweep"},
+                         {"cell-1", "seed=1", "split", 1, "alpha_sweep"}});
+  EXPECT_EQ(Rows(db, "SELECT entry FROM summary WHERE metric = 'F_I_mean' ORDER BY entry"),
+            (std::vector<std::vector<std::string>>{{"alpha_sweep"}, {"m_sweep"}}));
+  // Membership is rewritten per (entry, cell): dropping one entry keeps the other.
+  db.SetMembership("e", {{"cell-1", "seed=1", "split", 0, "m_sweep"}});
+  EXPECT_EQ(Rows(db, "SELECT entry FROM summary WHERE metric = 'F_I_mean'"),
+            (std::vector<std::vector<std::string>>{{"m_sweep"}}));
+}
+
 TEST_F(DatabaseTest, MergeAddsOnlyWhatIsMissing) {
   {
     ResultsDb a(Db("a.db"), ResultsDb::Mode::kReadWrite);
     a.CommitCell(Cell("cell-1", 1.0), -1, -1);
-    a.SetMembership("e", {{"cell-1", "seed=1", "split", 0}});
+    a.SetMembership("e", {{"cell-1", "seed=1", "split", 0, "fake"}});
     ResultsDb b(Db("b.db"), ResultsDb::Mode::kReadWrite);
     b.CommitCell(Cell("cell-1", 1.0), -1, -1);
     b.CommitCell(Cell("cell-2", 3.0), -1, -1);
-    b.SetMembership("e", {{"cell-1", "seed=1", "split", 0}, {"cell-2", "seed=2", "split", 1}});
+    b.SetMembership(
+        "e", {{"cell-1", "seed=1", "split", 0, "fake"}, {"cell-2", "seed=2", "split", 1, "fake"}});
     TimingRecord t;
     t.benchmark = "split/n:2";
     t.method = "split";
@@ -210,8 +225,9 @@ TEST_F(DatabaseTest, MergeAddsOnlyWhatIsMissing) {
             (std::vector<std::vector<std::string>>{{"1"}}));
   EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM timings"),
             (std::vector<std::vector<std::string>>{{"1"}}));
-  EXPECT_EQ(Rows(out, "SELECT run, value FROM summary WHERE metric = 'F_I_mean' ORDER BY run"),
-            (std::vector<std::vector<std::string>>{{"seed=1", "1"}, {"seed=2", "3"}}));
+  EXPECT_EQ(
+      Rows(out, "SELECT entry, run, value FROM summary WHERE metric = 'F_I_mean' ORDER BY run"),
+      (std::vector<std::vector<std::string>>{{"fake", "seed=1", "1"}, {"fake", "seed=2", "3"}}));
   EXPECT_THROW(out.MergeFrom(Db("missing.db")), InputError);
 }
 

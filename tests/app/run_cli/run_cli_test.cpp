@@ -142,6 +142,22 @@ TEST_F(RunCliTest, QueryIsReadOnly) {
   EXPECT_FALSE(std::filesystem::exists(Path("nothing.db")));
 }
 
+TEST_F(RunCliTest, QueryCsvAndTsvKeepEveryDigitAndWriteNullEmpty) {
+  { ResultsDb create(Path("q.db"), ResultsDb::Mode::kReadWrite); }
+  // 0.1 + 0.2 is 0.30000000000000004, which 6 significant digits would print as 0.3.
+  for (const char* format : {"csv", "tsv"}) {
+    const Result r = Bench(std::string("query \"SELECT 0.1 + 0.2 AS x, NULL AS y, 1.0/3 AS z\" ") +
+                           "--format " + format + " --db " + Path("q.db"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const char sep = std::string(format) == "csv" ? ',' : '\t';
+    EXPECT_EQ(r.out, std::string("x") + sep + "y" + sep + "z\n0.30000000000000004" + sep + sep +
+                         "0.3333333333333333\n");
+  }
+  // The human table keeps its short form.
+  const Result table = Bench("query \"SELECT NULL AS y\" --db " + Path("q.db"));
+  EXPECT_NE(table.out.find("NULL"), std::string::npos) << table.out;
+}
+
 TEST_F(RunCliTest, ValidationReportsEveryProblemWithFileLineColumn) {
   std::ofstream(Path("bad.toml")) << "name = \"bad\"\n"
                                      "colour = 1\n"
@@ -214,7 +230,7 @@ TEST_F(RunCliTest, ReportFormatsAndPlots) {
   EXPECT_NE(md.out.find("| pinv |"), std::string::npos) << md.out;
   const Result csv = Bench("report --db " + db + " --format csv --metrics F_I_mean,T_I_mean");
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  EXPECT_EQ(csv.out.rfind("experiment,scene,scenario,method,runs,F_I_mean,T_I_mean\n", 0), 0U)
+  EXPECT_EQ(csv.out.rfind("experiment,scene,entry,scenario,method,runs,F_I_mean,T_I_mean\n", 0), 0U)
       << csv.out;
   const Result html = Bench("report --db " + db + " --format html --by-run");
   EXPECT_NE(html.out.find("<table"), std::string::npos);

@@ -1,0 +1,3 @@
+# Reports (tables, plots) over databases written by the runner with fake scenes and methods.
+wb_add_gtest(report_test SOURCES report_test.cpp
+             LIBS wb_report wb_runner wb_runner_test_fakes)

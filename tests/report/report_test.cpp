@@ -1,0 +1,388 @@
+/// \file
+/// Reports over databases the runner wrote with fake scenes and methods: every table block and
+/// every curve is one scene entry of the experiment (two entries of the same scene and scenario
+/// are never averaged together), sweep plots are drawn only against swept keys with the other
+/// swept keys held fixed, the experiment's `report.by_run` is honoured, machine formats keep full
+/// precision and NULL as an empty cell, and human formats show values below the stated noise
+/// floor as 0.
+
+#include "framework/report/report.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "framework/experiment/experiment.hpp"
+#include "framework/results/database.hpp"
+#include "framework/runner/runner.hpp"
+#include "tests/runner/fake_plugins.hpp"
+
+namespace wb {
+namespace {
+
+// Two entries of the same scene and scenario, like experiments/beam.toml: the first sweeps two
+// keys with no squeeze (truth 0), the second injects a squeeze of 4 N (truth 4 N) at parameter
+// values that coincide with one of the first entry's sweep points.
+constexpr const char* kTwoEntries = R"toml(
+name = "entries"
+seeds = [1]
+
+[[scenes]]
+id = "fake"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 0.0
+[scenes.sweep]
+dt_s = [0.01, 0.02]
+duration_s = [0.1, 0.2]
+
+[[scenes]]
+id = "fake"
+scenarios = ["squeeze"]
+[scenes.params]
+dt_s = 0.01
+duration_s = 0.1
+squeeze_N = 4.0
+
+[[methods]]
+id = "split"
+
+[series]
+every = 1
+)toml";
+
+class ReportTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("wb_report_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  /// Runs `toml` with the fake catalogues into a fresh database; returns its path.
+  std::string RunInto(const std::string& toml, const std::string& name = "r.db") const {
+    const ExperimentPlan plan =
+        PlanExperiment(ParseExperiment(toml, "report.toml", {}), testing::FakeMethods(),
+                       testing::FakeScenes(), "test-code-1");
+    RunOptions options;
+    options.jobs = 1;
+    options.progress = ProgressStyle::kNone;
+    const std::string db = (dir_ / name).string();
+    RunExperiment(plan, testing::FakeMethods(), testing::FakeScenes(), db, options);
+    return db;
+  }
+
+  static std::string Report(const std::string& db, ReportOptions options) {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    std::ostringstream out;
+    WriteReport(r, options, out);
+    return out.str();
+  }
+
+  std::filesystem::path dir_;
+};
+
+/// CSV text (RFC 4180 quoting) as rows of fields.
+std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool quoted = false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < text.size() && text[k + 1] == '"') {
+        field += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      rows.back().push_back(field);
+      field.clear();
+    } else if (c == '\n') {
+      rows.back().push_back(field);
+      field.clear();
+      rows.emplace_back();
+    } else {
+      field += c;
+    }
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+/// The CSV rows as maps from header name to field.
+std::vector<std::map<std::string, std::string>> CsvRecords(const std::string& text) {
+  const auto rows = ParseCsv(text);
+  std::vector<std::map<std::string, std::string>> records;
+  if (rows.empty()) return records;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    std::map<std::string, std::string> record;
+    for (std::size_t c = 0; c < rows[0].size() && c < rows[k].size(); ++c) {
+      record[rows[0][c]] = rows[k][c];
+    }
+    records.push_back(std::move(record));
+  }
+  return records;
+}
+
+TEST_F(ReportTest, TwoEntriesOfOneSceneAreTwoTableBlocks) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.format = "csv";
+  options.metrics = {"F_I_truth_mean", "samples"};
+  const auto records = CsvRecords(Report(db, options));
+  // One split row per entry: the 4 sweep points (truth 0) and the squeeze run (truth 4 N),
+  // never one row of 5 runs with the mean truth 0.8 N.
+  std::multiset<std::pair<std::string, std::string>> split_rows;
+  for (const auto& r : records) {
+    if (r.at("method") == "split") split_rows.emplace(r.at("runs"), r.at("F_I_truth_mean"));
+  }
+  const std::multiset<std::pair<std::string, std::string>> expected = {{"4", "0"}, {"1", "4"}};
+  EXPECT_EQ(split_rows, expected);
+}
+
+TEST_F(ReportTest, SweepsThatCrossShareTheirCommonRun) {
+  // Two one-dimensional sweeps through the same point (dt_s = 0.01, duration_s = 0.1).
+  const std::string db = RunInto(R"toml(
+name = "cross"
+[[scenes]]
+id = "fake"
+label = "dt"
+scenarios = ["agree"]
+[scenes.params]
+duration_s = 0.1
+[scenes.sweep]
+dt_s = [0.01, 0.02]
+[[scenes]]
+id = "fake"
+label = "duration"
+scenarios = ["agree"]
+[scenes.params]
+dt_s = 0.01
+[scenes.sweep]
+duration_s = [0.1, 0.2]
+[[methods]]
+id = "split"
+)toml");
+  ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+  std::map<std::string, long long> runs_per_entry;
+  long long cells = 0;
+  r.Query("SELECT entry, COUNT(*) FROM summary WHERE metric = 'samples' GROUP BY entry",
+          [&](const auto&, const std::vector<DbValue>& v) {
+            runs_per_entry[std::get<std::string>(v[0])] = std::get<long long>(v[1]);
+          });
+  r.Query("SELECT COUNT(*) FROM cells",
+          [&](const auto&, const std::vector<DbValue>& v) { cells = std::get<long long>(v[0]); });
+  EXPECT_EQ(runs_per_entry, (std::map<std::string, long long>{{"dt", 2}, {"duration", 2}}));
+  EXPECT_EQ(cells, 3);  // the common run is stored once
+}
+
+TEST_F(ReportTest, SweepPlotsAreDrawnAgainstSweptKeysWithTheOthersHeldFixed) {
+  const std::string db = RunInto(kTwoEntries);
+  PlotOptions plot;
+  plot.directory = (dir_ / "plots").string();
+  plot.formats = {"svg"};
+  plot.gnuplot = "true";  // only the .dat and .gp files are looked at
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    WritePlots(r, plot);
+  }
+  std::map<std::string, std::string> sweep_data;  // "vs_KEY" → .dat text
+  for (const auto& file : std::filesystem::directory_iterator(plot.directory)) {
+    const std::string name = file.path().filename().string();
+    const auto vs = name.find("_vs_");
+    if (vs == std::string::npos || file.path().extension() != ".dat") continue;
+    std::ifstream in(file.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string key = name.substr(vs + 1, name.size() - vs - 1 - 4);
+    EXPECT_EQ(sweep_data.count(key), 0U) << "two plots against " << key;
+    sweep_data[key] = text.str();
+  }
+  // squeeze_N differs between the entries but is swept in neither: no plot against it.
+  std::set<std::string> keys;
+  for (const auto& [key, text] : sweep_data) keys.insert(key);
+  EXPECT_EQ(keys, (std::set<std::string>{"vs_dt_s", "vs_duration_s"}));
+  // Against dt_s: one curve per value of the other swept key (duration_s), two points each.
+  ASSERT_EQ(sweep_data.count("vs_dt_s"), 1U);
+  std::istringstream in(sweep_data["vs_dt_s"]);
+  std::string line;
+  int curves = 0;
+  std::vector<int> points;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ", 0) == 0) {
+      ++curves;
+      points.push_back(0);
+    } else if (!line.empty() && !points.empty()) {
+      ++points.back();
+    }
+  }
+  EXPECT_EQ(curves, 2) << sweep_data["vs_dt_s"];
+  EXPECT_EQ(points, (std::vector<int>{2, 2})) << sweep_data["vs_dt_s"];
+}
+
+TEST_F(ReportTest, PairedKeysArePlottedOnceAsOneAxis) {
+  const std::string db = RunInto(R"toml(
+name = "paired"
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[scenes.paired]
+dt_s = [0.01, 0.02, 0.05]
+duration_s = [0.1, 0.2, 0.5]
+[[methods]]
+id = "split"
+)toml");
+  PlotOptions plot;
+  plot.directory = (dir_ / "plots").string();
+  plot.formats = {"svg"};
+  plot.gnuplot = "true";
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    WritePlots(r, plot);
+  }
+  std::vector<std::string> sweeps;
+  for (const auto& file : std::filesystem::directory_iterator(plot.directory)) {
+    const std::string name = file.path().filename().string();
+    if (name.find("_vs_") != std::string::npos && file.path().extension() == ".dat") {
+      sweeps.push_back(name);
+    }
+  }
+  // dt_s and duration_s advance together: one plot (against the first key), one curve.
+  ASSERT_EQ(sweeps.size(), 1U) << ::testing::PrintToString(sweeps);
+  EXPECT_NE(sweeps[0].find("_vs_dt_s.dat"), std::string::npos) << sweeps[0];
+}
+
+TEST_F(ReportTest, TheExperimentsByRunSettingIsHonoured) {
+  const std::string db = RunInto(R"toml(
+name = "scaling_like"
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[scenes.sweep]
+dt_s = [0.01, 0.02]
+[[methods]]
+id = "split"
+[report]
+by_run = true
+)toml");
+  ReportOptions options;  // by_run not chosen: the experiment's setting applies
+  options.format = "csv";
+  options.metrics = {"samples"};
+  const auto records = CsvRecords(Report(db, options));
+  std::multiset<std::string> runs;
+  for (const auto& r : records) {
+    if (r.count("method") != 0 && r.at("method") == "split" && r.count("run") != 0) {
+      runs.insert(r.at("run"));
+    }
+  }
+  EXPECT_EQ(runs, (std::multiset<std::string>{"seed=1,dt_s=0.01", "seed=1,dt_s=0.02"}));
+}
+
+TEST_F(ReportTest, CsvKeepsFullPrecisionAndWritesNullAsAnEmptyCell) {
+  const std::string db = RunInto(R"toml(
+name = "precision"
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[[methods]]
+id = "split"
+[methods.params]
+bias_N = 0.123456789012345
+)toml");
+  ReportOptions options;
+  options.format = "csv";
+  options.metrics = {"F_I_mean", "F_I_rmse", "F_I_inflation"};
+  const auto records = CsvRecords(Report(db, options));
+  std::map<std::string, double> stored;
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    r.Query(
+        "SELECT metric, value FROM summary WHERE method = 'split' AND metric IN "
+        "('F_I_mean', 'F_I_rmse')",
+        [&](const auto&, const std::vector<DbValue>& v) {
+          stored[std::get<std::string>(v[0])] = std::get<double>(v[1]);
+        });
+  }
+  ASSERT_EQ(stored.size(), 2U);
+  bool found = false;
+  for (const auto& r : records) {
+    if (r.at("method") != "split") continue;
+    found = true;
+    for (const auto& [metric, value] : stored) {
+      // The text must read back as the very double stored (round trip, not 4 digits).
+      EXPECT_EQ(std::strtod(r.at(metric).c_str(), nullptr), value)
+          << metric << " written as " << r.at(metric);
+    }
+    // The truth is zero, so inflation is undefined (NULL): an empty cell, not "-".
+    EXPECT_EQ(r.at("F_I_inflation"), "");
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(ReportTest, HumanFormatsShowValuesBelowTheNoiseFloorAsZero) {
+  // bias_N adds an internal force of exactly bias_N to the equal split: 1e-12 N is far below
+  // the floor (1e-9 × ½Σ‖f_i‖ ≈ 1e-9 × 1 N), 1e-6 N far above it.
+  const std::string db = RunInto(R"toml(
+name = "floor"
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[[methods]]
+id = "split"
+label = "tiny"
+[methods.params]
+bias_N = 1e-12
+[[methods]]
+id = "split"
+label = "small"
+[methods.params]
+bias_N = 1e-6
+)toml");
+  ReportOptions options;
+  options.metrics = {"F_I_mean"};
+  options.format = "markdown";
+  const std::string md = Report(db, options);
+  EXPECT_NE(md.find("| tiny | 1 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| small | 1 | 1e-06 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("noise floor"), std::string::npos) << md;
+  options.format = "table";
+  const std::string table = Report(db, options);
+  EXPECT_NE(table.find("noise floor"), std::string::npos) << table;
+  EXPECT_EQ(table.find("1e-12"), std::string::npos) << table;
+  options.format = "html";
+  const std::string html = Report(db, options);
+  EXPECT_NE(html.find("<caption>"), std::string::npos) << html;
+  EXPECT_EQ(html.find("1e-12"), std::string::npos) << html;
+  // The machine format keeps the exact number.
+  options.format = "csv";
+  const auto records = CsvRecords(Report(db, options));
+  bool found = false;
+  for (const auto& r : records) {
+    if (r.at("method") != "tiny") continue;
+    found = true;
+    // The bias is added to forces of about 1 N, whose spacing of doubles (2.2e-16 N) bounds
+    // the error of F_I = 1e-12 N; 1e-15 N leaves a few ulps of margin.
+    EXPECT_NEAR(std::strtod(r.at("F_I_mean").c_str(), nullptr), 1e-12, 1e-15) << r.at("F_I_mean");
+  }
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace wb
