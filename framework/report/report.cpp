@@ -156,8 +156,8 @@ double TruthValue(const CellRow& cell, const std::string& metric) {
 // would hide real differences between methods, such as a solver's 1e-6 N convergence error.
 constexpr double kNoiseFloorRelative = 1e-9;
 
-/// The noise floor of one table: kNoiseFloorRelative × the largest applied ½Σ‖f_i‖ (N) and
-/// ½Σ‖t_o,i‖ (N m) over the table's runs (`applied_F_max`, `applied_T_max`), and
+/// The noise floor of a table row: kNoiseFloorRelative × the largest applied ½Σ‖f_i‖ (N) and
+/// ½Σ‖t_o,i‖ (N m) over the row's runs (`applied_F_max`, `applied_T_max`), and
 /// kNoiseFloorRelative itself for γ ∈ [0, 1].
 struct NoiseFloor {
   double force_N = 0.0;
@@ -175,7 +175,7 @@ struct NoiseFloor {
   }
 };
 
-NoiseFloor TableNoiseFloor(const std::vector<const CellRow*>& cells) {
+NoiseFloor RunsNoiseFloor(const std::vector<const CellRow*>& cells) {
   NoiseFloor floor;
   for (const CellRow* c : cells) {
     const double f = c->Value("applied_F_max");
@@ -212,20 +212,34 @@ std::string Short(double v) {
   return buf;
 }
 
-/// The caption stating the floor, or "" when the table shows no metric that has one.
-std::string FloorCaption(const NoiseFloor& floor, const std::vector<std::string>& metrics) {
-  bool force = false, torque = false, gamma = false, plausibility = false;
+/// "3.8e-10 N", or "8e-09 to 3.8e-07 N (per run)" when the rows' floors differ (a table by run).
+std::string FloorRange(const std::vector<double>& floors, const std::string& unit) {
+  const auto [lo, hi] = std::minmax_element(floors.begin(), floors.end());
+  const std::string low = Short(*lo);
+  const std::string high = Short(*hi);
+  return (low == high ? high : low + " to " + high) + " " + unit +
+         (low == high ? "" : " (per run)");
+}
+
+/// The caption stating the floors of the rows (`floors`), or "" when none of `metrics` has one.
+std::string FloorCaption(const std::vector<NoiseFloor>& floors,
+                         const std::vector<std::string>& metrics) {
+  const NoiseFloor unit{1.0, 1.0};  // tells which metrics have a force or torque floor
+  bool force = false, torque = false, gamma = false;
   for (const auto& m : metrics) {
-    const double f = floor.For(m);
-    if (f <= 0.0) continue;
+    const bool plausibility = m.rfind("plausibility_violation", 0) == 0;
     gamma = gamma || m == "gamma_mean";
-    plausibility = plausibility || m.rfind("plausibility_violation", 0) == 0;
-    force = force || (m.rfind("F_I_", 0) == 0);
-    torque = torque || (m.rfind("T_I_", 0) == 0);
+    force = force || plausibility || (m.rfind("F_I_", 0) == 0 && unit.For(m) > 0.0);
+    torque = torque || plausibility || (m.rfind("T_I_", 0) == 0 && unit.For(m) > 0.0);
+  }
+  std::vector<double> force_N, torque_Nm;
+  for (const auto& f : floors) {
+    if (f.force_N > 0.0) force_N.push_back(f.force_N);
+    if (f.torque_Nm > 0.0) torque_Nm.push_back(f.torque_Nm);
   }
   std::vector<std::string> parts;
-  if (force || plausibility) parts.push_back(Short(floor.force_N) + " N");
-  if (torque || plausibility) parts.push_back(Short(floor.torque_Nm) + " N m");
+  if (force && !force_N.empty()) parts.push_back(FloorRange(force_N, "N"));
+  if (torque && !torque_Nm.empty()) parts.push_back(FloorRange(torque_Nm, "N m"));
   if (gamma) parts.push_back(Short(kNoiseFloorRelative) + " (gamma)");
   if (parts.empty()) return "";
   std::string text = "noise floor (1e-9 x applied load): below ";
@@ -241,6 +255,7 @@ struct TableRow {
   std::string method;
   std::string run;
   std::vector<double> values;
+  NoiseFloor floor;  ///< of the row's runs
 };
 
 /// One entry's comparison table: methods × metrics.
@@ -249,7 +264,6 @@ struct Table {
   bool by_run = false;
   std::vector<std::string> metrics;
   std::vector<TableRow> rows;
-  NoiseFloor floor;
 
   std::string Title() const {
     return experiment + " / " + EntryTitle(entry, scene) +
@@ -264,9 +278,15 @@ struct Table {
   std::vector<std::string> HumanCells(const TableRow& row) const {
     std::vector<std::string> cells = {row.method, row.run};
     for (std::size_t k = 0; k < metrics.size(); ++k) {
-      cells.push_back(FormatHuman(metrics[k], row.values[k], floor));
+      cells.push_back(FormatHuman(metrics[k], row.values[k], row.floor));
     }
     return cells;
+  }
+  /// The noise floor stated above the table.
+  std::string Caption() const {
+    std::vector<NoiseFloor> floors;
+    for (const auto& row : rows) floors.push_back(row.floor);
+    return FloorCaption(floors, metrics);
   }
 };
 
@@ -296,14 +316,17 @@ std::vector<double> TruthValues(const CellRow& c, const std::vector<std::string>
   return values;
 }
 
-/// One row per (method, run), then the truth of each run (from the run's first cell).
+/// One row per (method, run), then the truth of each run (from the run's first cell); each
+/// with the floor of its run.
 void AddRunRows(const std::vector<const CellRow*>& group, Table* t) {
-  for (const CellRow* c : group)
-    t->rows.push_back({c->method, c->run, MethodValues(*c, t->metrics)});
+  for (const CellRow* c : group) {
+    t->rows.push_back({c->method, c->run, MethodValues(*c, t->metrics), RunsNoiseFloor({c})});
+  }
   std::set<std::string> seen;
   for (const CellRow* c : group) {
-    if (seen.insert(c->run).second)
-      t->rows.push_back({"truth", c->run, TruthValues(*c, t->metrics)});
+    if (seen.insert(c->run).second) {
+      t->rows.push_back({"truth", c->run, TruthValues(*c, t->metrics), RunsNoiseFloor({c})});
+    }
   }
 }
 
@@ -315,14 +338,17 @@ void AddMeanRows(const std::vector<const CellRow*>& group, Table* t) {
     if (by_method.count(c->method) == 0) order.push_back(c->method);
     by_method[c->method].push_back(c);
   }
+  // A mean over runs is compared with the floor of the largest of them.
+  const NoiseFloor floor = RunsNoiseFloor(group);
   for (const auto& method : order) {
     std::vector<std::vector<double>> per_run;
     for (const CellRow* c : by_method[method]) per_run.push_back(MethodValues(*c, t->metrics));
-    t->rows.push_back({method, std::to_string(per_run.size()), CombineRuns(per_run, t->metrics)});
+    t->rows.push_back(
+        {method, std::to_string(per_run.size()), CombineRuns(per_run, t->metrics), floor});
   }
   std::vector<std::vector<double>> truth;
   for (const CellRow* c : by_method[order.front()]) truth.push_back(TruthValues(*c, t->metrics));
-  t->rows.push_back({"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics)});
+  t->rows.push_back({"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics), floor});
 }
 
 Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std::string>& metrics,
@@ -334,7 +360,6 @@ Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std
   t.scenario = group.front()->scenario;
   t.by_run = by_run;
   t.metrics = metrics;
-  t.floor = TableNoiseFloor(group);
   if (by_run) {
     AddRunRows(group, &t);
   } else {
@@ -399,7 +424,7 @@ void PrintCsv(const std::vector<Table>& tables, std::ostream& out) {
 
 void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
   out << (first ? "" : "\n") << "### " << t.Title() << "\n\n";
-  const std::string caption = FloorCaption(t.floor, t.metrics);
+  const std::string caption = t.Caption();
   if (!caption.empty()) out << caption << "\n\n";
   out << '|';
   const auto header = t.Header();
@@ -416,7 +441,7 @@ void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
 
 void PrintHtml(const Table& t, std::ostream& out) {
   out << "<h3>" << HtmlEscape(t.Title()) << "</h3>\n<table border=\"1\">\n";
-  const std::string caption = FloorCaption(t.floor, t.metrics);
+  const std::string caption = t.Caption();
   if (!caption.empty()) out << "<caption>" << HtmlEscape(caption) << "</caption>\n";
   out << "<tr>";
   for (const auto& h : t.Header()) out << "<th>" << HtmlEscape(h) << "</th>";
@@ -448,7 +473,7 @@ void PrintText(const Table& t, bool first, std::ostream& out) {
     out << '\n';
   };
   out << (first ? "" : "\n") << "== " << t.Title() << " ==\n";
-  const std::string caption = FloorCaption(t.floor, t.metrics);
+  const std::string caption = t.Caption();
   if (!caption.empty()) out << caption << '\n';
   line(lines.front());
   std::size_t total = 0;
