@@ -212,13 +212,12 @@ std::string Short(double v) {
   return buf;
 }
 
-/// "3.8e-10 N", or "8e-09 to 3.8e-07 N (per run)" when the rows' floors differ (a table by run).
+/// "3.8e-10 N", or "8e-09..3.8e-07 N" when the rows' floors differ (a table by run).
 std::string FloorRange(const std::vector<double>& floors, const std::string& unit) {
   const auto [lo, hi] = std::minmax_element(floors.begin(), floors.end());
   const std::string low = Short(*lo);
   const std::string high = Short(*hi);
-  return (low == high ? high : low + " to " + high) + " " + unit +
-         (low == high ? "" : " (per run)");
+  return (low == high ? high : low + ".." + high) + " " + unit;
 }
 
 /// The caption stating the floors of the rows (`floors`), or "" when none of `metrics` has one.
@@ -242,9 +241,12 @@ std::string FloorCaption(const std::vector<NoiseFloor>& floors,
   if (torque && !torque_Nm.empty()) parts.push_back(FloorRange(torque_Nm, "N m"));
   if (gamma) parts.push_back(Short(kNoiseFloorRelative) + " (gamma)");
   if (parts.empty()) return "";
-  std::string text = "noise floor (1e-9 x applied load): below ";
+  const bool per_run = std::any_of(parts.begin(), parts.end(),
+                                   [](const std::string& p) { return p.find("..") != p.npos; });
+  std::string text = std::string("0 = below noise floor 1e-9 x applied load") +
+                     (per_run ? " (per run)" : "") + ": ";
   for (std::size_t k = 0; k < parts.size(); ++k) text += (k == 0 ? "" : ", ") + parts[k];
-  return text + " shown as 0";
+  return text;
 }
 
 // ---- tables -----------------------------------------------------------------------------------
