@@ -1,9 +1,14 @@
 #pragma once
 /// \file
-/// Reports from the results database (SPEC §6 `bench report`): comparison tables (methods ×
-/// metrics for each experiment, scene and scenario, with the ground truth beside them) as an
-/// aligned text table, Markdown, CSV or HTML; and plots of the paper's figure kinds rendered
-/// with gnuplot to PNG and SVG.
+/// Reports from the results database (`bench report`): comparison tables (methods × metrics for
+/// each experiment, scene entry and scenario, with the ground truth beside them) as an aligned
+/// text table, Markdown, CSV or HTML; and plots of the paper's figure kinds rendered with
+/// gnuplot to PNG and SVG. Runs of different scene entries are never averaged or drawn together.
+///
+/// CSV carries every digit (shortest round-trip text) and NULL as an empty cell; the human
+/// formats print 4 significant digits and show a value below the noise floor (1e-9 × the
+/// largest applied ½Σ‖f_i‖ or ½Σ‖t_o,i‖ of the row's runs, 1e-9 for γ) as 0, stating the
+/// floor above each table.
 
 #include <optional>
 #include <ostream>
@@ -27,7 +32,8 @@ struct ReportOptions {
   std::optional<bool> by_run;
 };
 
-/// Writes the comparison tables. Throws InputError for an unknown format, metric or experiment.
+/// Writes the comparison tables, one per (experiment, scene entry, scenario). Throws InputError
+/// for an unknown format, metric or experiment.
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out);
 
 /// What to plot.
@@ -35,14 +41,16 @@ struct PlotOptions {
   std::string experiment;                          ///< empty = every experiment
   std::string directory;                           ///< output directory (created)
   std::vector<std::string> formats{"png", "svg"};  ///< image formats
-  int max_runs = 4;  ///< time-series plots for at most this many runs per scene/scenario
+  int max_runs = 4;  ///< time-series plots for at most this many runs per entry and scenario
   std::string gnuplot = "gnuplot";  ///< gnuplot executable
 };
 
 /// Renders the plots: F_I(t) and T_I(t) per method with the truth, load and energy shares over
-/// time, error vs each swept numeric parameter, solve time vs n (log-log, from the runs and from
-/// the `timings` table). Writes `NAME.dat` and `NAME.gp` beside each image so plots can be
-/// re-styled. Returns the image files written; throws InputError when gnuplot fails.
+/// time, error vs each numeric parameter swept in a scene entry (one curve per method and
+/// combination of the entry's other swept parameters; paired parameters share a plot), solve
+/// time vs n (log-log, from the runs and from the `timings` table). Writes `NAME.dat` and `NAME.gp`
+/// beside each image so plots can be re-styled. Returns the image files written; throws InputError
+/// when gnuplot fails.
 std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options);
 
 }  // namespace wb
