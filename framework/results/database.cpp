@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -129,11 +130,12 @@ CREATE TABLE IF NOT EXISTS cells (
 CREATE INDEX IF NOT EXISTS cells_by_run ON cells (scene_run_id);
 CREATE TABLE IF NOT EXISTS experiment_cells (
   experiment TEXT NOT NULL,
+  entry TEXT NOT NULL,
   cell_key TEXT NOT NULL,
   run_label TEXT NOT NULL,
   method_label TEXT NOT NULL,
   position INTEGER NOT NULL,
-  PRIMARY KEY (experiment, cell_key)
+  PRIMARY KEY (experiment, entry, cell_key)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS aggregates (
   cell_id INTEGER NOT NULL REFERENCES cells ON DELETE CASCADE,
@@ -182,7 +184,7 @@ CREATE TABLE IF NOT EXISTS timings (
   UNIQUE (recorded_at, host, benchmark, aggregate)
 );
 CREATE VIEW IF NOT EXISTS summary AS
-  SELECT ec.experiment AS experiment, ec.run_label AS run, sr.scene AS scene,
+  SELECT ec.experiment AS experiment, ec.entry AS entry, ec.run_label AS run, sr.scene AS scene,
          sr.scenario AS scenario, ec.method_label AS method, a.metric AS metric, a.value AS value
   FROM experiment_cells ec
   JOIN cells c ON c.cell_key = ec.cell_key
@@ -373,6 +375,19 @@ std::string FormatDbValue(const DbValue& value, const std::string& null_text) {
     return buf;
   }
   return std::get<std::string>(value);
+}
+
+std::string FormatRealExact(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+std::string FormatDbValueExact(const DbValue& value) {
+  if (const auto* d = std::get_if<double>(&value)) return FormatRealExact(*d);
+  return FormatDbValue(value, "");
 }
 
 std::string UtcNow() {
@@ -643,22 +658,26 @@ void ResultsDb::FinishExperiment(std::int64_t experiment_id, const ExperimentOut
 void ResultsDb::SetMembership(const std::string& name, const std::vector<MembershipRow>& rows) {
   impl_->EnsureTemp();
   impl_->Transaction(true, [&] {
-    impl_->Exec("CREATE TEMP TABLE IF NOT EXISTS current_cells (cell_key TEXT PRIMARY KEY)");
+    impl_->Exec(
+        "CREATE TEMP TABLE IF NOT EXISTS current_cells (entry TEXT NOT NULL, cell_key TEXT NOT "
+        "NULL, PRIMARY KEY (entry, cell_key))");
     impl_->Exec("DELETE FROM temp.current_cells");
-    Statement key(impl_->db, "INSERT OR IGNORE INTO temp.current_cells (cell_key) VALUES (?1)");
+    Statement key(impl_->db,
+                  "INSERT OR IGNORE INTO temp.current_cells (entry, cell_key) VALUES (?1, ?2)");
     Statement upsert(impl_->db,
-                     "INSERT OR REPLACE INTO experiment_cells (experiment, cell_key, run_label, "
-                     "method_label, position) VALUES (?1, ?2, ?3, ?4, ?5)");
+                     "INSERT OR REPLACE INTO experiment_cells (experiment, entry, cell_key, "
+                     "run_label, method_label, position) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     for (const auto& row : rows) {
-      key.Bind(1, row.cell_key);
+      key.Bind(1, row.entry).Bind(2, row.cell_key);
       key.Run();
-      upsert.Bind(1, name).Bind(2, row.cell_key).Bind(3, row.run_label);
-      upsert.Bind(4, row.method_label).Bind(5, row.position);
+      upsert.Bind(1, name).Bind(2, row.entry).Bind(3, row.cell_key).Bind(4, row.run_label);
+      upsert.Bind(5, row.method_label).Bind(6, row.position);
       upsert.Run();
     }
     Statement stale(impl_->db,
-                    "DELETE FROM experiment_cells WHERE experiment = ?1 AND cell_key NOT IN "
-                    "(SELECT cell_key FROM temp.current_cells)");
+                    "DELETE FROM experiment_cells WHERE experiment = ?1 AND NOT EXISTS (SELECT 1 "
+                    "FROM temp.current_cells k WHERE k.entry = experiment_cells.entry AND "
+                    "k.cell_key = experiment_cells.cell_key)");
     stale.Bind(1, name);
     stale.Run();
   });
@@ -974,8 +993,9 @@ SELECT m.cell_id, f.first_sample, f.status, f.message, f.count FROM src.failures
   JOIN src.cells s ON s.cell_id = f.cell_id
   JOIN temp.merge_new n ON n.cell_key = s.cell_key
   JOIN main.cells m ON m.cell_key = s.cell_key;
-INSERT OR IGNORE INTO experiment_cells (experiment, cell_key, run_label, method_label, position)
-SELECT experiment, cell_key, run_label, method_label, position FROM src.experiment_cells;
+INSERT OR IGNORE INTO experiment_cells (experiment, entry, cell_key, run_label, method_label,
+  position)
+SELECT experiment, entry, cell_key, run_label, method_label, position FROM src.experiment_cells;
 INSERT OR IGNORE INTO timings (recorded_at, benchmark, method, n, aggregate, iterations,
   real_time_ns, cpu_time_ns, git_commit, code_version, build_type, compiler, host)
 SELECT recorded_at, benchmark, method, n, aggregate, iterations, real_time_ns, cpu_time_ns,

@@ -136,6 +136,7 @@ struct MembershipRow {
   std::string run_label;      ///< `run` column of `summary`
   std::string method_label;   ///< `method` column of `summary`
   std::int64_t position = 0;  ///< order in the experiment
+  std::string entry;          ///< `entry` column of `summary`: the label of its scene entry
 };
 
 /// One Google Benchmark result (table `timings`).
@@ -156,6 +157,14 @@ using DbValue = std::variant<std::monostate, long long, double, std::string>;
 
 /// Formats a value for tables: NULL as "NULL" (or `null_text`), reals with 6 significant digits.
 std::string FormatDbValue(const DbValue& value, const std::string& null_text = "NULL");
+
+/// Formats a value for machine formats (CSV, TSV): NULL as the empty string, reals as the
+/// shortest text that reads back as the same double (FormatRealExact).
+std::string FormatDbValueExact(const DbValue& value);
+
+/// The shortest decimal text that reads back (strtod) as exactly `v`; "" for NaN, "inf"/"-inf"
+/// for infinities.
+std::string FormatRealExact(double v);
 
 /// Current time, ISO 8601 UTC with milliseconds.
 std::string UtcNow();
