@@ -178,6 +178,7 @@ int RunAnalyze(const AnalyzeOptions& opt) {
   if (opt.format != "none") {
     ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
     ReportOptions report;
+    report.scenes = &scenes;
     report.experiment = spec.name;
     report.format = opt.format;
     WriteReport(db, report, std::cout);

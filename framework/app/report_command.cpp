@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "framework/app/cli.hpp"
+#include "framework/catalog.hpp"
 #include "framework/report/report.hpp"
 #include "framework/results/database.hpp"
 
@@ -50,6 +51,7 @@ int RunReport(const ReportCommandOptions& opt) {
     return 0;
   }
   ReportOptions report;
+  report.scenes = &BuiltinScenes();
   report.experiment = opt.experiment;
   report.format = opt.format;
   report.metrics = SplitList(opt.metrics);

@@ -142,6 +142,7 @@ int RunRun(const RunCommandOptions& opt) {
   ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
   if (format != "none") {
     ReportOptions report;
+    report.scenes = &BuiltinScenes();
     report.experiment = spec.name;
     report.format = format;
     report.metrics = spec.report.metrics;

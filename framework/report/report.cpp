@@ -14,6 +14,7 @@
 
 #include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
+#include "framework/scene.hpp"
 
 namespace wb {
 namespace {
@@ -146,6 +147,24 @@ double TruthValue(const CellRow& cell, const std::string& metric) {
   return it == kTruthOf.end() ? kNaN : cell.Value(it->second);
 }
 
+/// The scene's reference (not a truth: Sample::F_I_reference) in a method column, or NaN.
+double ReferenceValue(const CellRow& cell, const std::string& metric) {
+  static const std::map<std::string, std::string> kReferenceOf = {
+      {"F_I_mean", "F_I_reference_mean"},
+      {"F_I_max", "F_I_reference_max"},
+      {"T_I_mean", "T_I_reference_mean"},
+      {"T_I_max", "T_I_reference_max"},
+  };
+  const auto it = kReferenceOf.find(metric);
+  return it == kReferenceOf.end() ? kNaN : cell.Value(it->second);
+}
+
+/// True when the cell's scene run carries a reference.
+bool HasReference(const CellRow& cell) {
+  return std::isfinite(cell.Value("F_I_reference_mean")) ||
+         std::isfinite(cell.Value("T_I_reference_mean"));
+}
+
 // ---- noise floor ------------------------------------------------------------------------------
 
 // Values below kNoiseFloorRelative × the applied wrench scale are shown as 0 in human formats.
@@ -258,7 +277,22 @@ struct TableRow {
   std::string run;
   std::vector<double> values;
   NoiseFloor floor;  ///< of the row's runs
+  std::string mark{};    ///< RowMark() of a row that is not a fair contest, else empty
+  std::string relation{};  ///< RowKindName() of such a row (machine formats), else empty
 };
+
+/// The mark of a row kind in human tables.
+const char* RowMark(RowKind kind) {
+  switch (kind) {
+    case RowKind::kTruthFormula:
+      return "(=truth)";
+    case RowKind::kTruthDefinition:
+      return "(def)";
+    case RowKind::kReferenceFormula:
+      return "(=ref)";
+  }
+  return "";
+}
 
 /// One entry's comparison table: methods × metrics.
 struct Table {
@@ -266,6 +300,7 @@ struct Table {
   bool by_run = false;
   std::vector<std::string> metrics;
   std::vector<TableRow> rows;
+  std::vector<std::string> notes;  ///< one line per mark used, printed below the table
 
   std::string Title() const {
     return experiment + " / " + EntryTitle(entry, scene) +
@@ -278,7 +313,8 @@ struct Table {
   }
   /// A row's cells in a human format.
   std::vector<std::string> HumanCells(const TableRow& row) const {
-    std::vector<std::string> cells = {row.method, row.run};
+    std::vector<std::string> cells = {row.mark.empty() ? row.method : row.method + ' ' + row.mark,
+                                      row.run};
     for (std::size_t k = 0; k < metrics.size(); ++k) {
       cells.push_back(FormatHuman(metrics[k], row.values[k], row.floor));
     }
@@ -318,8 +354,14 @@ std::vector<double> TruthValues(const CellRow& c, const std::vector<std::string>
   return values;
 }
 
-/// One row per (method, run), then the truth of each run (from the run's first cell); each
-/// with the floor of its run.
+std::vector<double> ReferenceValues(const CellRow& c, const std::vector<std::string>& metrics) {
+  std::vector<double> values;
+  for (const auto& m : metrics) values.push_back(ReferenceValue(c, m));
+  return values;
+}
+
+/// One row per (method, run), then the truth of each run (from the run's first cell) and its
+/// reference where the scene has one; each with the floor of its run.
 void AddRunRows(const std::vector<const CellRow*>& group, Table* t) {
   for (const CellRow* c : group) {
     t->rows.push_back({c->method, c->run, MethodValues(*c, t->metrics), RunsNoiseFloor({c})});
@@ -328,6 +370,10 @@ void AddRunRows(const std::vector<const CellRow*>& group, Table* t) {
   for (const CellRow* c : group) {
     if (seen.insert(c->run).second) {
       t->rows.push_back({"truth", c->run, TruthValues(*c, t->metrics), RunsNoiseFloor({c})});
+      if (HasReference(*c)) {
+        t->rows.push_back(
+            {"reference", c->run, ReferenceValues(*c, t->metrics), RunsNoiseFloor({c})});
+      }
     }
   }
 }
@@ -348,13 +394,45 @@ void AddMeanRows(const std::vector<const CellRow*>& group, Table* t) {
     t->rows.push_back(
         {method, std::to_string(per_run.size()), CombineRuns(per_run, t->metrics), floor});
   }
-  std::vector<std::vector<double>> truth;
-  for (const CellRow* c : by_method[order.front()]) truth.push_back(TruthValues(*c, t->metrics));
-  t->rows.push_back({"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics), floor});
+  std::vector<std::vector<double>> truth, reference;
+  for (const CellRow* c : by_method[order.front()]) {
+    truth.push_back(TruthValues(*c, t->metrics));
+    if (HasReference(*c)) reference.push_back(ReferenceValues(*c, t->metrics));
+  }
+  t->rows.push_back(
+      {"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics), floor});
+  if (!reference.empty()) {
+    t->rows.push_back({"reference", std::to_string(reference.size()),
+                       CombineRuns(reference, t->metrics), floor});
+  }
+}
+
+/// Marks the rows whose method is not a fair contest in this scene and scenario (the scene
+/// catalogue's RowRelation), with one note per mark, and states the reference's source.
+void MarkRelations(const SceneCatalog& scenes, Table* t) {
+  const SceneEntry* entry = FindScene(scenes, t->scene);
+  if (entry == nullptr) return;
+  std::set<std::string> noted;
+  for (auto& row : t->rows) {
+    const RowRelation* r = FindRowRelation(entry->info, t->scenario, row.method);
+    if (r == nullptr) continue;
+    row.mark = RowMark(r->kind);
+    row.relation = RowKindName(r->kind);
+    if (noted.insert(row.method).second) {
+      t->notes.push_back(row.method + ' ' + row.mark + " " + RowKindName(r->kind) + ": " +
+                         r->reason);
+    }
+  }
+  for (const auto& row : t->rows) {
+    if (row.method == "reference" && !entry->info.reference.empty()) {
+      t->notes.push_back("reference (not a truth): " + entry->info.reference);
+      break;
+    }
+  }
 }
 
 Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std::string>& metrics,
-                 bool by_run) {
+                 bool by_run, const SceneCatalog* scenes) {
   Table t;
   t.experiment = group.front()->experiment;
   t.entry = group.front()->entry;
@@ -367,6 +445,7 @@ Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std
   } else {
     AddMeanRows(group, &t);
   }
+  if (scenes != nullptr) MarkRelations(*scenes, &t);
   return t;
 }
 
@@ -412,14 +491,14 @@ void PrintCsv(const std::vector<Table>& tables, std::ostream& out) {
     if (header != last_header) {
       out << "experiment,scene,entry,scenario";
       for (const auto& h : header) out << ',' << CsvField(h);
-      out << '\n';
+      out << ",relation\n";
       last_header = header;
     }
     for (const auto& row : t.rows) {
       out << CsvField(t.experiment) << ',' << CsvField(t.scene) << ',' << CsvField(t.entry) << ','
           << CsvField(t.scenario) << ',' << CsvField(row.method) << ',' << CsvField(row.run);
       for (double v : row.values) out << ',' << FormatMachine(v);
-      out << '\n';
+      out << ',' << CsvField(row.relation) << '\n';
     }
   }
 }
@@ -439,6 +518,8 @@ void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
     for (const auto& cell : t.HumanCells(row)) out << ' ' << cell << " |";
     out << '\n';
   }
+  if (!t.notes.empty()) out << '\n';
+  for (const auto& note : t.notes) out << "- " << note << '\n';
 }
 
 void PrintHtml(const Table& t, std::ostream& out) {
@@ -457,6 +538,7 @@ void PrintHtml(const Table& t, std::ostream& out) {
     out << "</tr>\n";
   }
   out << "</table>\n";
+  for (const auto& note : t.notes) out << "<p>" << HtmlEscape(note) << "</p>\n";
 }
 
 /// Aligned text: the first two columns left-aligned, the metrics right-aligned.
@@ -482,6 +564,7 @@ void PrintText(const Table& t, bool first, std::ostream& out) {
   for (auto w : widths) total += w + 2;
   out << std::string(total - 2, '-') << '\n';
   for (std::size_t k = 1; k < lines.size(); ++k) line(lines[k]);
+  for (const auto& note : t.notes) out << note << '\n';
 }
 
 void PrintTables(const std::vector<Table>& tables, const std::string& format, std::ostream& out) {
@@ -925,7 +1008,7 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
       by_run[experiment] =
           options.by_run.has_value() ? *options.by_run : StoredByRun(db, experiment);
     }
-    tables.push_back(BuildTable(group, metrics, by_run[experiment]));
+    tables.push_back(BuildTable(group, metrics, by_run[experiment], options.scenes));
   }
   PrintTables(tables, options.format, out);
 }

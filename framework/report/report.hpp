@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "framework/results/database.hpp"
+#include "framework/scene.hpp"
 
 namespace wb {
 
@@ -30,9 +31,15 @@ struct ReportOptions {
   /// One row per (method, run) instead of the mean over each entry's runs; unset: as the
   /// experiment's `report.by_run` (from its newest stored definition).
   std::optional<bool> by_run;
+  /// Scene catalogue whose RowRelation entries mark the rows that are not fair contests
+  /// ("(=truth)", "(def)", "(=ref)", with a note below the table; CSV: a `relation` column);
+  /// no marks when null.
+  const SceneCatalog* scenes = nullptr;
 };
 
-/// Writes the comparison tables, one per (experiment, scene entry, scenario). Throws InputError
+/// Writes the comparison tables, one per (experiment, scene entry, scenario), each with the
+/// scene's truth and, where the scene has one, its reference (a row "reference", never mixed
+/// into a truth-based column). Throws InputError
 /// for an unknown format, metric or experiment.
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out);
 
