@@ -74,7 +74,12 @@ class Method {
   /// Method-specific preparation for n effectors.
   virtual void DoPrepare(Eigen::Index n) { (void)n; }
   /// Writes h_M (and certificates) into `out`, or sets a non-ok status. `p` is valid and
-  /// finite, with n == prepared size, and holds every input the capabilities name.
+  /// finite, with n == prepared size, and holds every input the capabilities name. h_M must
+  /// satisfy G h_M = G h; the framework derives h_I = h − h_M. A method whose own definition of
+  /// the internal wrench is not h − h_M (e.g. it counts applied moments as internal, which are
+  /// not in null(G)) keeps that h_M and also sets `out->has_own_disagreement` with own_F_I,
+  /// own_T_I (eq. 28 of its own internal wrench); the measures then report those as its F_I,
+  /// T_I, and eq. 28 of h − h_M as F_I_nullspace, T_I_nullspace.
   virtual void DoDecompose(const Problem& p, Decomposition* out) = 0;
 
  private:

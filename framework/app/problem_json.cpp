@@ -163,6 +163,10 @@ std::string FormatResultLine(const std::string& id_json, const std::string& meth
     out["internal"] = inr;
     out["F_I"] = Real(m.F_I);
     out["T_I"] = Real(m.T_I);
+    if (d.has_own_disagreement) {  // the method's own F_I, T_I above; eq. 28 of h − h_M here
+      out["F_I_nullspace"] = Real(m.F_I_nullspace);
+      out["T_I_nullspace"] = Real(m.T_I_nullspace);
+    }
     out["gamma"] = Real(m.gamma);
     out["cost"] = Real(m.cost_manipulation);
     out["plausibility_violation"] = Real(m.plausibility_violation);

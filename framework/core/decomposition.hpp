@@ -35,6 +35,15 @@ struct Decomposition {
   /// Method-specific extra outputs (e.g. virtual-linkage tensions); meaning in MethodInfo.
   Eigen::VectorXd auxiliary;
 
+  /// Disagreement the method defines itself, for a method whose own internal wrench is not in
+  /// null(G) (the virtual linkage counts every applied moment as internal): F_I and T_I of
+  /// Donner2018 eq. 28 on that internal wrench. When `has_own_disagreement`, the measures report
+  /// own_F_I, own_T_I as the method's F_I, T_I, and eq. 28 of h_I = h − h_M (which stays in
+  /// null(G)) as F_I_nullspace, T_I_nullspace. Cleared by Method::Decompose before DoDecompose.
+  bool has_own_disagreement = false;
+  double own_F_I = 0.0;  ///< [N], read only when has_own_disagreement
+  double own_T_I = 0.0;  ///< [N m], read only when has_own_disagreement
+
   /// Sizes h_M, h_I to 6 × n and reserves the message buffer. May allocate.
   void Resize(Eigen::Index n) {
     h_M.setZero(6, n);

@@ -42,6 +42,14 @@ Disagreement ComputeDisagreement(const Positions& r, const Wrenches& h_I) {
   return d;
 }
 
+Disagreement MethodDisagreement(const Positions& r, const Decomposition& d) {
+  if (!d.has_own_disagreement) return ComputeDisagreement(r, d.h_I);
+  Disagreement own;
+  own.F_I = d.own_F_I;
+  own.T_I = d.own_T_I;
+  return own;
+}
+
 double RelativeCost(double cost_manipulation, double cost_applied,
                     const MeasureSettings& settings) {
   if (!(cost_applied > settings.negligible_absolute)) return kNaN;
@@ -120,9 +128,11 @@ void LoadShares(const Positions& r, const Wrenches& h, const MeasureSettings& se
 
 void ComputeMeasures(const Problem& p, const Decomposition& d, const MeasureSettings& settings,
                      SampleMeasures* out) {
-  const Disagreement dis = ComputeDisagreement(p.r, d.h_I);
-  out->F_I = dis.F_I;
-  out->T_I = dis.T_I;
+  const Disagreement nullspace = ComputeDisagreement(p.r, d.h_I);
+  out->F_I_nullspace = nullspace.F_I;
+  out->T_I_nullspace = nullspace.T_I;
+  out->F_I = d.has_own_disagreement ? d.own_F_I : nullspace.F_I;
+  out->T_I = d.has_own_disagreement ? d.own_T_I : nullspace.T_I;
   out->cost_manipulation = Cost(p.r, d.h_M, settings.cost);
   out->cost_applied = Cost(p.r, p.h, settings.cost);
   out->gamma = RelativeCost(out->cost_manipulation, out->cost_applied, settings);

@@ -51,6 +51,10 @@ struct Disagreement {
 /// F_I and T_I of an internal wrench [Donner2018 eq. 28].
 Disagreement ComputeDisagreement(const Positions& r, const Wrenches& h_I);
 
+/// F_I and T_I a decomposition reports: the method's own (Decomposition::has_own_disagreement)
+/// when it defines them, else eq. 28 of d.h_I. What SampleMeasures::F_I, T_I hold.
+Disagreement MethodDisagreement(const Positions& r, const Decomposition& d);
+
 /// γ = 1 − J(h_M)/J(h) [Donner2018 eq. 29]; NaN where J(h) is negligible.
 double RelativeCost(double cost_manipulation, double cost_applied, const MeasureSettings& settings);
 
@@ -67,8 +71,10 @@ double PlausibilityViolation(const Positions& r, const Wrenches& h, const Wrench
 
 /// Everything SPEC §3 measures for one sample and one method.
 struct SampleMeasures {
-  double F_I = 0.0;                     ///< [Donner2018 eq. 28]
-  double T_I = 0.0;                     ///< [Donner2018 eq. 28]
+  double F_I = 0.0;                     ///< [Donner2018 eq. 28], see MethodDisagreement
+  double T_I = 0.0;                     ///< [Donner2018 eq. 28], see MethodDisagreement
+  double F_I_nullspace = 0.0;           ///< eq. 28 of h_I = h − h_M (= F_I unless own)
+  double T_I_nullspace = 0.0;           ///< eq. 28 of h_I = h − h_M (= T_I unless own)
   double cost_manipulation = 0.0;       ///< J(h_M) [Donner2018 eq. 17]
   double cost_applied = 0.0;            ///< J(h)
   double gamma = 0.0;                   ///< [Donner2018 eq. 29]

@@ -28,6 +28,10 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "F_I_max",
                                                  "T_I_mean",
                                                  "T_I_max",
+                                                 "F_I_nullspace_mean",
+                                                 "F_I_nullspace_max",
+                                                 "T_I_nullspace_mean",
+                                                 "T_I_nullspace_max",
                                                  "gamma_mean",
                                                  "cost_mean",
                                                  "F_I_truth_mean",
@@ -92,6 +96,10 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   T_sum_ += m.T_I;
   F_max_ = std::max(F_max_, m.F_I);
   T_max_ = std::max(T_max_, m.T_I);
+  F_null_sum_ += m.F_I_nullspace;
+  T_null_sum_ += m.T_I_nullspace;
+  F_null_max_ = std::max(F_null_max_, m.F_I_nullspace);
+  T_null_max_ = std::max(T_null_max_, m.T_I_nullspace);
   if (std::isfinite(m.gamma)) {
     gamma_sum_ += m.gamma;
     ++gamma_count_;
@@ -146,6 +154,11 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"F_I_max", ok_ > 0 ? F_max_ : kNaN},
       {"T_I_mean", T_sum_ / ok_or_nan},
       {"T_I_max", ok_ > 0 ? T_max_ : kNaN},
+      // eq. 28 of h − h_M; differs from F_I/T_I only for methods with their own disagreement.
+      {"F_I_nullspace_mean", F_null_sum_ / ok_or_nan},
+      {"F_I_nullspace_max", ok_ > 0 ? F_null_max_ : kNaN},
+      {"T_I_nullspace_mean", T_null_sum_ / ok_or_nan},
+      {"T_I_nullspace_max", ok_ > 0 ? T_null_max_ : kNaN},
       {"gamma_mean", Ratio(gamma_sum_, static_cast<double>(gamma_count_))},
       {"cost_mean", cost_sum_ / ok_or_nan},
       {"F_I_truth_mean", Ratio(F_truth_sum_, static_cast<double>(F_truth_count_))},

@@ -46,6 +46,7 @@ class CellAccumulator {
   MeasureSpec spec_;
   std::int64_t samples_ = 0, ok_ = 0, failed_ = 0, not_applicable_ = 0;
   double F_sum_ = 0, T_sum_ = 0, F_max_ = 0, T_max_ = 0;
+  double F_null_sum_ = 0, T_null_sum_ = 0, F_null_max_ = 0, T_null_max_ = 0;  // of h − h_M
   double gamma_sum_ = 0;
   std::int64_t gamma_count_ = 0;
   double cost_sum_ = 0;

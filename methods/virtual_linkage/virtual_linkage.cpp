@@ -61,8 +61,9 @@ MethodInfo VirtualLinkageMethod::StaticInfo() {
   info.display_name = "Virtual linkage (Williams & Khatib)";
   info.citation = "Williams & Khatib 1993; Donner2018 Sec. II-B, V-B";
   info.summary =
-      "minimum-norm forces-only manipulation part; internal = link tensions, all applied moments "
-      "and the forces compensating them";
+      "minimum-norm forces-only manipulation part; F_I from the link tensions, T_I from the "
+      "applied moments (Williams & Khatib's internal wrench); eq. 28 of h - h_M as "
+      "F_I_nullspace, T_I_nullspace";
   info.capabilities.allocation_free = false;  // dense least squares for the tensions
   info.invariance_note =
       "invariant under rotation and relabelling (tensions follow the pair order); discontinuous "
@@ -83,6 +84,7 @@ void VirtualLinkageMethod::DoPrepare(Eigen::Index n) {
   f_null_.setZero(3 * n);
   y_.setZero(gram ? 3 * n : 0);
   tension_.setZero(pairs);
+  tension_force_.setZero(3 * n);
   cod_ = gram ? Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(3 * n, 3 * n)
               : Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(3 * n, pairs);
   cod_.setThreshold(kRankTolerance);
@@ -201,6 +203,34 @@ void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
     }
     residual = reproduced.norm();
   }
+
+  // Williams & Khatib's internal wrench: forces f_τ,i = Σ_j τ_ij e_ij of the link tensions and
+  // the applied moments the locked spherical joints hold, t_i − t_M,i (all of t_i except the
+  // moments about null(K), which no force can produce and which are manipulation moments).
+  // F_I, T_I are eq. 28 of it [Donner2018 Sec. V-B: F_I = |axial force at the beam centre|,
+  // F_I = 0 in pure rotation, applied z torques internal].
+  tension_force_.setZero();
+  if (max_length > 0.0) {
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        tension_force_.segment<3>(3 * i) += tension_(k) * e;
+        tension_force_.segment<3>(3 * j) -= tension_(k) * e;
+      }
+    }
+  }
+  double own_f = 0.0;
+  double own_t = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vector3d f_tau = tension_force_.segment<3>(3 * i);
+    const Vector3d t_internal = p.h.col(i).tail<3>() - t_shared;
+    own_f += f_tau.norm();
+    own_t += (p.r.col(i).cross(f_tau) + t_internal).norm();  // t_o,I,i [Donner2018 eq. 4]
+  }
+  out->has_own_disagreement = true;
+  out->own_F_I = 0.5 * own_f;  // [Donner2018 eq. 28]
+  out->own_T_I = 0.5 * own_t;
 
   // Auxiliary output (order documented in StaticInfo).
   if (n == 2) {

@@ -50,11 +50,20 @@
 /// Auxiliary output (MethodInfo::auxiliary): n ≥ 3: tensions τ_ij in pair order (0,1), (0,2), …,
 /// (0,n−1), (1,2), …, (n−2,n−1), then ‖f_null − E τ‖ [N]; n = 2: [τ_01, twist, b_0 (3), b_1 (3)].
 ///
-/// Deviation: Donner2018 V-B describes VL's internal force as the link tension only ("internal
-/// force only occurs along the x-direction of the beam") while counting every applied moment as
-/// internal; that h_I is not in null(G) whenever Σ t_i ≠ 0. Here the forces that compensate the
-/// applied moments are internal too, so that G h_I = 0 (SPEC §1); the link tensions, which are
-/// what Donner2018 reads, are in `auxiliary`.
+/// Measures (the method's own F_I, T_I, Decomposition::has_own_disagreement): Williams & Khatib
+/// define the internal wrench as the link tensions' forces f_τ,i = Σ_j τ_ij e_ij (e_ij the unit
+/// vector from r_j to r_i) and the applied moments held by the locked spherical joints,
+/// t_i − t_M,i (every applied moment except the null(K) part shared in step 1, which is zero
+/// for non-collinear effectors). F_I and T_I are eq. 28 of that wrench:
+/// F_I = ½ Σ ‖f_τ,i‖, T_I = ½ Σ ‖r_i × f_τ,i + t_i − t_M,i‖. This reproduces Donner2018 Sec.
+/// V-B: for two effectors F_I = |τ| is the absolute axial force at the beam centre, so F_I = 0
+/// in pure rotation and F_I ≠ 0 for load shares α ≠ 0.5, and every applied z torque is
+/// internal (T_I = ½ Σ |t_iz| on the beam). That internal wrench is not in null(G) when
+/// Σ t_i ≠ 0, so h_M stays the forces-only distribution above (G h_M = G h) and h_I = h − h_M
+/// also holds the forces that compensate the applied moments (step 2); eq. 28 of that h_I is
+/// reported as F_I_nullspace, T_I_nullspace. Bending internal forces of collinear/coplanar
+/// effectors that no tension reproduces are not in F_I (the linkage has no element carrying
+/// them); their size is the last auxiliary entry.
 ///
 /// References: D. Williams, O. Khatib, "The virtual linkage: a model for internal forces in
 /// multi-grasp manipulation", Proc. IEEE ICRA 1993, pp. 1025–1030; Donner2018 (P. Donner,
@@ -89,6 +98,7 @@ class VirtualLinkageMethod final : public Method {
   Eigen::VectorXd y_;        // (E Eᵀ)⁺ f_null, then E τ − f_null (8 or more effectors)
   Eigen::VectorXd f_null_;   // (I − G_f† G_f) f, 3n
   Eigen::VectorXd tension_;  // τ
+  Eigen::VectorXd tension_force_;  // E τ, the link tensions' forces per effector, 3n
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;
 };
 

@@ -125,6 +125,30 @@ TEST(MeasuresTest, EnergySharesAndInternalFlow) {
   EXPECT_TRUE(std::isnan(m.energy_flow_internal));
 }
 
+// A method's own disagreement replaces eq. 28 of h_I in F_I, T_I; eq. 28 of h_I stays
+// available as the null-space reading. Fig. 2(1c): the G† split has F_I = 1 N by eq. 28.
+TEST(MeasuresTest, OwnDisagreementIsTheMethodsFiAndTi) {
+  const Problem p = DonnerFig2(2, 0);
+  Wrenches h_I = Wrenches::Zero(6, 2);
+  h_I(0, 0) = 1;
+  h_I(0, 1) = -1;
+  Decomposition d = WithInternal(p, h_I);
+  SampleMeasures m;
+  m.Resize(2);
+  ComputeMeasures(p, d, MeasureSettings{}, &m);
+  EXPECT_DOUBLE_EQ(m.F_I, 1.0);
+  EXPECT_DOUBLE_EQ(m.F_I_nullspace, 1.0);
+  d.has_own_disagreement = true;
+  d.own_F_I = 0.25;
+  d.own_T_I = 0.5;
+  ComputeMeasures(p, d, MeasureSettings{}, &m);
+  EXPECT_DOUBLE_EQ(m.F_I, 0.25);
+  EXPECT_DOUBLE_EQ(m.T_I, 0.5);
+  EXPECT_DOUBLE_EQ(m.F_I_nullspace, 1.0);
+  EXPECT_DOUBLE_EQ(m.T_I_nullspace, ComputeDisagreement(p.r, h_I).T_I);
+  EXPECT_DOUBLE_EQ(MethodDisagreement(p.r, d).F_I, 0.25);
+}
+
 TEST(MeasuresTest, PlausibilityViolation) {
   const Problem p = DonnerFig2(2, 0);
   Wrenches h_M = Wrenches::Zero(6, 2);

@@ -1,9 +1,9 @@
 /// \file
 /// The beam scene and the methods on it [Donner2018 Sec. V-B, Fig. 13]: `opt` (and `beam2d`)
 /// report the truth throughout; `pm` reports F_I ≠ 0 during rotation; `pinv` is zero only
-/// where m* = 1 during rotation and α = 0.5 during translation; `virtual_linkage`'s F_I during
-/// pure rotation is only the compensation of the applied moments; injected squeeze and opposing
-/// torques are recovered where their truth is defined.
+/// where m* = 1 during rotation and α = 0.5 during translation; `virtual_linkage`'s F_I is the
+/// axial force at the beam centre (0 in pure rotation) and its T_I the applied torques;
+/// injected squeeze and opposing torques are recovered where their truth is defined.
 
 #include <gtest/gtest.h>
 
@@ -132,31 +132,57 @@ TEST(BeamMethods, PinvZeroOnlyWhereAgentsUseGDagger) {
   EXPECT_GE(nonzero, 0.9 * window);
 }
 
-// Donner2018 Sec. V-B: "according to the virtual linkage model, internal force only occurs
-// along the x-direction of the beam. Thus, F_I = 0 during pure rotation." Our virtual_linkage
-// counts every applied moment as internal and, to keep G h_I = 0, adds the minimum-norm
-// transverse forces that compensate them: f_I,iy = ±(t_1z + t_2z)/(2L) for effectors at ∓L.
-// G_M^+ with J_i* = I makes the agents apply t_iz = (J_o*⁻¹ t_o)_z ≠ 0 during rotation, so
-// VL's F_I during pure rotation is |t_1z + t_2z|/(2L) (≈ 0.03 N here), not a reading artefact;
-// its axial part (the link tension, the paper's F_I) is zero. Deviation from the paper's
-// figure, asserted as what is true: F_I − |t_1z + t_2z|/(2L) is at most the axial reading
-// mismatch ½|f_1x − f_2x| (≤ 1e-4 of the scale, see BeamScene.TruthZeroWithoutDisagreement).
-TEST(BeamMethods, VirtualLinkageForceDuringPureRotationIsMomentCompensation) {
+// Donner2018 Sec. V-B on VL: "internal force only occurs along the x-direction of the beam.
+// Thus, F_I = 0 during pure rotation. However, the virtual linkage model essentially computes
+// the axial force in the center of the beam and assigns its absolute value to F_I, which
+// results in F_I ≠ 0 for load distributions α^d_fx,i ≠ 0.5", and it "interprets any applied
+// torque along z as internal torque". With the effectors at ∓L on the beam's x-axis:
+// - F_I = |τ| = ½ |f_1x − f_2x| on every sample (an identity of the method: round-off only);
+// - pure rotation: the agents apply equal x-forces (α = 0.5), so F_I is the readings' axial
+//   mismatch, below the scene's tolerance kBeamTolerance of the wrench scale (the paper's 0);
+// - α^d = 0.8 plateau ([0.7 T, 0.75 T], pure translation, f_o along the beam): f_1x = 0.8 f_ox,
+//   so F_I = 0.3 |f_ox|, asserted at half of that where |f_ox| ≥ 0.1 N (as in the load-share
+//   test below);
+// - T_I = ½ Σ ‖t_i‖ on every sample (the tensions act along the beam: no moment about the CoM),
+//   non-zero in rotation, where G_M^+ with J_i* = I makes the agents apply t_iz = (J_o*⁻¹ t_o)_z.
+// The null-space reading (eq. 28 of h − h_M, F_I_nullspace) adds the minimum-norm transverse
+// forces f_I,iy = ±(t_1z + t_2z)/(2L) that compensate the applied moments, so in pure rotation
+// it is |t_1z + t_2z|/(2L) (≈ 0.03 N here) up to the same axial mismatch.
+TEST(BeamMethods, VirtualLinkageFollowsDonnerSecVB) {
   WB_SKIP_UNLESS_METHOD("virtual_linkage");
-  const auto d = RunMethod("virtual_linkage", Paper());
-  double max_compensation = 0.0;
-  for (std::size_t k = 0; k < d.size(); ++k) {
-    const Sample& s = Paper()[k];
-    if (!InPureRotation(s.time_s)) continue;
+  std::unique_ptr<Method> vl = CreateMethod(BuiltinMethods(), "virtual_linkage", {});
+  Decomposition d;
+  double max_rotation_T = 0.0, max_compensation = 0.0;
+  int plateau = 0;
+  for (const Sample& s : Paper()) {
     const Problem& p = s.problem;
-    const double L = 0.5 * (p.r(0, 1) - p.r(0, 0));
-    const double compensation = std::abs(p.h(5, 0) + p.h(5, 1)) / (2.0 * L);
+    ASSERT_EQ(vl->Decompose(p, &d), Status::kOk) << d.message;
+    const double scale = std::max(1.0, WrenchMagnitude(p));
+    const Disagreement own = MethodDisagreement(p.r, d);
+    const Disagreement nullspace = ComputeDisagreement(p.r, d.h_I);
     const double axial = 0.5 * std::abs(p.h(0, 0) - p.h(0, 1));
-    max_compensation = std::max(max_compensation, compensation);
-    EXPECT_NEAR(d[k].F_I, compensation, axial + 1e-4 * std::max(1.0, WrenchMagnitude(p)))
+    EXPECT_NEAR(own.F_I, axial, 1e-9 * scale) << "t = " << s.time_s;
+    EXPECT_NEAR(own.T_I, 0.5 * (p.h.col(0).tail<3>().norm() + p.h.col(1).tail<3>().norm()),
+                1e-9 * scale)
         << "t = " << s.time_s;
+    if (InPureRotation(s.time_s)) {
+      EXPECT_LE(own.F_I, kBeamTolerance * scale) << "t = " << s.time_s;
+      max_rotation_T = std::max(max_rotation_T, own.T_I);
+      const double L = 0.5 * (p.r(0, 1) - p.r(0, 0));
+      const double compensation = std::abs(p.h(5, 0) + p.h(5, 1)) / (2.0 * L);
+      max_compensation = std::max(max_compensation, compensation);
+      EXPECT_NEAR(nullspace.F_I, compensation, axial + 1e-9 * scale) << "t = " << s.time_s;
+    }
+    const double f_ox = p.h(0, 0) + p.h(0, 1);
+    if (s.time_s >= 0.7 * kT && s.time_s <= 0.75 * kT && std::abs(f_ox) >= 0.1) {
+      ++plateau;
+      EXPECT_GT(own.F_I, 0.15 * std::abs(f_ox)) << "t = " << s.time_s;
+    }
   }
-  EXPECT_GT(max_compensation, 1e-3);  // the effect is real, not round-off
+  // The effects are real, not round-off: 1e-3 is 10× the scene's tolerance.
+  EXPECT_GT(max_rotation_T, 1e-3);
+  EXPECT_GT(max_compensation, 1e-3);
+  EXPECT_GT(plateau, 0);
 }
 
 // Donner2018 Sec. V-B-2: the load share α^d_fx,1 acts along the redundant beam axis, so

@@ -22,7 +22,7 @@ std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sam
     d.status = Status::kOk;
     const Status st = m->Decompose(s.problem, &d);
     EXPECT_EQ(st, Status::kOk) << id << " at t = " << s.time_s << ": " << d.message;
-    out.push_back(ComputeDisagreement(s.problem.r, d.h_I));
+    out.push_back(MethodDisagreement(s.problem.r, d));
   }
   return out;
 }

@@ -11,7 +11,8 @@
 
 namespace wb::testing {
 
-/// F_I, T_I that method `id` reports on each sample; a non-ok status is a test failure.
+/// F_I, T_I that method `id` reports on each sample (MethodDisagreement: its own where it
+/// defines them); a non-ok status is a test failure.
 std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sample>& samples,
                                     const ParamValues& params = {});
 

@@ -83,7 +83,8 @@ TEST(WalkerMethods, TurningPseudoinversesReportFalseDisagreement) {
 TEST(WalkerMethods, TurningVirtualLinkageReportsFalseDisagreement) {
   WB_SKIP_UNLESS_METHOD("virtual_linkage");
   const auto d = RunMethod("virtual_linkage", Turning());
-  // VL counts every applied pure torque as internal: T_I ≈ |t_2| (tens of N m).
+  // VL counts every applied moment as internal: T_I ≈ ½ |t_2| (up to ~30 N m), and the human's
+  // lone push as the link's axial force: F_I = ½ |f_1x| (up to ~6 N).
   EXPECT_GT(MeanOf(d, false) + MeanOf(d, true), 1.0);
 }
 

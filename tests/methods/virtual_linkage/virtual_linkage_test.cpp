@@ -46,10 +46,11 @@ Problem BeamWrench(double m_star, const Vector3d& f_o, double t_oz, double alpha
 }
 
 // Donner2018 V-B: "according to the virtual linkage model, internal force only occurs along the
-// x-direction of the beam. Thus F_I = 0 during pure rotation." The link tension is zero and no
-// internal force is axial; the only internal forces are the transverse ones that compensate the
-// applied z-torques (see the Deviation note in the header), of magnitude |Σ t_iz| / l each.
-TEST(VirtualLinkage, BeamPureRotationHasNoLinkTension) {
+// x-direction of the beam. Thus F_I = 0 during pure rotation." The link tension is zero, so the
+// method's F_I (eq. 28 of the tensions' forces) is zero. Its h_I = h − h_M also holds the
+// transverse forces that compensate the applied z-torques (G h_I = 0), of magnitude
+// |Σ t_iz| / l each: eq. 28 of that is the F_I_nullspace reading, |Σ t_iz| / 2 for l = 2.
+TEST(VirtualLinkage, BeamPureRotationHasZeroInternalForce) {
   for (double m_star : {1.0, 2.0, 4.0}) {
     for (double tau : {-3.0, 0.7, 2.5}) {
       SCOPED_TRACE("m* " + std::to_string(m_star) + " tau " + std::to_string(tau));
@@ -59,9 +60,12 @@ TEST(VirtualLinkage, BeamPureRotationHasNoLinkTension) {
       EXPECT_TRUE(d.message.empty()) << d.message;
       ASSERT_EQ(d.auxiliary.size(), 8);
       EXPECT_NEAR(d.auxiliary(0), 0.0, kTol);  // tension
+      ASSERT_TRUE(d.has_own_disagreement);
+      EXPECT_NEAR(MethodDisagreement(p.r, d).F_I, 0.0, kTol);
       EXPECT_NEAR(d.h_I(0, 0), 0.0, kTol);
       EXPECT_NEAR(d.h_I(0, 1), 0.0, kTol);
       const double sum_tz = p.h(5, 0) + p.h(5, 1);
+      EXPECT_GT(std::abs(sum_tz), 0.1);  // the applied torques are there, so the two differ
       EXPECT_NEAR(ComputeDisagreement(p.r, d.h_I).F_I, std::abs(sum_tz) / 2.0, kTol);
       EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
     }
@@ -69,7 +73,9 @@ TEST(VirtualLinkage, BeamPureRotationHasNoLinkTension) {
 }
 
 // Donner2018 V-B: VL "assumes that rotation around the z-axis should be caused by forces instead
-// of torques and interprets any applied torque along z as internal torque."
+// of torques and interprets any applied torque along z as internal torque": t_M = 0, t_I = t,
+// and the method's T_I (eq. 28) is ½ Σ |t_iz| (the tensions act along the beam, through the
+// effectors, so they add no moment about the CoM).
 TEST(VirtualLinkage, AnyAppliedZTorqueIsInternal) {
   std::mt19937_64 rng(kSeed);
   std::normal_distribution<double> unit(0.0, 1.0);
@@ -87,22 +93,25 @@ TEST(VirtualLinkage, AnyAppliedZTorqueIsInternal) {
     // The bending moments reported for the one link are exactly the applied z-torques.
     EXPECT_NEAR(d.auxiliary(4), p.h(5, 0), kTol);
     EXPECT_NEAR(d.auxiliary(7), p.h(5, 1), kTol);
+    const Disagreement own = MethodDisagreement(p.r, d);
+    EXPECT_NEAR(own.T_I, 0.5 * (std::abs(p.h(5, 0)) + std::abs(p.h(5, 1))), kTol);
+    EXPECT_NEAR(own.F_I, 0.5 * std::abs(p.h(0, 0) - p.h(0, 1)), kTol);  // |axial at the centre|
     EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
   }
 }
 
 // Donner2018 V-B: VL "computes the axial force in the center of the beam and assigns its absolute
 // value to F_I, which results in F_I ≠ 0 for load distributions α ≠ 0.5". For the uniform beam
-// the axial force at the centre is N = f_1x − ½ m_o a_x = (f_1x − f_2x)/2; with pure translation
-// F_I (eq. 28) = |N|, and in every phase the link tension is −N (compression when the agents
-// squeeze). Example: α = 0.75 of f_o = 4 N: f_1x = 3, f_2x = 1, N = 1 N, τ = −1 N.
+// the axial force at the centre is N = f_1x − ½ m_o a_x = (f_1x − f_2x)/2, the link tension is
+// −N (compression when the agents squeeze), and F_I = |N| in every phase, with or without
+// rotation. Example: α = 0.75 of f_o = 4 N: f_1x = 3, f_2x = 1, N = 1 N, τ = −1 N.
 TEST(VirtualLinkage, BeamUnequalLoadShareGivesAxialForceAtCentre) {
   {
     const Problem p = BeamWrench(1.0, Vector3d(4, 0, 0), 0.0, 0.75);
     ASSERT_NEAR(p.h(0, 0), 3.0, 1e-12);
     const Decomposition d = RunVl(p);
     EXPECT_NEAR(d.auxiliary(0), -1.0, kTol);
-    EXPECT_NEAR(ComputeDisagreement(p.r, d.h_I).F_I, 1.0, kTol);
+    EXPECT_NEAR(MethodDisagreement(p.r, d).F_I, 1.0, kTol);
   }
   for (double alpha : {0.0, 0.2, 0.5, 0.75, 1.0}) {
     for (double m_star : {1.0, 3.0}) {
@@ -114,13 +123,33 @@ TEST(VirtualLinkage, BeamUnequalLoadShareGivesAxialForceAtCentre) {
         ASSERT_EQ(d.status, Status::kOk);
         const double axial_centre = (p.h(0, 0) - p.h(0, 1)) / 2.0;
         EXPECT_NEAR(d.auxiliary(0), -axial_centre, kTol);
-        if (tau == 0.0) {
-          EXPECT_NEAR(ComputeDisagreement(p.r, d.h_I).F_I, std::abs(axial_centre), kTol);
+        const Disagreement own = MethodDisagreement(p.r, d);
+        EXPECT_NEAR(own.F_I, std::abs(axial_centre), kTol);
+        EXPECT_NEAR(own.T_I, 0.5 * (std::abs(p.h(5, 0)) + std::abs(p.h(5, 1))), kTol);
+        if (alpha != 0.5) {
+          EXPECT_GT(own.F_I, 0.1);
+        }
+        if (tau == 0.0) {  // no applied moments: the two readings agree
+          EXPECT_NEAR(ComputeDisagreement(p.r, d.h_I).F_I, own.F_I, kTol);
         }
         EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
       }
     }
   }
+}
+
+// The method's own measures are reset by every Decompose: n = 1 (nothing internal) after a beam
+// with applied moments reports eq. 28 of h_I again.
+TEST(VirtualLinkage, OwnDisagreementIsClearedByTheNextDecompose) {
+  VirtualLinkageMethod method{VirtualLinkageMethod::Params{}};
+  Decomposition d;
+  ASSERT_EQ(method.Decompose(BeamWrench(2.0, Vector3d::Zero(), 1.0, 0.5), &d), Status::kOk);
+  EXPECT_TRUE(d.has_own_disagreement);
+  const Problem single = testing::MakeProblem({Vector3d(0.1, 0, 0)}, {Vector3d(1, 2, 0)},
+                                              {Vector3d(0, 0, 0.5)});
+  ASSERT_EQ(method.Decompose(single, &d), Status::kOk);
+  EXPECT_FALSE(d.has_own_disagreement);
+  EXPECT_EQ(MethodDisagreement(single.r, d).T_I, 0.0);
 }
 
 // One link with moments: axial moment shared, twist ½(t_0 − t_1)·e, bending = perpendicular parts.
@@ -136,6 +165,9 @@ TEST(VirtualLinkage, TwoEffectorsTwistAndBending) {
   EXPECT_NEAR(d.auxiliary(3), 0.5, kTol);  // b_0 = (0, 0.5, 0)
   EXPECT_NEAR(d.auxiliary(7), 0.3, kTol);  // b_1 = (0, 0, 0.3)
   // The perpendicular moments sum to (0, 0.5, 0.3), produced by transverse forces ±(0.15, −0.25)/…
+  // Own T_I: the joints hold t_i − t_M,i = (0.6, 0.5, 0) and (−0.6, 0, 0.3), no tension.
+  EXPECT_NEAR(d.own_F_I, 0.0, kTol);
+  EXPECT_NEAR(d.own_T_I, 0.5 * (std::hypot(0.6, 0.5) + std::hypot(0.6, 0.3)), kTol);
   EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
 }
 
@@ -157,6 +189,7 @@ TEST(VirtualLinkage, TriangleSqueezeIsEqualCompression) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(d.auxiliary(k), -F / std::sqrt(3.0), kTol);
   EXPECT_NEAR(d.auxiliary(3), 0.0, kTol);
   EXPECT_NEAR(d.h_M.cwiseAbs().maxCoeff(), 0.0, kTol);
+  EXPECT_NEAR(d.own_F_I, 1.5 * F, kTol);  // ½ Σ ‖f_i‖: the tensions carry every squeeze force
 }
 
 /// Rebuilds f_I from the construction: tensions along links + moment-compensating forces.
@@ -179,6 +212,14 @@ void ExpectTensionsReproduceNullSpaceForces(const Problem& p, const Decompositio
   const Wrenches f_comp = -d_comp.h_M;  // forces compensating the applied moments
   const Eigen::MatrixXd rebuilt = tension_forces.topRows<3>() + f_comp.topRows<3>();
   EXPECT_LT((rebuilt - d.h_I.topRows<3>()).cwiseAbs().maxCoeff(), 1e-9);
+  // The method's own F_I, T_I are eq. 28 of Williams & Khatib's internal wrench: the tensions'
+  // forces and the applied moments (non-collinear effectors: no moment is manipulation).
+  Wrenches own = tension_forces;
+  own.bottomRows<3>() = p.h.bottomRows<3>();
+  const Disagreement expected = ComputeDisagreement(p.r, own);
+  ASSERT_TRUE(d.has_own_disagreement);
+  EXPECT_NEAR(d.own_F_I, expected.F_I, 1e-9);
+  EXPECT_NEAR(d.own_T_I, expected.T_I, 1e-9);
 }
 
 // n = 4 non-coplanar: 6 links = 3n − 6, unique tensions reproduce f_null exactly. n = 5, 6: more
