@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "framework/catalog.hpp"
 #include "tests/support/allocation_counter.hpp"
@@ -131,23 +132,78 @@ TEST_P(ConformanceTest, RotationOfObjectFrame) {
   }
 }
 
+/// Heap allocations (malloc and operator new, see allocation_counter.hpp) of one Decompose of
+/// `p` after Prepare and a first Decompose into the same output; -1 when that one is not ok
+/// (failure paths may allocate a message). With `eigen_check`, Eigen's own debug check is armed
+/// as well (it aborts on an allocation in builds without NDEBUG).
+long long DecomposeAllocations(Method& method, const Problem& p, bool eigen_check) {
+  Decomposition d;
+  d.Resize(p.n());
+  method.Prepare(p.n());
+  if (method.Decompose(p, &d) != Status::kOk) return -1;
+  if (eigen_check) Eigen::internal::set_is_malloc_allowed(false);
+  testing::AllocationScope scope;
+  method.Decompose(p, &d);
+  const std::size_t allocations = scope.count();
+  if (eigen_check) Eigen::internal::set_is_malloc_allowed(true);
+  return static_cast<long long>(allocations);
+}
+
 TEST_P(ConformanceTest, NoHeapUseInDecompose) {
   auto method = Make();
   if (!method->info().capabilities.allocation_free) {
     GTEST_SKIP() << GetParam() << " does not claim to be allocation-free";
   }
   for (const auto& [name, p] : Problems()) {
-    Decomposition d;
-    d.Resize(p.n());
-    method->Prepare(p.n());
-    if (method->Decompose(p, &d) != Status::kOk) continue;  // failure paths may allocate a message
-    Eigen::internal::set_is_malloc_allowed(false);
-    testing::AllocationScope scope;
-    method->Decompose(p, &d);
-    const std::size_t allocations = scope.count();
-    Eigen::internal::set_is_malloc_allowed(true);
-    EXPECT_EQ(allocations, 0u) << GetParam() << " on " << name;
+    const long long allocations = DecomposeAllocations(*method, p, true);
+    if (allocations < 0) continue;
+    EXPECT_EQ(allocations, 0) << GetParam() << " on " << name;
   }
+}
+
+/// h_M = h through an Eigen temporary that is freed and re-acquired on every call (std::malloc
+/// inside Eigen, no operator new): what the check above must catch in every build type.
+class EigenAllocatingMethod final : public Method {
+ public:
+  EigenAllocatingMethod() : Method(MethodInfo{}) {}
+
+ protected:
+  void DoDecompose(const Problem& p, Decomposition* out) override {
+    scratch_.resize(0, 0);
+    scratch_ = p.h;
+    out->h_M = scratch_;
+  }
+
+ private:
+  Eigen::MatrixXd scratch_;
+};
+
+/// A method that allocates only once, in a std::vector (operator new).
+class VectorAllocatingMethod final : public Method {
+ public:
+  VectorAllocatingMethod() : Method(MethodInfo{}) {}
+
+ protected:
+  void DoDecompose(const Problem& p, Decomposition* out) override {
+    scratch_ = std::vector<double>(p.h.data(), p.h.data() + p.h.size());
+    out->h_M = Eigen::Map<const Wrenches>(scratch_.data(), 6, p.n());
+  }
+
+ private:
+  std::vector<double> scratch_;
+};
+
+// The no-heap-use check sees Eigen's heap use (std::malloc) and operator new in Release builds,
+// where Eigen::internal::set_is_malloc_allowed is compiled out.
+TEST(NoHeapUseCheck, SeesEigenAndOperatorNewAllocations) {
+  const Problem p = testing::DonnerFig2(2, 0);
+  EigenAllocatingMethod eigen_allocating;
+  EXPECT_GE(DecomposeAllocations(eigen_allocating, p, false), 1);
+  VectorAllocatingMethod vector_allocating;
+  EXPECT_GE(DecomposeAllocations(vector_allocating, p, false), 1);
+  // And a method that does not allocate counts zero (the counter is not always positive).
+  std::unique_ptr<Method> pinv = CreateMethod(BuiltinMethods(), "pinv", {});
+  EXPECT_EQ(DecomposeAllocations(*pinv, p, false), 0);
 }
 
 TEST_P(ConformanceTest, RejectsNonFiniteInput) {

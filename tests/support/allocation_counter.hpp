@@ -1,13 +1,16 @@
 #pragma once
 /// \file
-/// A counting global operator new for "no heap use in Decompose" checks (ARCHITECTURE.md
-/// "Tests"). Linking this file replaces operator new/delete in the test binary.
+/// A heap-allocation counter for "no heap use in Decompose" checks (ARCHITECTURE.md "Tests").
+/// It counts at the C allocator, so Eigen's std::malloc is seen as well as operator new, in
+/// Release and sanitizer builds alike: linking this file interposes malloc and its siblings (or,
+/// under AddressSanitizer, installs the sanitizer's allocation hook) in the test binary.
 
 #include <cstddef>
 
 namespace wb::testing {
 
-/// Number of operator-new calls since program start.
+/// Number of heap allocations (malloc, calloc, realloc, aligned allocations, operator new)
+/// since program start.
 std::size_t AllocationCount();
 
 /// Counts allocations made while alive.
