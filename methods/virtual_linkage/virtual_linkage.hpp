@@ -93,11 +93,11 @@ class VirtualLinkageMethod final : public Method {
   void DoDecompose(const Problem& p, Decomposition* out) override;
 
  private:
-  Eigen::MatrixXd links_;    // E, 3n × n(n−1)/2 (fewer than 8 effectors)
-  Eigen::MatrixXd gram_;     // E Eᵀ, 3n × 3n (8 or more effectors)
-  Eigen::VectorXd y_;        // (E Eᵀ)⁺ f_null, then E τ − f_null (8 or more effectors)
-  Eigen::VectorXd f_null_;   // (I − G_f† G_f) f, 3n
-  Eigen::VectorXd tension_;  // τ
+  Eigen::MatrixXd links_;          // E, 3n × n(n−1)/2 (fewer than 8 effectors)
+  Eigen::MatrixXd gram_;           // E Eᵀ, 3n × 3n (8 or more effectors)
+  Eigen::VectorXd y_;              // (E Eᵀ)⁺ f_null, then E τ − f_null (8 or more effectors)
+  Eigen::VectorXd f_null_;         // (I − G_f† G_f) f, 3n
+  Eigen::VectorXd tension_;        // τ
   Eigen::VectorXd tension_force_;  // E τ, the link tensions' forces per effector, 3n
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod_;
 };

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 
 #include "tests/scenes/method_util.hpp"
@@ -83,14 +84,39 @@ TEST(BeamMethods, OptMatchesTruth) {
   ExpectOptMatches(Disagreeing(), "squeeze 3 N + opposing torques 2 N m");
 }
 
-TEST(BeamScene, InjectedTruthDefinedAlmostEverywhere) {
-  // The truth is undefined only where the opposing torques meet opposite-sign y-forces (see
-  // beam_scene.hpp); without torque injection it is defined on every sample.
+// The truth is undefined only where the injected opposing torques ([0.6 T, T]) meet
+// opposite-sign y-forces (neither case (i) nor (ii) of beam_scene.hpp) whose torque l · min(|f_1y|,
+// |f_2y|) could be traded against them by more than 5e-5 of the largest applied wrench norm (see
+// beam_scene.hpp). Without torque injection it is defined on every sample. With the default
+// trajectory the beam ends aligned with its motion, so in [0.6 T, T] the y-forces are residuals and
+// that trade stays below the threshold: the truth is defined on every sample of the injected run
+// too. Both the premise (the trade bound per sample) and the conclusion (no undefined sample) are
+// asserted.
+TEST(BeamScene, InjectedTruthDefinedEverywhere) {
   for (const Sample& s : Paper()) EXPECT_FALSE(std::isnan(s.F_I_truth)) << s.time_s;
   int undefined = 0;
-  for (const Sample& s : Disagreeing()) undefined += std::isnan(s.F_I_truth) ? 1 : 0;
-  std::printf("injected run: truth undefined on %d of %zu samples\n", undefined,
-              Disagreeing().size());
+  double worst_trade = 0.0;
+  for (const Sample& s : Disagreeing()) {
+    undefined += std::isnan(s.F_I_truth) ? 1 : 0;
+    const Problem& p = s.problem;
+    // Case (i): the y-forces share a sign. Case (ii): the torque contributions (r_i × f_i)_z and
+    // t_iz all share the sign of t_oz. Either fixes the truth; only "neither" can be undefined.
+    if (p.h(1, 0) * p.h(1, 1) >= 0.0) continue;
+    const double c[4] = {p.r.col(0).cross(p.h.col(0).head<3>()).z(),
+                         p.r.col(1).cross(p.h.col(1).head<3>()).z(), p.h(5, 0), p.h(5, 1)};
+    const double t_oz = c[0] + c[1] + c[2] + c[3];
+    if (std::all_of(std::begin(c), std::end(c), [&](double x) { return x * t_oz >= 0.0; })) {
+      continue;
+    }
+    const double l = (p.r.col(1) - p.r.col(0)).norm();
+    const double largest = std::max(p.h.col(0).norm(), p.h.col(1).norm());
+    const double trade = l * std::min(std::abs(p.h(1, 0)), std::abs(p.h(1, 1))) / largest;
+    worst_trade = std::max(worst_trade, trade);
+    EXPECT_LE(trade, 5e-5) << "t = " << s.time_s;
+  }
+  std::printf("injected run: truth undefined on %d of %zu samples, worst trade %.3g\n", undefined,
+              Disagreeing().size(), worst_trade);
+  EXPECT_EQ(undefined, 0);
 }
 
 TEST(BeamMethods, Beam2dZeroThroughout) {

@@ -47,8 +47,17 @@ TEST(CooperativeArmsMethods, InertiaWeightedReproducesEq11) {
   }
 }
 
-// What opt reports (Donner2018 Def. 1) on the G*_1 run, printed; a solver failure is reported
-// with the instance.
+// What opt reports (Donner2018 Def. 1) on the G*_1 run. Def. 1 and eq. 11 part ways, so there
+// is no truth to compare with; what holds for any answer of opt, checked with the measures'
+// own functions, not the solver's certificates:
+// - every sample solves (a failure is reported with the instance);
+// - h_M is plausible: its distance outside the balls (19)–(21) is at most 1e-6 of the largest
+//   applied force or torque (opt accepts relative residuals of 1e-10 with the ipm, 1e-11 with
+//   Ipopt; 1e-6 is far above either and far below any physical violation);
+// - F_I ≤ ½ Σ ‖f_i‖: f_I,i = f_i − f_M,i lies in the same ball of diameter [0, f_i] as f_M,i
+//   (the ball is symmetric about f_i/2), so ‖f_I,i‖ ≤ ‖f_i‖ — up to the same 1e-6;
+// - J(h_M) ≤ J(h), to 1e-6 relative (opt's gap tolerance is 1e-13 of J, Ipopt's 1e-11): h_M = h is
+//   feasible, so the optimum cannot cost more.
 TEST(CooperativeArmsMethods, OptReport) {
   WB_SKIP_UNLESS_METHOD("opt");
   auto scene = MakeScene("cooperative_arms", {{"scenario", "g1"}, {"duration_s", "0.2"}});
@@ -56,18 +65,30 @@ TEST(CooperativeArmsMethods, OptReport) {
   std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), "opt", {});
   Decomposition d;
   double mx = 0.0;
+  int failed = 0;
   for (const Sample& s : v) {
-    const Status st = m->Decompose(s.problem, &d);
+    const Problem& p = s.problem;
+    const Status st = m->Decompose(p, &d);
     if (st != Status::kOk) {
+      ++failed;
       ADD_FAILURE() << "opt " << StatusName(st) << " at t = " << s.time_s << " (" << d.message
                     << "); r =\n"
-                    << s.problem.r << "\nh =\n"
-                    << s.problem.h.transpose();
+                    << p.r << "\nh =\n"
+                    << p.h.transpose();
       continue;
     }
-    mx = std::max(mx, ComputeDisagreement(s.problem.r, d.h_I).F_I);
+    const double scale = std::max(1.0, p.h.cwiseAbs().maxCoeff());
+    const double F_I = ComputeDisagreement(p.r, d.h_I).F_I;
+    mx = std::max(mx, F_I);
+    EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), 1e-6 * scale) << "t = " << s.time_s;
+    EXPECT_LE(F_I, 0.5 * p.h.topRows<3>().colwise().norm().sum() + 1e-6 * scale)
+        << "t = " << s.time_s;
+    const CostWeights weights;  // opt's defaults
+    EXPECT_LE(Cost(p.r, d.h_M, weights), Cost(p.r, p.h, weights) * (1.0 + 1e-6))
+        << "t = " << s.time_s;
   }
-  std::printf("opt on G*_1: max F_I %.3g N\n", mx);
+  EXPECT_EQ(failed, 0);
+  std::printf("opt on G*_1: max F_I %.3g N over %zu samples\n", mx, v.size());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "tests/scenes/scene_test_util.hpp"
 
@@ -47,14 +48,30 @@ TEST(CooperativeArmsScene, RigidGraspAndDeterminism) {
   const auto sa = RecordAll(*a), sb = RecordAll(*a);
   ASSERT_EQ(sa.size(), sb.size());
   for (std::size_t k = 0; k < sa.size(); ++k) ASSERT_EQ(sa[k].problem.h, sb[k].problem.h);
-  // The sensed wrenches carry the plate: their resultant balances its weight and inertia,
-  // so it is within a few newtons of m_o g = 4.9 N (tracking accelerations are < 1 m/s²).
-  for (const Sample& s : sa) {
-    double fz = 0.0;
-    for (int i = 0; i < 4; ++i) fz += s.problem.h.col(i).head<3>().norm();
-    EXPECT_GT(fz, 1.0);
-    EXPECT_LT(fz, 50.0);
+  // The sensed wrenches carry the plate: only they and gravity act on it, so by Newton
+  // ‖Σ f_i‖ = m_o ‖a_o − g‖ (a norm, so the sensors' frame {o} and the world frame of the
+  // velocities agree). a_o is the mean acceleration over the sample period, (v_k − v_{k−1})/Δt,
+  // while the readings are instantaneous: they differ by at most the change of the mean between
+  // neighbouring periods, m_o max(‖a_k − a_{k−1}‖, ‖a_{k+1} − a_k‖). The constraint solver's
+  // drift correction adds up to 5e-3 N (see CooperativeArmsMethods.InertiaWeightedReproducesEq11).
+  constexpr double kPlateMass = 0.5;  // plate_mass_kg default
+  const Vector3d g(0.0, 0.0, -9.81);
+  std::vector<Vector3d> acc(sa.size(), Vector3d::Zero());
+  for (std::size_t k = 1; k < sa.size(); ++k) {
+    const double dt = sa[k].time_s - sa[k - 1].time_s;
+    acc[k] = (sa[k].problem.linear_velocity - sa[k - 1].problem.linear_velocity) / dt;
   }
+  double worst = 0.0;
+  for (std::size_t k = 2; k + 1 < sa.size(); ++k) {
+    Vector3d resultant = Vector3d::Zero();
+    for (int i = 0; i < 4; ++i) resultant += sa[k].problem.h.col(i).head<3>();
+    const double expected = kPlateMass * (acc[k] - g).norm();
+    const double tol =
+        kPlateMass * std::max((acc[k] - acc[k - 1]).norm(), (acc[k + 1] - acc[k]).norm()) + 5e-3;
+    worst = std::max(worst, std::abs(resultant.norm() - expected));
+    EXPECT_NEAR(resultant.norm(), expected, tol) << "t = " << sa[k].time_s;
+  }
+  std::printf("max | ||sum f_i|| - m_o ||a_o - g|| | = %.3g N\n", worst);
   EXPECT_THROW(MakeScene("cooperative_arms", {{"effector_mass_kg", "[1, 2]"}}), InputError);
 }
 

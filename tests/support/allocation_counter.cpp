@@ -33,15 +33,16 @@ std::size_t AllocationCount() { return g_allocations.load(std::memory_order_rela
 
 #if defined(WB_ALLOCATION_COUNTER_ASAN)
 
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace {
 void MallocHook(const volatile void*, std::size_t) { Count(); }
 void FreeHook(const volatile void*) {}
 // Installed during static initialisation, before any test runs.
-[[maybe_unused]] const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(MallocHook, FreeHook);
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(MallocHook, FreeHook);
 }  // namespace
 
 // operator new goes through the sanitizer's own operator new (counted by the hook).

@@ -145,8 +145,8 @@ TEST(VirtualLinkage, OwnDisagreementIsClearedByTheNextDecompose) {
   Decomposition d;
   ASSERT_EQ(method.Decompose(BeamWrench(2.0, Vector3d::Zero(), 1.0, 0.5), &d), Status::kOk);
   EXPECT_TRUE(d.has_own_disagreement);
-  const Problem single = testing::MakeProblem({Vector3d(0.1, 0, 0)}, {Vector3d(1, 2, 0)},
-                                              {Vector3d(0, 0, 0.5)});
+  const Problem single =
+      testing::MakeProblem({Vector3d(0.1, 0, 0)}, {Vector3d(1, 2, 0)}, {Vector3d(0, 0, 0.5)});
   ASSERT_EQ(method.Decompose(single, &d), Status::kOk);
   EXPECT_FALSE(d.has_own_disagreement);
   EXPECT_EQ(MethodDisagreement(single.r, d).T_I, 0.0);
