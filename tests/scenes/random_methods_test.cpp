@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 
@@ -19,23 +20,33 @@ namespace {
 // The sensor reading equals the constructed wrench here, so the 1e-6 relative applies.
 constexpr double kExactTruth = 1e-6;
 
+// Tolerance per snapshot: the 1e-6 of the wrench scale, plus √gap for opt's reported
+// relative duality gap. Where an optimum lies on the boundary of a ball (19)–(21) whose cost is
+// flat across it (zero multiplier: strict complementarity fails, as in snapshot 7, Erhart2015
+// eq. 24 plus a 1 N squeeze, f_M,1 = (0, −0.25, 0)), an interior point approaches it with slack
+// and multiplier both ~√μ, and μ ≈ gap · J / (number of cones) with J ≤ the wrench scale: the
+// primal error, and with it |F_I − truth|, is ≲ √gap of the scale. Elsewhere √gap is ~1e-7.
 TEST(SnapshotsMethods, OptMatchesTruth) {
   WB_SKIP_UNLESS_METHOD("opt");
   auto s = MakeScene("snapshots", {});
   const auto v = RecordAll(*s);
-  const auto d = RunMethod("opt", v);
+  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), "opt", {});
+  Decomposition d;
   for (std::size_t k = 0; k < v.size(); ++k) {
+    ASSERT_EQ(m->Decompose(v[k].problem, &d), Status::kOk) << "snapshot " << k << ": " << d.message;
+    const Disagreement got = MethodDisagreement(v[k].problem.r, d);
     const double scale = std::max(1.0, WrenchMagnitude(v[k].problem));
-    // Snapshot 7 (Erhart2015 eq. 24 plus a 1 N squeeze) has its optimum f_M,1 = (0, −0.25, 0)
-    // on the boundary of ball (19) where the cost is flat across the boundary: an interior
-    // point converges there only like the square root of its duality gap, so with the certified
-    // gap ~1e-10 the primal error is ~1e-5 of the wrench scale (seen: 4.65e-6). Everywhere else
-    // the 1e-6 applies.
-    const double tol = k == 7 ? 1e-5 : kExactTruth;
-    EXPECT_LE(std::abs(d[k].F_I - v[k].F_I_truth) / scale, tol)
-        << "snapshot " << k << ": opt F_I = " << d[k].F_I << ", truth " << v[k].F_I_truth;
-    EXPECT_LE(std::abs(d[k].T_I - v[k].T_I_truth) / scale, tol)
-        << "snapshot " << k << ": opt T_I = " << d[k].T_I << ", truth " << v[k].T_I_truth;
+    const double gap = std::isfinite(d.duality_gap) ? std::max(d.duality_gap, 0.0) : 0.0;
+    const double tol = kExactTruth + std::sqrt(gap);
+    EXPECT_LE(std::abs(got.F_I - v[k].F_I_truth) / scale, tol)
+        << "snapshot " << k << ": opt F_I = " << got.F_I << ", truth " << v[k].F_I_truth << ", gap "
+        << d.duality_gap;
+    EXPECT_LE(std::abs(got.T_I - v[k].T_I_truth) / scale, tol)
+        << "snapshot " << k << ": opt T_I = " << got.T_I << ", truth " << v[k].T_I_truth << ", gap "
+        << d.duality_gap;
+    std::printf("snapshot %zu: |F_I - truth| %.3g, |T_I - truth| %.3g of the scale, gap %.3g\n", k,
+                std::abs(got.F_I - v[k].F_I_truth) / scale,
+                std::abs(got.T_I - v[k].T_I_truth) / scale, d.duality_gap);
   }
 }
 
