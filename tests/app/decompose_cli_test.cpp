@@ -150,4 +150,25 @@ TEST(DecomposeCliTest, VersionAndList) {
   EXPECT_NE(all.find("Erhart2015 eq. 11-14"), std::string::npos);
 }
 
+// virtual_linkage reports its own F_I, T_I [Donner2018 Sec. V-B] and eq. 28 of h − h_M as
+// F_I_nullspace, T_I_nullspace. A beam in pure rotation (r = ∓1 m, f = ±(0, 0.5, 0) N,
+// t_z = 0.2 N m each): no link tension, so F_I = 0; both torques are internal, T_I = 0.2 N m;
+// h_M = ∓(0, 0.7, 0) N carries t_o = 1.4 N m by forces alone, so h − h_M holds ±(0, 0.2, 0) N
+// (compensating Σ t_z = 0.4 N m over the 2 m lever): F_I_nullspace = 0.2 N.
+TEST(DecomposeCliTest, VirtualLinkageReportsOwnAndNullSpaceDisagreement) {
+  const std::string input =
+      R"({"id": 1, "effectors": [{"position": [-1, 0, 0], "force": [0, -0.5, 0], "torque": [0, 0, 0.2]}, {"position": [1, 0, 0], "force": [0, 0.5, 0], "torque": [0, 0, 0.2]}]})"
+      "\n";
+  const Result vl = RunBench("decompose --method virtual_linkage --input -", input);
+  ASSERT_EQ(vl.exit_code, 0) << vl.stderr_text;
+  ASSERT_EQ(vl.lines.size(), 1u);
+  const json line = json::parse(vl.lines[0]);
+  EXPECT_NEAR(line["F_I"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(line["T_I"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(line["F_I_nullspace"].get<double>(), 0.2, 1e-12);
+  const Result pinv = RunBench("decompose --method pinv --input -", input);
+  ASSERT_EQ(pinv.lines.size(), 1u);
+  EXPECT_FALSE(json::parse(pinv.lines[0]).contains("F_I_nullspace"));  // = F_I there
+}
+
 }  // namespace
