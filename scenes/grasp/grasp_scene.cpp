@@ -22,7 +22,52 @@ namespace {
 constexpr double kG = 9.81;
 constexpr double kDeg = 3.141592653589793 / 180.0;
 
+/// Unit radial directions m_i of the contacts in {o}, one column per finger.
+Eigen::Matrix3Xd RadialDirections(const GraspScene::Params& p) {
+  const bool symmetric = p.scenario == "symmetric";
+  const int n = symmetric ? p.fingers : 3;
+  Eigen::Matrix3Xd radial(3, n);
+  for (int i = 0; i < n; ++i) {
+    const double angle =
+        symmetric ? 360.0 * kDeg * i / n : std::array<double, 3>{0.0, 100.0, 230.0}[i] * kDeg;
+    radial.col(i) = Vector3d(std::cos(angle), std::sin(angle), 0);
+  }
+  return radial;
+}
+
+/// Minimum-norm change δ of the load weights with Σ δ_i = 0 and Σ δ_i b_i = d (b_i the
+/// horizontal columns of `b`), i.e. δ = Cᵀ (C Cᵀ)⁻¹ [0; d] with C = [1ᵀ; b].
+Eigen::VectorXd BalancedChange(const Eigen::Matrix2Xd& b, const Eigen::Vector2d& d) {
+  Eigen::MatrixXd C(3, b.cols());
+  C.row(0).setOnes();
+  C.bottomRows(2) = b;
+  const Eigen::Vector3d rhs(0.0, d.x(), d.y());
+  return C.transpose() * (C * C.transpose()).ldlt().solve(rhs);
+}
+
 }  // namespace
+
+Eigen::VectorXd GraspScene::NominalWeights(const Params& p) {
+  const Eigen::Matrix3Xd radial = RadialDirections(p);
+  const Eigen::Index n = radial.cols();
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(n, 1.0 / static_cast<double>(n));
+  if (p.load_rule == "weighted") {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double angle = std::atan2(radial(1, i), radial(0, i));
+      w(i) = (1.0 + p.weight_contrast * std::cos(2.0 * angle)) / static_cast<double>(n);
+    }
+  } else if (p.load_rule == "leader") {
+    // Finger 0 carries leader_share; the others the remainder, as close to equal as the
+    // moment balance Σ w_i m_i = 0 allows (minimum-norm change of the equal split).
+    const Eigen::Index k = n - 1;
+    const double rest = (1.0 - p.leader_share) / static_cast<double>(k);
+    Eigen::Matrix2Xd b = radial.block(0, 1, 2, k);
+    const Eigen::Vector2d d = -p.leader_share * radial.col(0).head<2>() - rest * b.rowwise().sum();
+    w(0) = p.leader_share;
+    w.tail(k) = Eigen::VectorXd::Constant(k, rest) + BalancedChange(b, d);
+  }
+  return w;
+}
 
 void GraspScene::Params::Visit(ParamVisitor& v) {
   v.Choice("scenario", &scenario,
@@ -50,6 +95,23 @@ void GraspScene::Params::Visit(ParamVisitor& v) {
   v.Real("lift_m", &lift_m, "lift height over [0.1 T, 0.5 T]", "m", -10.0, 10.0);
   v.Real("turn_rad", &turn_rad, "turn about the vertical axis over [0.4 T, 0.9 T] (symmetric)",
          "rad", -3.0, 3.0);
+  v.Choice("load_rule", &load_rule,
+           "how the fingers share the object wrench: min_norm: equal shares (symmetric; the "
+           "forces-only minimum-norm split), asymmetric: G_f^T (G_f G_f^T)^-1 h_o; weighted: "
+           "shares (1 + weight_contrast cos 2 theta_i)/n; leader: finger 0 carries leader_share, "
+           "the others the rest balanced about the axis (weighted, leader: symmetric, >= 4 "
+           "fingers)",
+           "min_norm|weighted|leader");
+  v.Real("weight_contrast", &weight_contrast,
+         "weighted: contrast kappa of the shares (1 + kappa cos 2 theta_i)/n of the load", "", 0.0,
+         1.0);
+  v.Real("leader_share", &leader_share,
+         "leader: fraction of the load carried by finger 0 (the others' shares must stay >= 0)",
+         "", 0.0, 1.0);
+  v.Choice("sensor", &sensor,
+           "contact: Bullet contact impulses / dt at the mean contact point; command: the "
+           "commanded finger forces at the nominal contacts (ideal sensors, same motion)",
+           "contact|command");
 }
 
 SceneInfo GraspScene::StaticInfo() {
@@ -85,6 +147,23 @@ GraspScene::GraspScene(const Params& params) : Scene(StaticInfo()), params_(para
   if (params_.contact_height_m >= params_.object_half_height_m) {
     issues.Add("contact_height_m", "must be below the top of the cylinder");
   }
+  if (params_.load_rule != "min_norm") {
+    // Three contacts at one height fix the vertical shares by the moment balance alone.
+    if (params_.scenario != "symmetric" || params_.fingers < 4) {
+      issues.Add("load_rule",
+                 "'" + params_.load_rule +
+                     "' needs scenario = symmetric with fingers >= 4: on three contacts the "
+                     "moment balance fixes every finger's share",
+                 "fingers = 4");
+    } else {
+      const Eigen::VectorXd w = NominalWeights(params_);
+      if (w.minCoeff() < 0.0) {
+        issues.Add(params_.load_rule == "leader" ? "leader_share" : "weight_contrast",
+                   "gives a finger a negative share of the load (a pull)",
+                   params_.load_rule == "leader" ? "a smaller leader_share" : "weight_contrast < 1");
+      }
+    }
+  }
   issues.ThrowIfAny();
 }
 
@@ -96,13 +175,11 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
   const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
   const bool symmetric = p.scenario == "symmetric";
   const int n = symmetric ? p.fingers : 3;
-  // Unit radial directions m_i of the contacts in {o}, one column per finger.
-  Eigen::Matrix3Xd radial(3, n);
-  for (int i = 0; i < n; ++i) {
-    const double angle =
-        symmetric ? 360.0 * kDeg * i / n : std::array<double, 3>{0.0, 100.0, 230.0}[i] * kDeg;
-    radial.col(i) = Vector3d(std::cos(angle), std::sin(angle), 0);
-  }
+  const Eigen::Matrix3Xd radial = RadialDirections(p);
+  const Eigen::VectorXd weights = NominalWeights(p);
+  // The helix construction (symmetric layout) or the least-squares split (asymmetric).
+  const bool helix = symmetric;
+  const bool ideal_sensor = p.sensor == "command";
 
   bullet::WorldSettings ws;
   ws.dt_s = dt;
@@ -158,8 +235,16 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
   prob.commanded_acceleration.setZero(6, n);
   prob.has_twist = true;
   const double kp = 400.0, kd = 40.0;  // object pose PD [1/s², 1/s]
+  // Nominal contacts in {o}: r_i = R m_i + z_c e_z; t_i = e_z × m_i.
+  Positions r_o(3, n);
+  Eigen::Matrix3Xd tangent(3, n);
+  for (int i = 0; i < n; ++i) {
+    r_o.col(i) = R0 * radial.col(i) + Vector3d(0, 0, p.contact_height_m);
+    tangent.col(i) = Vector3d::UnitZ().cross(radial.col(i));
+  }
 
   std::int64_t delivered = 0;
+  Eigen::Matrix3Xd f_cmd_w(3, n), accel_free_w(3, n);
   for (std::int64_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const bullet::BodyState st = bullet::ReadState(*object);
@@ -168,79 +253,117 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
     const Profile lift = SmoothStep(t, 0.1 * T, 0.4 * T, p.lift_m);
     const Profile yaw = SmoothStep(t, 0.4 * T, 0.5 * T, symmetric ? p.turn_rad : 0.0);
     const Vector3d pd = p0 + Vector3d(0, 0, lift.value);
-    const Vector3d a_cmd = Vector3d(0, 0, lift.accel) + kp * (pd - st.position_m) +
-                           kd * (Vector3d(0, 0, lift.rate) - v_w);
+    Vector3d a_cmd = Vector3d(0, 0, lift.accel) + kp * (pd - st.position_m) +
+                     kd * (Vector3d(0, 0, lift.rate) - v_w);
     const Matrix3d Rd = Eigen::AngleAxisd(yaw.value, Vector3d::UnitZ()).toRotationMatrix();
     const Matrix3d E = R * Rd.transpose() - Rd * R.transpose();
     const Vector3d e_R(0.5 * E(2, 1), 0.5 * E(0, 2), 0.5 * E(1, 0));
     const Vector3d alpha_cmd =
         Vector3d(0, 0, yaw.accel) - kp * e_R + kd * (Vector3d(0, 0, yaw.rate) - w_w);
     const Matrix3d J_w = R * J_o.asDiagonal() * R.transpose();
-    Vector6d h_o;  // world axes
-    h_o << m_o * (a_cmd + Vector3d(0, 0, kG)), J_w * alpha_cmd + w_w.cross(J_w * w_w);
+    const Vector3d torque_w = J_w * alpha_cmd + w_w.cross(J_w * w_w);
 
-    // Forces-only minimum-norm split over the nominal contacts, plus the grip.
-    Positions r_w(3, n);
-    for (int i = 0; i < n; ++i) {
-      r_w.col(i) = R * (R0 * radial.col(i) + Vector3d(0, 0, p.contact_height_m));
-    }
-    Eigen::MatrixXd Gf(6, 3 * n);
-    for (int i = 0; i < n; ++i) {
-      Gf.block<3, 3>(0, 3 * i).setIdentity();
-      Gf.block<3, 3>(3, 3 * i) = Skew(r_w.col(i));
-    }
-    const Eigen::VectorXd f_M = Gf.transpose() * (Gf * Gf.transpose()).ldlt().solve(h_o);
-    for (int i = 0; i < n; ++i) {
-      const Vector3d a_i = a_cmd + alpha_cmd.cross(r_w.col(i)) + w_w.cross(w_w.cross(r_w.col(i)));
-      const Vector3d f_cmd = f_M.segment<3>(3 * i) - grip(i) * (R * radial.col(i));
-      // The finger pushes f_cmd on the object and carries its own inertia and weight.
-      finger[i]->applyCentralForce(bullet::ToBt(f_cmd + m_f * (a_i + Vector3d(0, 0, kG))));
-      if ((k + 1) % every == 0) {
-        prob.commanded_acceleration.col(i) << R.transpose() * a_i, R.transpose() * alpha_cmd;
+    Eigen::Matrix3Xd share_o(3, n);  // manipulation shares f_M,i in {o}
+    double min_share = 0.0, cos_phi = 1.0;
+    if (helix) {
+      // Shares a_i u_i along the helix directions u_i = cos φ e_z + sin φ t_i with
+      // A cos φ = F_z, A R sin φ = T_z (object frame) and a_i = A (w_i + δ_i), δ realising the
+      // horizontal torque; the horizontal force is not realisable by such shares.
+      const Vector3d force_o = R.transpose() * (m_o * (a_cmd + Vector3d(0, 0, kG)));
+      const Vector3d torque_o = R.transpose() * torque_w;
+      const double A = std::hypot(force_o.z(), torque_o.z() / R0);
+      const double phi = std::atan2(torque_o.z() / R0, force_o.z());
+      cos_phi = std::cos(phi);
+      Eigen::Matrix2Xd b(2, n);  // Σ a_i b_i = −T_h
+      for (int i = 0; i < n; ++i) {
+        b.col(i) = (R0 * cos_phi * tangent.col(i) +
+                    p.contact_height_m * std::sin(phi) * radial.col(i))
+                       .head<2>();
       }
+      const Eigen::VectorXd a =
+          A * (weights + BalancedChange(b, -torque_o.head<2>() / std::max(A, 1e-300)));
+      min_share = a.minCoeff();
+      for (int i = 0; i < n; ++i) {
+        share_o.col(i) = a(i) * (cos_phi * Vector3d::UnitZ() + std::sin(phi) * tangent.col(i));
+      }
+      // The object's acceleration is the one the shares realise (no horizontal feedback).
+      a_cmd = R * share_o.rowwise().sum() / m_o - Vector3d(0, 0, kG);
+    } else {
+      // Forces-only minimum-norm split f_M = G_fᵀ (G_f G_fᵀ)⁻¹ h_o.
+      Vector6d h_o;
+      h_o << R.transpose() * (m_o * (a_cmd + Vector3d(0, 0, kG))), R.transpose() * torque_w;
+      Eigen::MatrixXd Gf(6, 3 * n);
+      for (int i = 0; i < n; ++i) {
+        Gf.block<3, 3>(0, 3 * i).setIdentity();
+        Gf.block<3, 3>(3, 3 * i) = Skew(r_o.col(i));
+      }
+      const Eigen::VectorXd f_M = Gf.transpose() * (Gf * Gf.transpose()).ldlt().solve(h_o);
+      for (int i = 0; i < n; ++i) share_o.col(i) = f_M.segment<3>(3 * i);
+    }
+    for (int i = 0; i < n; ++i) {
+      const Vector3d r_w = R * r_o.col(i);
+      const Vector3d a_i = a_cmd + alpha_cmd.cross(r_w) + w_w.cross(w_w.cross(r_w));
+      f_cmd_w.col(i) = R * (share_o.col(i) - grip(i) * radial.col(i));
+      // The finger pushes f_cmd on the object and carries its own inertia and weight; free of
+      // the contact it would accelerate at a_i + f_cmd / m_f.
+      finger[i]->applyCentralForce(
+          bullet::ToBt(f_cmd_w.col(i) + m_f * (a_i + Vector3d(0, 0, kG))));
+      accel_free_w.col(i) = a_i + f_cmd_w.col(i) / m_f;
     }
 
     world.Step();
     if ((k + 1) % every != 0) continue;
 
-    // Contact sensors: impulses ÷ dt on the object, at the mean contact point.
     const bullet::BodyState after = bullet::ReadState(*object);
+    // The sample frame {o}: after the step for contact readings, at the command for ideal ones.
+    const Matrix3d R_s = ideal_sensor ? R : after.rotation;
     prob.h.setZero();
-    btDispatcher* dispatcher = world.world().getDispatcher();
-    for (int i = 0; i < n; ++i) {
-      Vector3d f = Vector3d::Zero(), c = Vector3d::Zero();
-      int points = 0;
-      for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
-        const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(m);
-        const bool object_a = man->getBody0() == object && man->getBody1() == finger[i];
-        const bool object_b = man->getBody1() == object && man->getBody0() == finger[i];
-        if (!object_a && !object_b) continue;
-        for (int j = 0; j < man->getNumContacts(); ++j) {
-          const btManifoldPoint& pt = man->getContactPoint(j);
-          const Vector3d imp =
-              bullet::ToEigen(pt.m_normalWorldOnB * pt.getAppliedImpulse() +
-                              pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                              pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2);
-          f += (object_a ? 1.0 : -1.0) * imp / dt;  // impulse on body A is +
-          c += bullet::ToEigen(object_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
-          ++points;
+    if (ideal_sensor) {
+      prob.r = r_o;
+      prob.h.topRows<3>() = R.transpose() * f_cmd_w;
+    } else {
+      // Contact sensors: impulses ÷ dt on the object, at the mean contact point.
+      btDispatcher* dispatcher = world.world().getDispatcher();
+      for (int i = 0; i < n; ++i) {
+        Vector3d f = Vector3d::Zero(), c = Vector3d::Zero();
+        int points = 0;
+        for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+          const btPersistentManifold* man = dispatcher->getManifoldByIndexInternal(m);
+          const bool object_a = man->getBody0() == object && man->getBody1() == finger[i];
+          const bool object_b = man->getBody1() == object && man->getBody0() == finger[i];
+          if (!object_a && !object_b) continue;
+          for (int j = 0; j < man->getNumContacts(); ++j) {
+            const btManifoldPoint& pt = man->getContactPoint(j);
+            const Vector3d imp =
+                bullet::ToEigen(pt.m_normalWorldOnB * pt.getAppliedImpulse() +
+                                pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                                pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2);
+            f += (object_a ? 1.0 : -1.0) * imp / dt;  // impulse on body A is +
+            c += bullet::ToEigen(object_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+            ++points;
+          }
         }
+        prob.r.col(i) = points > 0
+                            ? Vector3d(after.rotation.transpose() * (c / points - after.position_m))
+                            : Vector3d(r_o.col(i));
+        prob.h.col(i).head<3>() = after.rotation.transpose() * f;
       }
-      const Vector3d r_i =
-          points > 0 ? Vector3d(after.rotation.transpose() * (c / points - after.position_m))
-                     : Vector3d(R0 * radial.col(i) + Vector3d(0, 0, p.contact_height_m));
-      prob.r.col(i) = r_i;
-      prob.h.col(i).head<3>() = after.rotation.transpose() * f;
     }
-    prob.linear_velocity = after.linear_velocity;
-    prob.angular_velocity = after.angular_velocity;
+    for (int i = 0; i < n; ++i) {
+      prob.commanded_acceleration.col(i) << R_s.transpose() * accel_free_w.col(i),
+          R_s.transpose() * alpha_cmd;
+    }
+    prob.linear_velocity = ideal_sensor ? st.linear_velocity : after.linear_velocity;
+    prob.angular_velocity = ideal_sensor ? st.angular_velocity : after.angular_velocity;
     sample.time_s = static_cast<double>(k + 1) * dt;
-    if (symmetric) {
+    // The grip is the plausible internal part when the shares are helix shares a_i u_i with
+    // a_i ≥ 0 and cos φ > 0 (see the header); otherwise no exact truth.
+    if (helix && min_share >= 0.0 && cos_phi > 0.0) {
       sample.h_I_truth.setZero(6, n);
       for (int i = 0; i < n; ++i) {
         sample.h_I_truth.col(i).head<3>() = -grip(i) * radial.col(i);
       }
-      SetTruthFromInternal(&sample);  // F_I = ½ Σ g_i = n grip_N / 2 [Donner2018 eq. 28]
+      SetTruthFromInternal(&sample);  // F_I = ½ Σ g_i [Donner2018 eq. 28]
     } else {
       sample.h_I_truth.resize(6, 0);
       sample.F_I_truth = sample.T_I_truth = std::numeric_limits<double>::quiet_NaN();

@@ -43,6 +43,7 @@
 /// asymmetric layout has no exact truth here. The readings deviate from the command by the
 /// fingers' inertia residuals and the contact solver; the tests bound that deviation.
 
+#include <Eigen/Core>
 #include <string>
 
 #include "framework/scene.hpp"
@@ -69,6 +70,10 @@ class GraspScene final : public Scene {
     double contact_height_m = 0.01;      ///< contacts above the CoM plane [m]
     double lift_m = 0.05;                ///< lift height [m]
     double turn_rad = 0.5;               ///< turn about the vertical axis (symmetric) [rad]
+    std::string load_rule = "min_norm";  ///< load distribution: min_norm, weighted, leader
+    double weight_contrast = 0.5;        ///< weighted: κ of the shares (1 + κ cos 2θ_i)/n
+    double leader_share = 0.35;          ///< leader: share β of finger 0
+    std::string sensor = "contact";      ///< readings: contact impulses or commanded forces
 
     /// Lists the fields.
     void Visit(ParamVisitor& v);
@@ -76,6 +81,9 @@ class GraspScene final : public Scene {
 
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
+  /// The rule's nominal load weights w_i (Σ w_i = 1; symmetric: Σ w_i m_i = 0), one per
+  /// finger, for valid parameters.
+  static Eigen::VectorXd NominalWeights(const Params& params);
   /// Validates the parameters (throws InputError).
   explicit GraspScene(const Params& params);
 
