@@ -235,6 +235,7 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
   prob.commanded_acceleration.setZero(6, n);
   prob.has_twist = true;
   const double kp = 400.0, kd = 40.0;  // object pose PD [1/s², 1/s]
+  const double kp_h = 16.0, kd_h = 8.0;  // horizontal position through the lean (helix) [1/s², 1/s]
   // Nominal contacts in {o}: r_i = R m_i + z_c e_z; t_i = e_z × m_i.
   Positions r_o(3, n);
   Eigen::Matrix3Xd tangent(3, n);
@@ -255,7 +256,14 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
     const Vector3d pd = p0 + Vector3d(0, 0, lift.value);
     Vector3d a_cmd = Vector3d(0, 0, lift.accel) + kp * (pd - st.position_m) +
                      kd * (Vector3d(0, 0, lift.rate) - v_w);
-    const Matrix3d Rd = Eigen::AngleAxisd(yaw.value, Vector3d::UnitZ()).toRotationMatrix();
+    Matrix3d Rd = Eigen::AngleAxisd(yaw.value, Vector3d::UnitZ()).toRotationMatrix();
+    if (helix) {
+      // Shares along the object's axis push sideways only when the axis leans: the horizontal
+      // position is held by leaning the desired axis toward a_h (a slower outer loop).
+      const Vector3d a_h = kp_h * (pd - st.position_m) - kd_h * v_w;
+      const Vector3d axis = Vector3d(a_h.x(), a_h.y(), kG + lift.accel).normalized();
+      Rd = Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), axis).toRotationMatrix() * Rd;
+    }
     const Matrix3d E = R * Rd.transpose() - Rd * R.transpose();
     const Vector3d e_R(0.5 * E(2, 1), 0.5 * E(0, 2), 0.5 * E(1, 0));
     const Vector3d alpha_cmd =
