@@ -120,9 +120,13 @@ SceneInfo GraspScene::StaticInfo() {
   info.display_name = "Three-finger grasp";
   info.citation = "SPEC §5; Donner2018 Sec. III-B (three-fingered grasp)";
   info.summary =
-      "A cylinder held by three frictional point-contact fingers, lifted (and turned) under "
-      "gravity; sensors are Bullet contact impulses";
-  info.truth = "the commanded grip g_i n_i (normals through the axis), F_I = 1/2 sum g_i";
+      "A cylinder held by n frictional point-contact fingers, lifted (and turned) under "
+      "gravity, the load shared by a chosen rule; sensors are Bullet contact impulses (or the "
+      "commanded forces)";
+  info.truth =
+      "symmetric, every load_rule: the commanded grip g_i n_i (normals through the axis), "
+      "F_I = 1/2 sum g_i, proven to be the plausible decomposition [Donner2018 Problem 1] of the "
+      "commanded finger forces (helix shares a_i u_i plus the grip); asymmetric: none (NaN)";
   info.scenarios = {"symmetric", "asymmetric"};
   info.time_series = true;
   return info;
