@@ -116,10 +116,13 @@ TEST(GraspScene, TruthIsThePlausibleDecompositionOfTheCommand) {
         EXPECT_EQ(s.h_I_truth.col(i).tail<3>().norm(), 0.0);
         sum_f += f_I;
         sum_t += r.cross(f_I);
-        // (19) ‖f_M‖² ≤ fᵀ f_M, (20) ‖r × f_M‖² ≤ (r × f)ᵀ (r × f_M).
-        worst_plaus = std::max(worst_plaus, f_M.squaredNorm() - f.dot(f_M));
+        // (19) ‖f_M‖² ≤ fᵀ f_M, (20) ‖r × f_M‖² ≤ (r × f)ᵀ (r × f_M), each relative to the
+        // square of its applied vector (the scale of the rounding in both sides).
         worst_plaus =
-            std::max(worst_plaus, r.cross(f_M).squaredNorm() - r.cross(f).dot(r.cross(f_M)));
+            std::max(worst_plaus, (f_M.squaredNorm() - f.dot(f_M)) / f.squaredNorm());
+        worst_plaus = std::max(worst_plaus, (r.cross(f_M).squaredNorm() -
+                                             r.cross(f).dot(r.cross(f_M))) /
+                                                r.cross(f).squaredNorm());
         A.block<3, 3>(3 * i, 0).setIdentity();
         A.block<3, 3>(3 * i, 3) = -Skew(r);
         zero[static_cast<std::size_t>(i)] = f_M.norm() <= tol;
@@ -148,11 +151,12 @@ TEST(GraspScene, TruthIsThePlausibleDecompositionOfTheCommand) {
       }
       // Dual bound λ·F + μ·T equals the cost of the truth's split.
       worst_gap = std::max(worst_gap, std::abs(lm.dot(Gh) - cost) / scale);
-      EXPECT_LE(worst_plaus, tol) << rc.rule << " at t = " << s.time_s;
+      EXPECT_LE(worst_plaus, 1e-9) << rc.rule << " at t = " << s.time_s;
       EXPECT_LE(worst_balance, tol) << rc.rule << " at t = " << s.time_s;
     }
     std::printf(
-        "%s, n = %d: %d of %zu samples with truth; max plausibility excess %.2g, |G h_I| %.2g, "
+        "%s, n = %d: %d of %zu samples with truth; max relative plausibility excess %.2g, |G h_I| "
+        "%.2g N, "
         "certificate misfit %.2g, relative duality gap %.2g\n",
         rc.rule, rc.fingers, with_truth, v.size(), worst_plaus, worst_balance, worst_fit,
         worst_gap);
