@@ -96,7 +96,7 @@ void GraspScene::Params::Visit(ParamVisitor& v) {
   v.Real("turn_rad", &turn_rad, "turn about the vertical axis over [0.4 T, 0.9 T] (symmetric)",
          "rad", -3.0, 3.0);
   v.Choice("load_rule", &load_rule,
-           "how the fingers share the object wrench: min_norm: equal shares (symmetric; the "
+           "how the fingers share the object wrench: min_norm: symmetric: equal shares (the "
            "forces-only minimum-norm split), asymmetric: G_f^T (G_f G_f^T)^-1 h_o; weighted: "
            "shares (1 + weight_contrast cos 2 theta_i)/n; leader: finger 0 carries leader_share, "
            "the others the rest balanced about the axis (weighted, leader: symmetric, >= 4 "

@@ -22,10 +22,20 @@ namespace wb::testing {
 namespace {
 
 TEST(GraspScene, HoldsLiftsAndTurns) {
-  const std::pair<const char*, int> runs[] = {
-      {"symmetric", 3}, {"asymmetric", 3}, {"symmetric", 4}, {"symmetric", 6}};
-  for (const auto& [scenario, n] : runs) {
-    auto scene = MakeScene("grasp", {{"scenario", scenario}, {"fingers", std::to_string(n)}});
+  struct Run {
+    const char* scenario;
+    int n;
+    const char* rule;
+    double mass_kg;
+  };
+  const Run runs[] = {{"symmetric", 3, "min_norm", 0.3}, {"asymmetric", 3, "min_norm", 0.3},
+                      {"symmetric", 4, "min_norm", 0.3}, {"symmetric", 6, "min_norm", 0.3},
+                      {"symmetric", 4, "weighted", 1.0}, {"symmetric", 6, "leader", 1.0}};
+  for (const auto& [scenario, n, rule, mass_kg] : runs) {
+    auto scene = MakeScene("grasp", {{"scenario", scenario},
+                                     {"fingers", std::to_string(n)},
+                                     {"load_rule", rule},
+                                     {"object_mass_kg", std::to_string(mass_kg)}});
     const auto v = RecordAll(*scene);
     ASSERT_EQ(v.size(), 200u);
     ASSERT_EQ(v.front().problem.n(), n);
@@ -44,8 +54,9 @@ TEST(GraspScene, HoldsLiftsAndTurns) {
         }
       }
     }
-    std::printf("%s, n = %d: max |contact z - z_c| %.3g m, max |normal reading - grip| %.3g N\n",
-                scenario, n, max_slip, max_grip_err);
+    std::printf(
+        "%s, n = %d, %s: max |contact z - z_c| %.3g m, max |normal reading - grip| %.3g N\n",
+        scenario, n, rule, max_slip, max_grip_err);
     // No slip: the contacts stay within 1 mm of the commanded height (measured ~1e-4 m).
     EXPECT_LT(max_slip, 1e-3) << scenario;
     // The readings carry the grip: a coarse physics check that a contact's normal reading
@@ -57,7 +68,7 @@ TEST(GraspScene, HoldsLiftsAndTurns) {
     // Lifted: the final vertical speed is ~0 and the weight is carried: Σ f_z ≈ m_o g.
     double fz = 0.0;
     for (int i = 0; i < n; ++i) fz += v.back().problem.h.col(i).head<3>().z();
-    EXPECT_NEAR(fz, 0.3 * 9.81, 0.05 * 0.3 * 9.81) << scenario;
+    EXPECT_NEAR(fz, mass_kg * 9.81, 0.05 * mass_kg * 9.81) << scenario << " " << rule;
     if (std::string(scenario) == "symmetric") {
       EXPECT_NEAR(v.back().F_I_truth, 0.5 * n * 5.0, 1e-9);  // ½ Σ g_i, g_i = 5 N
     } else {
