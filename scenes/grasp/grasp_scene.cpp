@@ -106,8 +106,8 @@ void GraspScene::Params::Visit(ParamVisitor& v) {
          "weighted: contrast kappa of the shares (1 + kappa cos 2 theta_i)/n of the load", "", 0.0,
          1.0);
   v.Real("leader_share", &leader_share,
-         "leader: fraction of the load carried by finger 0 (the others' shares must stay >= 0)",
-         "", 0.0, 1.0);
+         "leader: fraction of the load carried by finger 0 (the others' shares must stay >= 0)", "",
+         0.0, 1.0);
   v.Choice("sensor", &sensor,
            "contact: Bullet contact impulses / dt at the mean contact point; command: the "
            "commanded finger forces at the nominal contacts (ideal sensors, same motion)",
@@ -162,9 +162,10 @@ GraspScene::GraspScene(const Params& params) : Scene(StaticInfo()), params_(para
     } else {
       const Eigen::VectorXd w = NominalWeights(params_);
       if (w.minCoeff() < 0.0) {
-        issues.Add(params_.load_rule == "leader" ? "leader_share" : "weight_contrast",
-                   "gives a finger a negative share of the load (a pull)",
-                   params_.load_rule == "leader" ? "a smaller leader_share" : "weight_contrast < 1");
+        issues.Add(
+            params_.load_rule == "leader" ? "leader_share" : "weight_contrast",
+            "gives a finger a negative share of the load (a pull)",
+            params_.load_rule == "leader" ? "a smaller leader_share" : "weight_contrast < 1");
       }
     }
   }
@@ -238,7 +239,7 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
   }
   prob.commanded_acceleration.setZero(6, n);
   prob.has_twist = true;
-  const double kp = 400.0, kd = 40.0;  // object pose PD [1/s², 1/s]
+  const double kp = 400.0, kd = 40.0;    // object pose PD [1/s², 1/s]
   const double kp_h = 16.0, kd_h = 8.0;  // horizontal position through the lean (helix) [1/s², 1/s]
   // Nominal contacts in {o}: r_i = R m_i + z_c e_z; t_i = e_z × m_i.
   Positions r_o(3, n);
@@ -288,9 +289,9 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
       cos_phi = std::cos(phi);
       Eigen::Matrix2Xd b(2, n);  // Σ a_i b_i = −T_h
       for (int i = 0; i < n; ++i) {
-        b.col(i) = (R0 * cos_phi * tangent.col(i) +
-                    p.contact_height_m * std::sin(phi) * radial.col(i))
-                       .head<2>();
+        b.col(i) =
+            (R0 * cos_phi * tangent.col(i) + p.contact_height_m * std::sin(phi) * radial.col(i))
+                .head<2>();
       }
       const Eigen::VectorXd a =
           A * (weights + BalancedChange(b, -torque_o.head<2>() / std::max(A, 1e-300)));
@@ -318,8 +319,7 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
       f_cmd_w.col(i) = R * (share_o.col(i) - grip(i) * radial.col(i));
       // The finger pushes f_cmd on the object and carries its own inertia and weight; free of
       // the contact it would accelerate at a_i + f_cmd / m_f.
-      finger[i]->applyCentralForce(
-          bullet::ToBt(f_cmd_w.col(i) + m_f * (a_i + Vector3d(0, 0, kG))));
+      finger[i]->applyCentralForce(bullet::ToBt(f_cmd_w.col(i) + m_f * (a_i + Vector3d(0, 0, kG))));
       accel_free_w.col(i) = a_i + f_cmd_w.col(i) / m_f;
     }
 

@@ -19,7 +19,6 @@
 namespace wb::testing {
 namespace {
 
-
 // Records a rule twice, with contact and with ideal (command) sensors; the motion is the same.
 std::pair<std::vector<Sample>, std::vector<Sample>> RecordRule(const char* rule, int fingers,
                                                                const char* mass_kg) {
@@ -37,8 +36,8 @@ struct RuleCase {
   int fingers;
   const char* mass_kg;
 };
-constexpr RuleCase kRules[] = {{"min_norm", 3, "0.3"}, {"weighted", 4, "1.0"},
-                               {"weighted", 6, "1.0"}, {"leader", 6, "1.0"}};
+constexpr RuleCase kRules[] = {
+    {"min_norm", 3, "0.3"}, {"weighted", 4, "1.0"}, {"weighted", 6, "1.0"}, {"leader", 6, "1.0"}};
 
 // `opt` (an independent SOCP solver of Problem 1) against the scene's truth, per rule. With
 // ideal sensors the two must agree to the solver's accuracy: the ipm stops at a relative
@@ -141,7 +140,8 @@ TEST(GraspRules, ErhartHircheSeesTheGrip) {
     ASSERT_EQ(eh->Decompose(c.problem, &de), Status::kOk) << de.message;
     double leak = 0.0;
     for (Eigen::Index i = 0; i < c.problem.n(); ++i) {
-      leak += s.h_I_truth.col(i).head<3>().norm() * (c.problem.r.col(i) - s.problem.r.col(i)).norm();
+      leak +=
+          s.h_I_truth.col(i).head<3>().norm() * (c.problem.r.col(i) - s.problem.r.col(i)).norm();
     }
     const double bound = 0.5 * std::sqrt(3.0) * std::sqrt(shares_sq) + leak / 0.02;
     const double err = std::abs(ComputeDisagreement(c.problem.r, de.h_I).F_I - c.F_I_truth);

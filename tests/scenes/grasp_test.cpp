@@ -129,16 +129,15 @@ TEST(GraspScene, TruthIsThePlausibleDecompositionOfTheCommand) {
         sum_t += r.cross(f_I);
         // (19) ‖f_M‖² ≤ fᵀ f_M, (20) ‖r × f_M‖² ≤ (r × f)ᵀ (r × f_M), each relative to the
         // square of its applied vector (the scale of the rounding in both sides).
+        worst_plaus = std::max(worst_plaus, (f_M.squaredNorm() - f.dot(f_M)) / f.squaredNorm());
         worst_plaus =
-            std::max(worst_plaus, (f_M.squaredNorm() - f.dot(f_M)) / f.squaredNorm());
-        worst_plaus = std::max(worst_plaus, (r.cross(f_M).squaredNorm() -
-                                             r.cross(f).dot(r.cross(f_M))) /
-                                                r.cross(f).squaredNorm());
+            std::max(worst_plaus, (r.cross(f_M).squaredNorm() - r.cross(f).dot(r.cross(f_M))) /
+                                      r.cross(f).squaredNorm());
         A.block<3, 3>(3 * i, 0).setIdentity();
         A.block<3, 3>(3 * i, 3) = -Skew(r);
         zero[static_cast<std::size_t>(i)] = f_M.norm() <= tol;
-        u.segment<3>(3 * i) = zero[static_cast<std::size_t>(i)] ? Vector3d::Zero()
-                                                                 : Vector3d(f_M.normalized());
+        u.segment<3>(3 * i) =
+            zero[static_cast<std::size_t>(i)] ? Vector3d::Zero() : Vector3d(f_M.normalized());
         cost += f_M.norm();
       }
       worst_balance = std::max({worst_balance, sum_f.norm(), sum_t.norm() / 0.04});
@@ -184,9 +183,9 @@ TEST(GraspScene, RulesAreValidated) {
   EXPECT_THROW(MakeScene("grasp", {{"load_rule", "leader"}, {"scenario", "asymmetric"}}),
                InputError);
   // A leader share so large that another finger would pull.
-  EXPECT_THROW(MakeScene("grasp", {{"load_rule", "leader"}, {"fingers", "6"},
-                                   {"leader_share", "0.6"}}),
-               InputError);
+  EXPECT_THROW(
+      MakeScene("grasp", {{"load_rule", "leader"}, {"fingers", "6"}, {"leader_share", "0.6"}}),
+      InputError);
   EXPECT_NO_THROW(MakeScene("grasp", {{"load_rule", "leader"}, {"fingers", "4"}}));
   // The nominal weights balance about the axis and sum to one.
   GraspScene::Params params;
