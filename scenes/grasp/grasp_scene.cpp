@@ -299,7 +299,8 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
       for (int i = 0; i < n; ++i) {
         share_o.col(i) = a(i) * (cos_phi * Vector3d::UnitZ() + std::sin(phi) * tangent.col(i));
       }
-      // The object's acceleration is the one the shares realise (no horizontal feedback).
+      // The object's acceleration is the one the shares realise (the horizontal position acts
+      // through the lean of the axis only).
       a_cmd = R * share_o.rowwise().sum() / m_o - Vector3d(0, 0, kG);
     } else {
       // Forces-only minimum-norm split f_M = G_fᵀ (G_f G_fᵀ)⁻¹ h_o.
