@@ -79,21 +79,24 @@ TEST(GraspRules, OptMatchesTheTruthOfEveryRule) {
   }
 }
 
-// No contender recovers every rule's truth by construction: the forces-only minimum-norm
-// methods match the min_norm rule (their own formula) but not the others, whose shares they
-// re-split equally; the internal part they report then carries the share differences
-// Δ_i = a_i − A/n along u_i, orthogonal to the grip: F_I grows by ≈ ½ Σ Δ_i² / (2 g_i).
+// No split recovers every rule's truth by construction: the forces-only minimum-norm split
+// (virtual_linkage's h_M) matches the min_norm rule (its own formula) but not the others, whose
+// shares it re-splits equally; the internal part h − h_M then carries the share differences
+// Δ_i = a_i − A/n along u_i, orthogonal to the grip: F_I grows by ≈ ½ Σ Δ_i² / (2 g_i). (The
+// F_I that virtual_linkage reports is its link tensions [Donner2018 Sec. V-B], which count the
+// horizontal grip only; this test reads eq. 28 of h − h_M, its `F_I_nullspace`.)
 TEST(GraspRules, MinimumNormMethodsMissUnequalShares) {
   for (const RuleCase& rc : kRules) {
     const auto [contact, command] = RecordRule(rc.rule, rc.fingers, rc.mass_kg);
     (void)contact;
-    const auto vl = RunMethod("virtual_linkage", command);
+    const auto vl = RunMethodInternal("virtual_linkage", command);
     double worst = 0.0;
     for (std::size_t k = 0; k < command.size(); ++k) {
-      worst = std::max(worst, std::abs(vl[k].F_I - command[k].F_I_truth));
+      const double F_I = ComputeDisagreement(command[k].problem.r, vl[k]).F_I;
+      worst = std::max(worst, std::abs(F_I - command[k].F_I_truth));
     }
-    std::printf("%s, n = %d: virtual_linkage on commands max |F_I - truth| %.3g N\n", rc.rule,
-                rc.fingers, worst);
+    std::printf("%s, n = %d: virtual_linkage's h - h_M on commands max |F_I - truth| %.3g N\n",
+                rc.rule, rc.fingers, worst);
     if (std::string(rc.rule) == "min_norm") {
       // Equal shares are virtual_linkage's own split up to the tilt corrections δ_i of the
       // shares (|A δ_i| below 1 mN here), which enter F_I at second order: ½ Σ (A δ_i)²/(2 g)

@@ -230,7 +230,7 @@ TEST_F(RunCliTest, ReportFormatsAndPlots) {
   EXPECT_NE(md.out.find("| pinv |"), std::string::npos) << md.out;
   const Result csv = Bench("report --db " + db + " --format csv --metrics F_I_mean,T_I_mean");
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  EXPECT_EQ(csv.out.rfind("experiment,scene,entry,scenario,method,runs,F_I_mean,T_I_mean\n", 0), 0U)
+  EXPECT_EQ(csv.out.rfind("experiment,scene,entry,scenario,method,runs,F_I_mean,T_I_mean,relation\n", 0), 0U)
       << csv.out;
   const Result html = Bench("report --db " + db + " --format html --by-run");
   EXPECT_NE(html.out.find("<table"), std::string::npos);
