@@ -117,8 +117,8 @@ void GraspScene::Params::Visit(ParamVisitor& v) {
 SceneInfo GraspScene::StaticInfo() {
   SceneInfo info;
   info.id = "grasp";
-  info.display_name = "Three-finger grasp";
-  info.citation = "SPEC §5; Donner2018 Sec. III-B (three-fingered grasp)";
+  info.display_name = "Grasp by n point-contact fingers";
+  info.citation = "Donner2018 Sec. III-B (three-fingered grasp)";
   info.summary =
       "A cylinder held by n frictional point-contact fingers, lifted (and turned) under "
       "gravity, the load shared by a chosen rule; sensors are Bullet contact impulses (or the "
@@ -129,6 +129,7 @@ SceneInfo GraspScene::StaticInfo() {
       "commanded finger forces (helix shares a_i u_i plus the grip); asymmetric: none (NaN)";
   info.scenarios = {"symmetric", "asymmetric"};
   info.time_series = true;
+  info.relations = PlausibleDefinitionRows("symmetric");
   return info;
 }
 

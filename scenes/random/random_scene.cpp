@@ -71,7 +71,7 @@ SceneInfo RandomScene::StaticInfo() {
   SceneInfo info;
   info.id = "random";
   info.display_name = "Random grasps";
-  info.citation = "SPEC §5 (conformance and scaling)";
+  info.citation = "no paper: seeded random grasps for conformance and scaling";
   info.summary =
       "Seeded random rigid grasps (n in a range, up to hundreds) with smooth random wrench, "
       "acceleration and twist series; no physics";
