@@ -46,9 +46,16 @@ const char* RowKindName(RowKind kind) {
 }
 
 const RowRelation* FindRowRelation(const SceneInfo& info, const std::string& scenario,
-                                   const std::string& method) {
+                                   const std::string& method,
+                                   const std::map<std::string, std::string>* params) {
   for (const auto& r : info.relations) {
-    if (r.method == method && (r.scenario.empty() || r.scenario == scenario)) return &r;
+    if (r.method != method || !(r.scenario.empty() || r.scenario == scenario)) continue;
+    if (!r.param.empty()) {
+      if (params == nullptr) continue;
+      const auto it = params->find(r.param);
+      if (it == params->end() || it->second != r.value) continue;
+    }
+    return &r;
   }
   return nullptr;
 }

@@ -49,6 +49,10 @@ struct RowRelation {
   std::string method;    ///< method id
   RowKind kind = RowKind::kTruthFormula;  ///< how the row relates to the truth or reference
   std::string reason;                     ///< one sentence, e.g. "the truth is eq. 8 on f_1x, f_2x"
+  /// When not empty: applies only to runs whose scene parameter `param` has the effective
+  /// value `value` (e.g. the grasp's load_rule = "min_norm").
+  std::string param{};
+  std::string value{};  ///< see `param`
 };
 
 /// A short label of a row kind: "truth formula", "truth definition", "reference formula".
@@ -74,8 +78,11 @@ struct SceneInfo {
 };
 
 /// The relation of `method` to `scenario` of a scene, or nullptr when the row is a fair contest.
+/// A relation with a parameter condition matches only when `params` (the run's effective scene
+/// parameters) is given and satisfies it.
 const RowRelation* FindRowRelation(const SceneInfo& info, const std::string& scenario,
-                                   const std::string& method);
+                                   const std::string& method,
+                                   const std::map<std::string, std::string>* params = nullptr);
 
 /// Base class of every scene.
 class Scene {

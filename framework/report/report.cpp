@@ -407,32 +407,8 @@ void AddMeanRows(const std::vector<const CellRow*>& group, Table* t) {
   }
 }
 
-/// Marks the rows whose method is not a fair contest in this scene and scenario (the scene
-/// catalogue's RowRelation), with one note per mark, and states the reference's source.
-void MarkRelations(const SceneCatalog& scenes, Table* t) {
-  const SceneEntry* entry = FindScene(scenes, t->scene);
-  if (entry == nullptr) return;
-  std::set<std::string> noted;
-  for (auto& row : t->rows) {
-    const RowRelation* r = FindRowRelation(entry->info, t->scenario, row.method);
-    if (r == nullptr) continue;
-    row.mark = RowMark(r->kind);
-    row.relation = RowKindName(r->kind);
-    if (noted.insert(row.method).second) {
-      t->notes.push_back(row.method + ' ' + row.mark + " " + RowKindName(r->kind) + ": " +
-                         r->reason);
-    }
-  }
-  for (const auto& row : t->rows) {
-    if (row.method == "reference" && !entry->info.reference.empty()) {
-      t->notes.push_back("reference (not a truth): " + entry->info.reference);
-      break;
-    }
-  }
-}
-
 Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std::string>& metrics,
-                 bool by_run, const SceneCatalog* scenes) {
+                 bool by_run) {
   Table t;
   t.experiment = group.front()->experiment;
   t.entry = group.front()->entry;
@@ -445,7 +421,6 @@ Table BuildTable(const std::vector<const CellRow*>& group, const std::vector<std
   } else {
     AddMeanRows(group, &t);
   }
-  if (scenes != nullptr) MarkRelations(*scenes, &t);
   return t;
 }
 
@@ -965,6 +940,59 @@ const std::vector<std::string>& DefaultReportMetrics() {
   return metrics;
 }
 
+namespace {
+
+/// Marks the rows whose method is not a fair contest in this scene and scenario (the scene
+/// catalogue's RowRelation; a relation with a parameter condition marks a row only when every
+/// run in it satisfies it), with one note per (kind, reason), and states the reference's source.
+void MarkRelations(const SceneCatalog& scenes, const std::vector<const CellRow*>& group,
+                   const RunParams& params, Table* t) {
+  const SceneEntry* entry = FindScene(scenes, t->scene);
+  if (entry == nullptr) return;
+  auto relation_of = [&](const TableRow& row) -> const RowRelation* {
+    const RowRelation* found = nullptr;
+    for (const CellRow* c : group) {
+      if (c->method != row.method || (t->by_run && c->run != row.run)) continue;
+      const auto p = params.find(c->scene_run_id);
+      const RowRelation* r =
+          FindRowRelation(entry->info, t->scenario, row.method, p == params.end() ? nullptr : &p->second);
+      if (r == nullptr || (found != nullptr && r != found)) return nullptr;
+      found = r;
+    }
+    return found;
+  };
+  // One note per (kind, reason), naming every method it marks: "opt, beam2d (def) ...".
+  std::vector<std::pair<const RowRelation*, std::vector<std::string>>> notes;
+  for (auto& row : t->rows) {
+    const RowRelation* r = relation_of(row);
+    if (r == nullptr) continue;
+    row.mark = RowMark(r->kind);
+    row.relation = RowKindName(r->kind);
+    auto it = std::find_if(notes.begin(), notes.end(), [&](const auto& n) {
+      return n.first->kind == r->kind && n.first->reason == r->reason;
+    });
+    if (it == notes.end()) it = notes.insert(notes.end(), {r, {}});
+    if (std::find(it->second.begin(), it->second.end(), row.method) == it->second.end()) {
+      it->second.push_back(row.method);
+    }
+  }
+  for (const auto& [r, methods] : notes) {
+    std::string names;
+    for (const auto& m : methods) names += (names.empty() ? "" : ", ") + m;
+    std::string note = names + ' ' + RowMark(r->kind) + ' ' + RowKindName(r->kind);
+    if (!r->param.empty()) note += " (" + r->param + " = " + r->value + ")";
+    t->notes.push_back(note + ": " + r->reason);
+  }
+  for (const auto& row : t->rows) {
+    if (row.method == "reference" && !entry->info.reference.empty()) {
+      t->notes.push_back("reference (not a truth): " + entry->info.reference);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out) {
   const std::set<std::string> formats = {"table", "markdown", "csv", "html"};
   if (formats.count(options.format) == 0) {
@@ -1000,6 +1028,12 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
     }
   }
 
+  RunParams run_params;  // scene parameters of every run, for conditional row relations
+  if (options.scenes != nullptr) {
+    std::vector<long long> runs;
+    for (const auto& c : cells) runs.push_back(c.scene_run_id);
+    run_params = LoadRunParams(db, runs);
+  }
   std::map<std::string, bool> by_run;  // experiment → one row per run
   std::vector<Table> tables;
   for (const auto& group : GroupCells(cells)) {
@@ -1008,7 +1042,8 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
       by_run[experiment] =
           options.by_run.has_value() ? *options.by_run : StoredByRun(db, experiment);
     }
-    tables.push_back(BuildTable(group, metrics, by_run[experiment], options.scenes));
+    tables.push_back(BuildTable(group, metrics, by_run[experiment]));
+    if (options.scenes != nullptr) MarkRelations(*options.scenes, group, run_params, &tables.back());
   }
   PrintTables(tables, options.format, out);
 }

@@ -30,16 +30,14 @@ void SetReferenceFromInternal(Sample* sample) {
 
 std::vector<RowRelation> PlausibleDefinitionRows(const std::string& scenario) {
   const std::string why =
-      "the truth is derived by hand from Donner2018 Def. 1 / Problem 1, which this method "
-      "solves; the row measures the solver, not the definition";
+      "the truth is derived from Donner2018 Def. 1, which these solve (the row tests the solver)";
   return {{scenario, "opt", RowKind::kTruthDefinition, why},
           {scenario, "beam2d", RowKind::kTruthDefinition, why}};
 }
 
 RowRelation OneDimensionalFormulaRow(const std::string& scenario) {
   return {scenario, "groten_1d", RowKind::kTruthFormula,
-          "the truth is Donner2018 eq. 8 on the measured axial forces, which is this method's "
-          "formula"};
+          "the truth is Donner2018 eq. 8 on the measured axial forces, this method's formula"};
 }
 
 void SetZeroTruth(Sample* sample) {

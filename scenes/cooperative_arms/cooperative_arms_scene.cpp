@@ -67,11 +67,9 @@ SceneInfo CooperativeArmsScene::StaticInfo() {
       "inverse-dynamics control with load distribution G*_1, G*_2 or G*_3, in Bullet";
   info.truth = "none: no independent truth is known for this scene";
   info.reference =
-      "Verginis eq. 11 internal wrench (zero for G*_1 by Thm. 2); it equals inertia_weighted "
-      "and erhart_hirche on the measured wrenches, so it is a reference, not a truth";
+      "Verginis eq. 11 internal wrench (zero for G*_1 by Thm. 2), = inertia_weighted's formula";
   const std::string why =
-      "with the agents' free accelerations and rigid grasps, Verginis eq. 11 reduces to "
-      "h - M G^T (G M G^T)^-1 G h, which is this method's formula";
+      "with rigid grasps Verginis eq. 11 is h - M G^T (G M G^T)^-1 G h, these methods' formula";
   info.relations = {{"", "inertia_weighted", RowKind::kReferenceFormula, why},
                     {"", "erhart_hirche", RowKind::kReferenceFormula, why}};
   info.scenarios = {"g1", "g2", "g3"};

@@ -130,6 +130,11 @@ SceneInfo GraspScene::StaticInfo() {
   info.scenarios = {"symmetric", "asymmetric"};
   info.time_series = true;
   info.relations = PlausibleDefinitionRows("symmetric");
+  info.relations.push_back(
+      {"symmetric", "virtual_linkage", RowKind::kTruthFormula,
+       "equal shares are the forces-only minimum-norm split, this method's h_M, and its link "
+       "tensions are then h - h_M",
+       "load_rule", "min_norm"});
   return info;
 }
 
