@@ -27,6 +27,8 @@ Status Method::Decompose(const Problem& p, Decomposition* out) {
   out->message.clear();
   out->iterations = 0;
   out->primal_residual = out->dual_residual = out->duality_gap = 0.0;
+  out->backend = "";
+  out->fallback = false;
 
   const Capabilities& caps = info_.capabilities;
   if (n < 1 || p.h.cols() != n) {

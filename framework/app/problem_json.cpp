@@ -174,6 +174,10 @@ std::string FormatResultLine(const std::string& id_json, const std::string& meth
       out[k] = nullptr;
   }
   out["iterations"] = d.iterations;
+  if (d.backend[0] != '\0') {
+    out["backend"] = d.backend;
+    out["fallback"] = d.fallback;
+  }
   if (d.iterations > 0) {
     out["primal_residual"] = Real(d.primal_residual);
     out["dual_residual"] = Real(d.dual_residual);

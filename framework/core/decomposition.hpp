@@ -30,7 +30,13 @@ struct Decomposition {
   int iterations = 0;            ///< solver iterations
   double primal_residual = 0.0;  ///< ‖G h_M − G h‖∞ and cone infeasibility
   double dual_residual = 0.0;    ///< KKT stationarity residual
-  double duality_gap = 0.0;      ///< relative duality gap
+  double duality_gap = 0.0;      ///< relative duality gap; NaN when the solver reports none
+  /// Solver that produced the result, for methods with more than one (opt: "ipm" or "ipopt");
+  /// empty for the others. Points to a string literal, so setting it never allocates.
+  const char* backend = "";
+  /// True when the method's configured solver failed and a fallback solver produced the result
+  /// (opt: the ipm stalled and Ipopt answered). Such samples are counted and timed apart.
+  bool fallback = false;
 
   /// Method-specific extra outputs (e.g. virtual-linkage tensions); meaning in MethodInfo.
   Eigen::VectorXd auxiliary;

@@ -47,6 +47,9 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "solve_ns_p95",
                                                  "solve_ns_max",
                                                  "solve_ns_mean",
+                                                 "fallbacks",
+                                                 "solve_ns_fallback_median",
+                                                 "solve_ns_fallback_max",
                                                  "iterations_mean",
                                                  "iterations_max"};
   return names;
@@ -101,7 +104,8 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   plaus_sum_ += m.plausibility_violation;
   iterations_sum_ += d.iterations;
   iterations_max_ = std::max(iterations_max_, d.iterations);
-  solve_ns_.push_back(solve_ns);
+  // A fallback solver's time is not the method's: kept apart so solve_ns_* time one solver.
+  (d.fallback ? fallback_solve_ns_ : solve_ns_).push_back(solve_ns);
 
   if (has_F_truth) {
     const double e = m.F_I - sample.F_I_truth;
@@ -136,6 +140,8 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
   std::sort(sorted.begin(), sorted.end());
   double solve_sum = 0.0;
   for (auto v : sorted) solve_sum += static_cast<double>(v);
+  std::vector<std::int64_t> fallback_sorted = fallback_solve_ns_;
+  std::sort(fallback_sorted.begin(), fallback_sorted.end());
   const double ok = static_cast<double>(ok_);
   const double ok_or_nan = ok_ > 0 ? ok : kNaN;
   std::vector<std::pair<std::string, double>> out = {
@@ -170,7 +176,11 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"solve_ns_median", Percentile(sorted, 0.5)},
       {"solve_ns_p95", Percentile(sorted, 0.95)},
       {"solve_ns_max", sorted.empty() ? kNaN : static_cast<double>(sorted.back())},
-      {"solve_ns_mean", solve_sum / ok_or_nan},
+      {"solve_ns_mean", sorted.empty() ? kNaN : solve_sum / static_cast<double>(sorted.size())},
+      {"fallbacks", static_cast<double>(fallback_sorted.size())},
+      {"solve_ns_fallback_median", Percentile(fallback_sorted, 0.5)},
+      {"solve_ns_fallback_max",
+       fallback_sorted.empty() ? kNaN : static_cast<double>(fallback_sorted.back())},
       {"iterations_mean", iterations_sum_ / ok_or_nan},
       {"iterations_max", ok_ > 0 ? static_cast<double>(iterations_max_) : kNaN},
   };

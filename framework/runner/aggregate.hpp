@@ -2,7 +2,8 @@
 /// \file
 /// Per-cell aggregation of the per-sample measures (SPEC §3): means and maxima of F_I, T_I, γ,
 /// errors against the ground truth (RMSE, max), false disagreement, inflation, plausibility,
-/// solve times (median, p95, max), iterations and failure counts. The metric names are the
+/// solve times (median, p95, max), iterations and failure counts, and the samples a fallback
+/// solver answered (counted, and timed apart from the others). The metric names are the
 /// `metric` column of the `summary` view (SPEC §6) and are listed in results/README.md.
 
 #include <cstdint>
@@ -61,6 +62,8 @@ class CellAccumulator {
   double iterations_sum_ = 0;
   int iterations_max_ = 0;
   std::vector<std::int64_t> solve_ns_;
+  // Ok samples answered by a fallback solver (Decomposition::fallback): their solve times.
+  std::vector<std::int64_t> fallback_solve_ns_;
 };
 
 }  // namespace wb

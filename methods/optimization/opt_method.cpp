@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "framework/core/error.hpp"
 #include "framework/core/grasp.hpp"
@@ -109,6 +110,7 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
       if (params_.fallback != "ipopt") return;
       const int ipm_iterations = out->iterations;
       used_ipopt = true;
+      out->fallback = true;
       if (!SolveWithIpopt(p, out)) return;
       out->iterations += ipm_iterations;
     }
@@ -136,6 +138,7 @@ bool OptMethod::SolveWithIpm(const Problem& p, Decomposition* out) {
   settings.warm_blend = params_.warm_blend;
   settings.warm_margin = params_.warm_margin;
   const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
+  out->backend = "ipm";
   out->iterations = res.iterations;
   out->primal_residual = res.primal_residual;
   out->dual_residual = res.dual_residual;
@@ -158,9 +161,12 @@ bool OptMethod::SolveWithIpopt(const Problem& p, Decomposition* out) {
   settings.smoothing = params_.ipopt_smoothing;
   settings.tolerance = params_.ipopt_tolerance;
   const IpoptBackendResult res = ipopt_->Solve(p.r, p.h, settings, &out->h_M);
+  out->backend = "ipopt";
   out->iterations = res.iterations;
   out->dual_residual = res.dual_residual;
-  out->duality_gap = 0.0;  // Ipopt reports no conic duality gap
+  // Ipopt solves the smoothed NLP and reports no duality gap of eq. 17–21: NaN says "not
+  // certified by a gap" (stored as NULL), where 0 would claim an exact optimum.
+  out->duality_gap = std::numeric_limits<double>::quiet_NaN();
   if (!res.success) {
     out->Fail(Status::kFailed, "ipopt: " + res.message);
     return false;

@@ -9,8 +9,10 @@
 /// Backends: `ipm` (default), the structured interior-point solver of socp_ipm.hpp, O(n) per
 /// iteration and allocation-free after Prepare; `ipopt`, the smoothed NLP of ipopt_backend.hpp,
 /// the independent cross-check. Every `ok` answer carries its certificate: iterations, primal
-/// and dual residuals and relative duality gap (ipm), and is re-checked in SI units (G h_M = G h
-/// and (19)–(21)) before it is reported as ok.
+/// and dual residuals and relative duality gap (ipm; NaN for Ipopt, which reports none), and is
+/// re-checked in SI units (G h_M = G h and (19)–(21)) before it is reported as ok. The answer
+/// names its solver (Decomposition::backend) and says whether the Ipopt fallback produced it
+/// (Decomposition::fallback: the ipm stalled on that sample).
 ///
 /// Deviation: w = 0 is accepted (the paper's w ∈ [0, 1[ includes it); the torque terms then
 /// vanish and t_M is not unique (dual degenerate). The ipm returns a point of the optimal face

@@ -32,7 +32,7 @@ class SchmidtsNlp final : public Ipopt::TNLP {
   }
 
   std::vector<double> x_best;  ///< final point
-  double objective = 0.0;      ///< h_Iᵀ h_I at the final point
+  double objective = 0.0;      ///< f_Iᵀ f_I at the final point
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -77,17 +77,22 @@ class SchmidtsNlp final : public Ipopt::TNLP {
     return true;
   }
 
+  // Objective −f_Iᵀ f_I (Ipopt minimises): only the force rows (k % 6 < 3) of h − h_M enter
+  // [Donner2018 Fig. 5(c)]; the torques t_M,i are constrained by (18) and (21) alone.
   bool eval_f(Index, const Number* x, bool, Number& obj) override {
     obj = 0.0;
     for (Index k = 0; k < 6 * n_; ++k) {
+      if (k % 6 >= 3) continue;
       const double e = p_.h(k % 6, k / 6) - x[k];
-      obj -= e * e;  // maximise h_Iᵀ h_I
+      obj -= e * e;  // maximise f_Iᵀ f_I
     }
     return true;
   }
 
   bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
-    for (Index k = 0; k < 6 * n_; ++k) grad[k] = 2.0 * (p_.h(k % 6, k / 6) - x[k]);
+    for (Index k = 0; k < 6 * n_; ++k) {
+      grad[k] = k % 6 < 3 ? 2.0 * (p_.h(k % 6, k / 6) - x[k]) : 0.0;
+    }
     return true;
   }
 
@@ -163,7 +168,7 @@ class SchmidtsNlp final : public Ipopt::TNLP {
       Matrix6d hess = Matrix6d::Zero();
       if (values != nullptr) {
         const Matrix3d& s = s_[static_cast<size_t>(i)];
-        hess.diagonal().setConstant(2.0 * obj_factor);  // ∇²(−Σ e²) = 2 I
+        hess.diagonal().head<3>().setConstant(2.0 * obj_factor);  // ∇²(−‖f − f_M‖²) = 2 I
         hess.topLeftCorner<3, 3>() += 2.0 * lambda[6 + 3 * i] * Matrix3d::Identity();
         hess.topLeftCorner<3, 3>() += 2.0 * lambda[6 + 3 * i + 1] * (s.transpose() * s);
         hess.bottomRightCorner<3, 3>() += 2.0 * lambda[6 + 3 * i + 2] * Matrix3d::Identity();
@@ -237,8 +242,8 @@ MethodInfo SchmidtsMethod::StaticInfo() {
   info.display_name = "Internal-force maximisation (Schmidts et al.)";
   info.citation = "Schmidts et al. 2016; Donner2018 Sec. III, Fig. 5(c)";
   info.summary =
-      "maximise h_I^T h_I subject to Donner2018 (18)-(21) with Ipopt from several seeded starts; "
-      "best local optimum";
+      "maximise the internal forces f_I^T f_I subject to Donner2018 (18)-(21) with Ipopt from "
+      "several seeded starts; best local optimum";
   info.capabilities.iterative = true;
   info.capabilities.allocation_free = false;
   info.capabilities.time_series = false;
@@ -247,14 +252,13 @@ MethodInfo SchmidtsMethod::StaticInfo() {
   info.invariance_note =
       "non-convex: the returned local optimum depends on the seeded starts, so rotating {o} or "
       "relabelling effectors can change which local maximum is found (the objective and "
-      "constraints themselves are invariant); h_I^T h_I adds N^2 and (N m)^2, so it depends on "
-      "units";
+      "constraints themselves are invariant)";
   return info;
 }
 
 void SchmidtsMethod::DoDecompose(const Problem& p_si, Decomposition* out) {
   const Eigen::Index n = p_si.n();
-  // (18)–(21) are homogeneous in h and h_Iᵀh_I scales with its square, so the problem is solved
+  // (18)–(21) are homogeneous in h and f_Iᵀf_I scales with its square, so the problem is solved
   // for h / σ (σ = the largest |h| entry) and h_M scaled back: Ipopt's tolerances and the
   // feasibility threshold below then mean the same at 1e-12 N as at 1e9 N. h = 0 leaves h_M = 0,
   // the only point of the balls.
@@ -304,7 +308,7 @@ void SchmidtsMethod::DoDecompose(const Problem& p_si, Decomposition* out) {
     const bool converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
     const double violation = Violation(p, x);
     if (violation > 1e-7 * scale) continue;  // not a feasible local optimum
-    const double objective = (p.h - x).squaredNorm();
+    const double objective = (p.h - x).topRows<3>().squaredNorm();  // f_Iᵀ f_I
     if ((converged && !best_converged) || (converged == best_converged && objective > best)) {
       best = objective;
       best_converged = converged;

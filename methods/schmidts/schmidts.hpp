@@ -1,14 +1,15 @@
 #pragma once
 /// \file
 /// `schmidts`: the internal-force maximisation of Schmidts et al. (2016), as Donner2018 Sec. III
-/// and Fig. 5(c) extends it: maximise the internal wrench h_Iᵀ h_I = Σ ‖f_I,i‖² + ‖t_I,i‖²
-/// (h_I = h − h_M) subject to Donner2018 (18)–(21). Non-convex (a convex function is maximised),
+/// and Fig. 5(c) extends it: maximise the internal forces f_Iᵀ f_I = Σ ‖f_I,i‖²
+/// (f_I,i = f_i − f_M,i) subject to Donner2018 (18)–(21) [Donner2018 Fig. 5(c): "maximization
+/// of internal force J = f_Iᵀ f_I as proposed in [25] also subject to (18)–(21)"]. Non-convex (a convex function is maximised),
 /// so it is solved by Ipopt from several seeded starts and the best local optimum is reported.
 /// It exists to show why Donner2018 minimises h_M instead: its manipulation forces are not
 /// parallel to f_o and both Σ‖f_I,i‖ and Σ‖f_M,i‖ come out larger than necessary (Fig. 5(c)).
 ///
 /// Formulation (smooth, all constraints quadratic): variables h_M ∈ R^{6n};
-///   max Σ_i ‖f_i − f_M,i‖² + ‖t_i − t_M,i‖²
+///   max Σ_i ‖f_i − f_M,i‖²                            [Donner2018 Fig. 5(c)]
 ///   s.t. G h_M = G h                                   [Donner2018 eq. 18]
 ///        f_M,iᵀ f_M,i − f_iᵀ f_M,i ≤ 0                   [eq. 19]
 ///        ‖S(r_i) f_M,i‖² − (S(r_i) f_i)ᵀ S(r_i) f_M,i ≤ 0  [eq. 20]
@@ -24,15 +25,19 @@
 ///
 /// Starts: start 0 is h_M = h/2 (the centres of the balls); start k ≥ 1 draws each x_M,i
 /// uniformly from its ball of (19)/(21) (std::mt19937_64 seeded with `seed`). Every start runs to
-/// Ipopt's tolerance; the feasible local optimum of largest h_Iᵀh_I is returned. Status ok when
+/// Ipopt's tolerance; the feasible local optimum of largest f_Iᵀf_I is returned. Status ok when
 /// that start converged (Solve_Succeeded or Solved_To_Acceptable_Level), otherwise failed with
 /// Ipopt's status; `iterations` is the total over the starts, `primal_residual` the best start's
 /// largest constraint violation relative to σ (see Scaling).
 ///
-/// Deviation: Schmidts et al. maximise f_Iᵀ f_I with (19) only; the torque term t_Iᵀ t_I and
-/// (20)–(21) are Donner2018's extension ("maximization of internal wrench J = h_Iᵀ h_I ... subject
-/// to (18)–(21)"). Like Donner2018 (which used MATLAB fmincon, footnote 8) this is a local
-/// method: more starts give a better chance of the global maximum, never a guarantee.
+/// The torques enter through the constraints only: t_M,i is whatever (18) and (21) allow at the
+/// maximising forces (not unique in general). Donner2018 Sec. III also writes the objective as
+/// h_Iᵀ h_I (the paragraph before Proposition 2); that sum adds N² and (N m)², so its optimum
+/// depends on the units, and Fig. 5(c), the only example computed with it, uses f_Iᵀ f_I.
+///
+/// Deviation: Schmidts et al. maximise f_Iᵀ f_I with (19) only; (20)–(21) are Donner2018's
+/// extension. Like Donner2018 (which used MATLAB fmincon, footnote 8) this is a local method:
+/// more starts give a better chance of the global maximum, never a guarantee.
 ///
 /// References: A. M. Schmidts, M. Schneider, M. Kühne, A. Peer, "A new interaction force
 /// decomposition maximizing compensating forces under physical work constraints", Proc. IEEE ICRA
@@ -44,7 +49,7 @@
 
 namespace wb {
 
-/// Multi-start Ipopt maximisation of h_Iᵀ h_I under (18)–(21). Slow: not for time series.
+/// Multi-start Ipopt maximisation of f_Iᵀ f_I under (18)–(21). Slow: not for time series.
 class SchmidtsMethod final : public Method {
  public:
   /// Parameters of `schmidts`.

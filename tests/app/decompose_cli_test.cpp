@@ -108,6 +108,32 @@ TEST(DecomposeCliTest, AllGoodExitsZero) {
   EXPECT_NEAR(json::parse(r.lines[0])["F_I"].get<double>(), 1.0, 1e-12);
 }
 
+// opt names the solver that answered: the ipm normally; with the ipm limited to one iteration
+// (it cannot converge in one) Ipopt answers as the fallback, and reports no duality gap (null,
+// not 0: Ipopt's answer carries no conic certificate).
+TEST(DecomposeCliTest, OptNamesTheBackendThatAnswered) {
+  Result r = RunBench("decompose -m opt", std::string(kGood) + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  ASSERT_EQ(r.lines.size(), 1u);
+  json line = json::parse(r.lines[0]);
+  EXPECT_EQ(line["backend"], "ipm");
+  EXPECT_EQ(line["fallback"], false);
+  EXPECT_TRUE(line["duality_gap"].is_number());
+  r = RunBench("decompose -m opt --param max_iterations=1", std::string(kGood) + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  ASSERT_EQ(r.lines.size(), 1u);
+  line = json::parse(r.lines[0]);
+  EXPECT_EQ(line["status"], "ok");
+  EXPECT_EQ(line["backend"], "ipopt");
+  EXPECT_EQ(line["fallback"], true);
+  ASSERT_TRUE(line.contains("duality_gap"));
+  EXPECT_TRUE(line["duality_gap"].is_null());
+  // Methods with a single solver name none.
+  r = RunBench("decompose -m pinv", std::string(kGood) + "\n");
+  ASSERT_EQ(r.lines.size(), 1u);
+  EXPECT_FALSE(json::parse(r.lines[0]).contains("backend"));
+}
+
 TEST(DecomposeCliTest, NotApplicableIsReportedPerLine) {
   const Result r = RunBench("decompose -m inertia_weighted", std::string(kGood) + "\n");
   EXPECT_EQ(r.exit_code, 1);

@@ -2,7 +2,9 @@
 /// The conformance suite: every available method of the catalogue on the canonical problems
 /// (ARCHITECTURE.md "Tests"). Checks G h_M = G h, G h_I = 0, h_M + h_I = h, determinism,
 /// effector permutation, rotation of {o} (where the method claims it), and no heap use in
-/// Decompose (where claimed). A method that does not apply must say so with a message.
+/// Decompose (where claimed). A method that does not apply must say so with a message; on the
+/// problems MustSolve names for it (tests/support/required_outcomes.hpp) it must return ok, and
+/// every ok answer of `opt` must pass the independent re-check of opt_certificate.hpp.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +14,8 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/support/canonical_problems.hpp"
 #include "tests/support/invariants.hpp"
+#include "tests/support/opt_certificate.hpp"
+#include "tests/support/required_outcomes.hpp"
 
 namespace wb {
 namespace {
@@ -60,6 +64,77 @@ TEST_P(ConformanceTest, InvariantsHoldOrStatusExplains) {
   // Every method applies to at least one canonical problem (the set spans 1-D, planar, 3-D,
   // with and without dynamics).
   EXPECT_GT(ok, 0) << GetParam();
+}
+
+TEST_P(ConformanceTest, SolvesTheProblemsOfItsDomain) {
+  auto method = Make();
+  EXPECT_TRUE(testing::SolvesEveryRequiredProblem(*method, Problems()));
+}
+
+// opt's answers are checked by numbers the solver did not compute: (18)–(21) and a Lagrangian
+// lower bound on J* (default weights s = 0, w = 0.5).
+TEST_P(ConformanceTest, OptAnswersPassTheIndependentRecheck) {
+  if (GetParam() != "opt") GTEST_SKIP() << "the re-check is of Donner2018 eq. 17-21 answers";
+  auto method = Make();
+  int checked = 0;
+  for (const auto& [name, p] : Problems()) {
+    Decomposition d;
+    if (method->Decompose(p, &d) != Status::kOk) continue;
+    ++checked;
+    EXPECT_TRUE(testing::PassesOptRecheck(p, d, 0, 0.5)) << name;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+/// A method that claims to be `opt` and answers `failed` to everything.
+class AlwaysFails final : public Method {
+ public:
+  AlwaysFails() : Method(FindMethod(BuiltinMethods(), "opt")->info) {}
+
+ protected:
+  void DoDecompose(const Problem&, Decomposition* out) override {
+    out->Fail(Status::kFailed, "broken on purpose");
+  }
+};
+
+/// A method that claims to be `opt` and returns the pseudoinverse split h_M = G†G h: feasible
+/// for (18) but neither inside (19)–(21) in general nor of minimum cost.
+class ReturnsPseudoinverse final : public Method {
+ public:
+  ReturnsPseudoinverse() : Method(FindMethod(BuiltinMethods(), "opt")->info) {}
+
+ protected:
+  void DoDecompose(const Problem& p, Decomposition* out) override {
+    auto pinv = CreateMethod(BuiltinMethods(), "pinv", {});
+    Decomposition d;
+    pinv->Decompose(p, &d);
+    out->h_M = d.h_M;
+    out->h_I = d.h_I;
+  }
+};
+
+// The checks above can fail: a method answering `failed` on its domain does not pass the
+// required-problem check, and plausible-looking wrong answers do not pass the re-check.
+TEST(ConformanceChecks, RejectBrokenMethods) {
+  AlwaysFails broken;
+  const auto problems = testing::ConformanceProblems(kSeed);
+  EXPECT_FALSE(testing::SolvesEveryRequiredProblem(broken, problems));
+  ReturnsPseudoinverse wrong;
+  int rejected = 0;
+  for (const auto& [name, p] : problems) {
+    Decomposition d;
+    if (wrong.Decompose(p, &d) != Status::kOk) continue;
+    rejected += !testing::PassesOptRecheck(p, d, 0, 0.5);
+  }
+  // Every problem with disagreement: G†G h is not opt's answer there.
+  EXPECT_GE(rejected, 10);
+  // h_M = h is feasible but costs more than opt's minimum wherever some force opposes f_o.
+  const Problem fig2 = testing::DonnerFig2(3, -1);
+  Decomposition all;
+  all.Resize(2);
+  all.h_M = fig2.h;
+  all.h_I.setZero();
+  EXPECT_FALSE(testing::PassesOptRecheck(fig2, all, 0, 0.5));
 }
 
 TEST_P(ConformanceTest, Deterministic) {

@@ -31,6 +31,8 @@
 #include "methods/optimization/opt_method.hpp"
 #include "tests/support/canonical_problems.hpp"
 #include "tests/support/invariants.hpp"
+#include "tests/support/opt_certificate.hpp"
+#include "tests/support/required_outcomes.hpp"
 
 namespace wb {
 namespace {
@@ -151,6 +153,10 @@ Decomposition RunAndCheck(Method& method, const Problem& p, const std::string& n
   Decomposition d;
   const Status status = method.Decompose(p, &d);
   EXPECT_EQ(status, d.status) << id << " on " << name;
+  // Inside the method's domain (required_outcomes.hpp) only ok is an acceptable answer.
+  if (testing::MustSolve(id, p)) {
+    EXPECT_EQ(status, Status::kOk) << id << " must solve " << name << ": " << d.message;
+  }
   if (status != Status::kOk) {
     ++(status == Status::kFailed ? tally->failed : tally->not_applicable);
     EXPECT_FALSE(d.message.empty()) << id << " on " << name << ": status without a reason";
@@ -161,8 +167,11 @@ Decomposition RunAndCheck(Method& method, const Problem& p, const std::string& n
   }
   ++tally->ok;
   EXPECT_TRUE(d.h_M.allFinite() && d.h_I.allFinite()) << id << " on " << name;
+  // The duality gap is NaN exactly when the answering solver reports none (opt's Ipopt).
+  const bool gap_reported = std::string(d.backend) != "ipopt";
   EXPECT_TRUE(std::isfinite(d.primal_residual) && std::isfinite(d.dual_residual) &&
-              std::isfinite(d.duality_gap) && d.auxiliary.allFinite())
+              (gap_reported ? std::isfinite(d.duality_gap) : std::isnan(d.duality_gap)) &&
+              d.auxiliary.allFinite())
       << id << " on " << name << ": non-finite certificate or auxiliary output";
   // Where h_I comes from the commanded motion, its rounding is relative to those terms too.
   const Wrenches dynamic = DynamicTerms(p);
@@ -175,6 +184,8 @@ Decomposition RunAndCheck(Method& method, const Problem& p, const std::string& n
     EXPECT_TRUE(testing::HasPlausibilityCertificate(p, d, cert_tol)) << id << " on " << name;
   }
   if (id == "opt") {
+    // The independent re-check (opt's defaults s = 0, w = 0.5): (18)–(21) and a dual bound.
+    EXPECT_TRUE(testing::PassesOptRecheck(p, d, 0, 0.5)) << id << " on " << name;
     // h_M = h is feasible for eq. 18–21 (every x lies on its own ball), so the minimum of eq. 17
     // cannot exceed J(h); 1e-8 relative is the certificate's accuracy.
     const CostWeights weights;  // opt's defaults s = 0, w = 0.5

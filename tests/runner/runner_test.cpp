@@ -25,6 +25,13 @@ namespace {
 using testing::FakeMethods;
 using testing::FakeScenes;
 
+/// Metrics Summary() leaves out: the solve_ns_* timings, the only non-deterministic ones.
+std::size_t TimingMetricCount() {
+  std::size_t count = 0;
+  for (const auto& name : AggregateMetricNames()) count += name.rfind("solve_ns", 0) == 0;
+  return count;
+}
+
 constexpr const char* kExperiment = R"toml(
 name = "fake_study"
 seeds = [1, 2]
@@ -140,7 +147,7 @@ TEST_F(RunnerTest, WritesCellsAggregatesSeriesAndSummary) {
   EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM experiments WHERE status = 'finished'"), 1);
 
   const auto summary = Summary(db);
-  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - 4));  // minus solve_ns_*
+  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - TimingMetricCount()));
   // The equal split recovers the injected squeeze exactly.
   EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_mean"), "3");
   EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_truth_mean"), "3");
@@ -320,7 +327,7 @@ TEST_F(RunnerTest, ChangedParametersMakeNewCellsAndTheSummaryFollowsTheFile) {
   EXPECT_EQ(changed.outcome.cells_computed, 12);
   const auto summary = Summary(Db("c.db"));
   EXPECT_EQ(summary.at("seed=1|fake|squeeze|split|F_I_mean"), "5");
-  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - 4));
+  EXPECT_EQ(summary.size(), 12 * (AggregateMetricNames().size() - TimingMetricCount()));
   EXPECT_EQ(Count(Db("c.db"), "SELECT COUNT(*) FROM cells"), 24);  // the old ones are kept
 }
 
@@ -355,6 +362,40 @@ bias_N = 0.5
   EXPECT_EQ(Count(Db("p.db"), "SELECT effectors FROM scene_runs"), 3);
   const auto summary = Summary(Db("p.db"));
   EXPECT_EQ(summary.at("seed=1|snapshot||split_biased|samples"), "3");
+}
+
+}  // namespace
+}  // namespace wb
+
+namespace wb {
+namespace {
+
+// A sample a fallback solver answered is counted in `fallbacks` and timed in
+// solve_ns_fallback_*, not in solve_ns_*: a cell's solve time then describes one solver.
+TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
+  CellAccumulator acc{MeasureSpec{}};
+  Sample sample;
+  sample.problem.Resize(2);
+  Decomposition d;
+  d.Resize(2);
+  SampleMeasures m;
+  const std::int64_t times[] = {100, 200, 300, 50000, 70000};
+  for (int k = 0; k < 5; ++k) {
+    d.fallback = k >= 3;
+    d.backend = d.fallback ? "ipopt" : "ipm";
+    acc.Add(sample, d, m, times[k]);
+  }
+  std::map<std::string, double> metrics;
+  for (const auto& [name, value] : acc.Finish()) metrics[name] = value;
+  EXPECT_EQ(metrics.at("samples"), 5);
+  EXPECT_EQ(metrics.at("fallbacks"), 2);
+  EXPECT_EQ(metrics.at("solve_ns_median"), 200);
+  EXPECT_EQ(metrics.at("solve_ns_max"), 300);
+  EXPECT_EQ(metrics.at("solve_ns_mean"), 200);
+  EXPECT_EQ(metrics.at("solve_ns_fallback_median"), 50000);
+  EXPECT_EQ(metrics.at("solve_ns_fallback_max"), 70000);
+  // Every metric Finish returns is a listed name.
+  for (const auto& name : AggregateMetricNames()) EXPECT_EQ(metrics.count(name), 1U) << name;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
@@ -95,6 +96,9 @@ double LargestAppliedNorm(const Problem& p) {
   const double fields[] = {d.primal_residual, d.dual_residual, d.duality_gap};
   const char* names[] = {"primal_residual", "dual_residual", "duality_gap"};
   for (int k = 0; k < 3; ++k) {
+    // A solver that reports no duality gap (Ipopt) leaves it NaN; optimality is then checked
+    // by CheckOptAnswer's independent bound, not here.
+    if (k == 2 && std::isnan(fields[k]) && std::string(d.backend) == "ipopt") continue;
     if (!(std::abs(fields[k]) <= tol)) {
       return ::testing::AssertionFailure() << names[k] << " = " << fields[k] << " > " << tol;
     }

@@ -20,6 +20,7 @@
 #include "tests/support/allocation_counter.hpp"
 #include "tests/support/canonical_problems.hpp"
 #include "tests/support/invariants.hpp"
+#include "tests/support/opt_certificate.hpp"
 
 namespace wb {
 namespace {
@@ -43,11 +44,14 @@ double Sigma(const Problem& p) {
   return sigma;
 }
 
-// Checks a decomposition's certificate: ok, invariants, plausibility.
-void ExpectCertified(const Problem& p, const Decomposition& d, double tol = 1e-8) {
+// Checks a decomposition's certificate: ok, invariants, plausibility, and the independent
+// re-check of (18)–(21) and optimality for weights (s, w) (opt_certificate.hpp).
+void ExpectCertified(const Problem& p, const Decomposition& d, int s, double w,
+                     double tol = 1e-8) {
   ASSERT_EQ(d.status, Status::kOk) << d.message;
   EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
   EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), tol * std::max(Sigma(p), 1e-300));
+  EXPECT_TRUE(testing::PassesOptRecheck(p, d, s, w)) << "s=" << s << " w=" << w;
 }
 
 TEST(SocMaxStep, MatchesBisection) {
@@ -78,7 +82,7 @@ TEST(Opt, DonnerFig2Case1) {
     const Problem p = testing::DonnerFig2(2, 0);
     Decomposition d;
     m.Decompose(p, &d);
-    ExpectCertified(p, d);
+    ExpectCertified(p, d, 0, 0.5);
     EXPECT_NEAR(d.h_I.cwiseAbs().maxCoeff(), 0.0, 1e-8) << backend;
   }
 }
@@ -91,7 +95,7 @@ TEST(Opt, DonnerFig2Case3) {
       const Problem p = testing::DonnerFig2(3, -1);
       Decomposition d;
       m.Decompose(p, &d);
-      ExpectCertified(p, d);
+      ExpectCertified(p, d, s, 0.5);
       EXPECT_NEAR(d.h_I(0, 0), 1.0, 1e-6) << backend;
       EXPECT_NEAR(d.h_I(0, 1), -1.0, 1e-6) << backend;
       EXPECT_NEAR(d.h_M(0, 1), 0.0, 1e-6) << backend;
@@ -111,7 +115,7 @@ TEST(Opt, WalkerTurningHasNoDisagreement) {
         OptMethod m(MakeParams(s, w, backend));
         Decomposition d;
         m.Decompose(p, &d);
-        ExpectCertified(p, d);
+        ExpectCertified(p, d, s, w);
         const Disagreement dis = ComputeDisagreement(p.r, d.h_I);
         EXPECT_NEAR(dis.F_I, 0.0, 1e-7) << backend << " s=" << s << " w=" << w;
         EXPECT_NEAR(dis.T_I, 0.0, 1e-7) << backend << " s=" << s << " w=" << w;
@@ -134,7 +138,7 @@ TEST(Opt, PointMassMatchesClosedForm) {
         OptMethod m(MakeParams(s, w));
         Decomposition d;
         m.Decompose(p, &d);
-        ExpectCertified(p, d);
+        ExpectCertified(p, d, s, w);
         const double closed = (1 - w) * h_o.head<3>().norm() + w * h_o.tail<3>().norm();
         const double cost = Cost(p.r, d.h_M, CostWeights{s, w});
         EXPECT_NEAR(cost, closed, 1e-8 * std::max(1.0, closed)) << "trial " << trial;
@@ -336,6 +340,20 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
       EXPECT_LE(d.dual_residual, 1e-8);
       EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), 1e-8 * std::max(Sigma(p), 1e-300));
       EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
+      EXPECT_STREQ(d.backend, "ipm");
+      EXPECT_FALSE(d.fallback);
+      // The independent re-check: (18)–(21) for every answer; its lower bound proves
+      // optimality for s = 0. For s = 1 the bound's multipliers (the subgradient ξ of
+      // ‖S(r_i) f_M,i‖, badly scaled next to 1 − w = 1e-6) are reconstructed too loosely on a
+      // few per cent of these instances, so optimality rests on the ipm's gap and the Ipopt
+      // cross-check there.
+      const testing::OptRecheck check = testing::RecheckOptAnswer(p, d.h_M, c.s, c.w);
+      EXPECT_LE(check.equality, testing::kOptRecheckTolerance);
+      EXPECT_LE(check.ball, testing::kOptRecheckTolerance);
+      if (c.s == 0) {
+        EXPECT_LE(std::abs(check.gap), testing::kOptRecheckTolerance)
+            << "J " << check.cost << " lower bound " << check.lower_bound;
+      }
       iterations += d.iterations;
       if (d.iterations > 0) gaps.push_back(d.duality_gap);
     }
@@ -348,6 +366,39 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
   EXPECT_LE(p90, 1e-12);
   std::printf("%zu cases, cold then warm: %d ipm iterations, gap median %.2g, p90 %.2g\n",
               cases.size(), iterations, median, p90);
+}
+
+// The Ipopt fallback names itself: with the ipm held to one iteration (too few for any
+// non-trivial problem) every answer comes from Ipopt, is marked as a fallback and carries no
+// duality gap (NaN, not 0: Ipopt certifies none). Its optimality is shown by the independent
+// re-check instead. With fallback = none the same samples fail, naming the ipm.
+TEST(Opt, FallbackAnswersNameTheirBackend) {
+  OptMethod::Params params = MakeParams(0, 0.5, "ipm");
+  params.max_iterations = 1;
+  OptMethod with_fallback(params);
+  params.fallback = "none";
+  OptMethod without(params);
+  OptMethod plain(MakeParams(0, 0.5, "ipm"));
+  for (const auto& np : testing::ConformanceProblems(2018)) {
+    if (np.name.rfind("random_", 0) != 0) continue;
+    SCOPED_TRACE(np.name);
+    const Problem& p = np.problem;
+    Decomposition d;
+    with_fallback.Decompose(p, &d);
+    ExpectCertified(p, d, 0, 0.5);
+    EXPECT_STREQ(d.backend, "ipopt");
+    EXPECT_TRUE(d.fallback);
+    EXPECT_TRUE(std::isnan(d.duality_gap));
+    Decomposition e;
+    EXPECT_EQ(without.Decompose(p, &e), Status::kFailed);
+    EXPECT_STREQ(e.backend, "ipm");
+    EXPECT_FALSE(e.fallback);
+    Decomposition f;
+    plain.Decompose(p, &f);
+    EXPECT_STREQ(f.backend, "ipm");
+    EXPECT_FALSE(f.fallback);
+    EXPECT_TRUE(std::isfinite(f.duality_gap));
+  }
 }
 
 TEST(Opt, HostileInputsYieldStatus) {
@@ -380,7 +431,7 @@ TEST(Opt, HostileInputsYieldStatus) {
       OptMethod m(MakeParams(1, 0.5, backend));
       Decomposition d;
       m.Decompose(p, &d);
-      ExpectCertified(p, d);
+      ExpectCertified(p, d, 1, 0.5);
     }
     Problem bad = problems[1];
     bad.h(2, 1) = nan;
@@ -396,7 +447,7 @@ TEST(Opt, AllZeroAndSingleEffectorAreExact) {
       MakeProblem({Vector3d(0.1, 0.2, 0.3)}, {Vector3d(1, 2, 3)}, {Vector3d(0.1, -0.2, 0.3)});
   Decomposition d;
   m.Decompose(one, &d);
-  ExpectCertified(one, d);
+  ExpectCertified(one, d, 0, 0.5);
   EXPECT_LE(d.h_I.cwiseAbs().maxCoeff(), 1e-14);
 }
 
@@ -428,8 +479,8 @@ TEST(Opt, ZeroWeightIsCertified) {
     Decomposition da, db;
     a.Decompose(p, &da);
     b.Decompose(p, &db);
-    ExpectCertified(p, da);
-    ExpectCertified(p, db);
+    ExpectCertified(p, da, k % 2, 0.0);
+    ExpectCertified(p, db, k % 2, 0.0);
     EXPECT_LE(da.duality_gap, 1e-8);
     const double ja = Cost(p.r, da.h_M, CostWeights{k % 2, 0.0});
     const double jb = Cost(p.r, db.h_M, CostWeights{k % 2, 0.0});
@@ -462,7 +513,8 @@ TEST(Opt, DecomposeDoesNotAllocateAfterPrepare) {
   }
 }
 
-// A smooth series: warm starts give the same certified answers with fewer iterations.
+// A smooth series: warm starts give the same certified answers with fewer iterations (on this
+// series 9.3–10.8 mean iterations warm against 15.6–17.4 cold).
 TEST(Opt, WarmStartAlongSeries) {
   std::mt19937_64 rng(11);  // seed 11
   for (int n : {2, 4, 10}) {
@@ -478,8 +530,8 @@ TEST(Opt, WarmStartAlongSeries) {
       Decomposition a, b;
       cold.Decompose(p, &a);
       warm.Decompose(p, &b);
-      ExpectCertified(p, a);
-      ExpectCertified(p, b);
+      ExpectCertified(p, a, 0, 0.5);
+      ExpectCertified(p, b, 0, 0.5);
       const double ja = Cost(p.r, a.h_M, CostWeights{0, 0.5});
       const double jb = Cost(p.r, b.h_M, CostWeights{0, 0.5});
       EXPECT_NEAR(ja, jb, 1e-8 * std::max(1.0, ja));
@@ -487,9 +539,8 @@ TEST(Opt, WarmStartAlongSeries) {
       warm_it += b.iterations;
     }
     std::printf("n=%d: mean iterations cold %.2f warm %.2f\n", n, cold_it / 200.0, warm_it / 200.0);
-    // Known gap: the blended warm start does not yet save iterations (the warm run often stalls
-    // and falls back to a cold restart), so only its certified correctness is asserted here.
-    if (warm_it >= cold_it) std::printf("n=%d: warm start did not reduce iterations\n", n);
+    // The purpose of warm starts: fewer iterations along a smooth series than cold starts.
+    EXPECT_LT(warm_it, cold_it) << "n=" << n;
   }
 }
 

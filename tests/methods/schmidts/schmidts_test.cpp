@@ -72,9 +72,37 @@ TEST(Schmidts, LargerInternalAndManipulationForcesThanOpt) {
     // Donner2018 Sec. III-A: both sums larger for the maximisation; margin 1e-3 N ≫ tolerances.
     EXPECT_GT(fi_s, fi_opt + 1e-3);
     EXPECT_GT(fm_s, fm_opt + 1e-3);
-    // The maximisation is at least as large in its own objective as opt's point.
-    EXPECT_GE(d_s.h_I.squaredNorm(), d_opt.h_I.squaredNorm() - 1e-9);
+    // The maximisation is at least as large in its own objective f_Iᵀf_I as opt's point.
+    EXPECT_GE(d_s.h_I.topRows<3>().squaredNorm(), d_opt.h_I.topRows<3>().squaredNorm() - 1e-9);
   }
+}
+
+// The objective is the internal force f_Iᵀ f_I [Donner2018 Fig. 5(c)], not h_Iᵀ h_I: with
+// applied torques the two disagree. Effectors at r = (∓1, 0, 0) apply the couple f = (0, ∓a, 0)
+// and the torques t = (0, 0, ±b), so f_o = 0 and t_o = (0, 0, 2a). With f_M,2 = −f_M,1 = (x, y, z)
+// and τ_i the z torque of t_M,i, (18) reads 2y + τ_1 + τ_2 = 2a, (21) gives τ_1 ∈ [0, b],
+// τ_2 ∈ [−b, 0], (19) gives x² + y² + z² ≤ a y, and f_Iᵀ f_I = 2 (x² + z² + (a − y)²) ≤
+// 2a (a − y), with equality on the sphere. Hence max f_Iᵀ f_I = a b at y = a − b/2, τ_1 = b,
+// τ_2 = 0 (for b ≤ 2a). Maximising h_Iᵀ h_I instead also rewards t_I = t − t_M: for b > a it
+// keeps the torques internal and makes the forces manipulation (y → a, f_I → 0).
+TEST(Schmidts, MaximisesInternalForcesNotTheWrenchNorm) {
+  const double a = 1.0, b = 1.5;
+  const Problem p = testing::MakeProblem({Vector3d(-1, 0, 0), Vector3d(1, 0, 0)},
+                                         {Vector3d(0, -a, 0), Vector3d(0, a, 0)},
+                                         {Vector3d(0, 0, b), Vector3d(0, 0, -b)});
+  const Decomposition d = RunSchmidts(p);
+  ASSERT_EQ(d.status, Status::kOk) << d.message;
+  EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d, 1e-8));
+  EXPECT_LT(PlausibilityViolation(p.r, p.h, d.h_M), 2e-7);
+  const double fi2 = d.h_I.topRows<3>().squaredNorm();
+  std::printf("f_I^T f_I = %.9f (maximum a b = %g), t_M,z = %.6f %.6f\n", fi2, a * b,
+              d.h_M(5, 0), d.h_M(5, 1));
+  // A feasible point within δ = 2e-7 of the balls changes 2a(a − y) by O(a δ): 1e-5 is loose
+  // for that and far below the gap to the h_Iᵀh_I answer (f_Iᵀf_I ≈ 0).
+  EXPECT_NEAR(fi2, a * b, 1e-5);
+  EXPECT_NEAR(d.h_M(1, 1), a - b / 2, 1e-5);  // y
+  EXPECT_NEAR(d.h_M(5, 0), b, 1e-5);          // τ_1
+  EXPECT_NEAR(d.h_M(5, 1), 0.0, 1e-5);        // τ_2
 }
 
 TEST(Schmidts, GeneralProblemsAreFeasibleDecompositions) {
