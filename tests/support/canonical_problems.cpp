@@ -1,5 +1,7 @@
 #include "tests/support/canonical_problems.hpp"
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 namespace wb::testing {
@@ -162,6 +164,36 @@ Problem Permuted(const Problem& p, const std::vector<int>& perm) {
       q.commanded_acceleration.col(i) = p.commanded_acceleration.col(j);
   }
   return q;
+}
+
+Problem RandomInstance(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto vec = [&](double lo, double hi) {
+    Vector3d d(g(rng), g(rng), g(rng));
+    d.normalize();
+    return Vector3d(std::pow(10.0, lo + (hi - lo) * u(rng)) * d);
+  };
+  Problem p;
+  p.Resize(n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) p.r(k, i) = u(rng) - 0.5;
+    Vector3d f = vec(-2, 2);
+    Vector3d t = vec(-2, 2);
+    const double pick = u(rng);
+    if (pick < 0.15) {
+      f.setZero();
+    } else if (pick < 0.3) {
+      t.setZero();
+    } else if (pick < 0.4) {
+      f(static_cast<int>(3 * u(rng)) % 3) = 0.0;
+    } else if (pick < 0.5) {
+      t(static_cast<int>(3 * u(rng)) % 3) = 0.0;
+    }
+    p.h.col(i).head<3>() = f;
+    p.h.col(i).tail<3>() = t;
+  }
+  return p;
 }
 
 }  // namespace wb::testing

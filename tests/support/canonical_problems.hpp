@@ -55,4 +55,10 @@ Problem Rotated(const Problem& p, const Matrix3d& R);
 /// The problem with effectors relabelled: effector k of the result is `perm[k]` of `p`.
 Problem Permuted(const Problem& p, const std::vector<int>& perm);
 
+/// A random instance of mixed magnitudes for solver stress tests: forces of 0.01–100 N
+/// (log-uniform norm, uniform direction), torques likewise in N m, positions in a 1 m cube, and
+/// with probability 0.15 each a force or torque that is exactly zero, or (0.1 each) a single
+/// zero component.
+Problem RandomInstance(std::mt19937_64& rng, int n);
+
 }  // namespace wb::testing

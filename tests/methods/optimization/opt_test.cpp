@@ -160,38 +160,7 @@ TEST(Opt, PointMassMatchesClosedForm) {
   }
 }
 
-// A random instance of the distribution: forces of 0.01–100 N (log-uniform norm,
-// uniform direction), torques likewise in N m, positions in a 1 m cube, and with probability
-// 0.15 each a force or torque that is exactly zero, or a single zero component.
-Problem RandomInstance(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
-  auto vec = [&](double lo, double hi) {
-    Vector3d d(g(rng), g(rng), g(rng));
-    d.normalize();
-    return Vector3d(std::pow(10.0, lo + (hi - lo) * u(rng)) * d);
-  };
-  Problem p;
-  p.Resize(n);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) p.r(k, i) = u(rng) - 0.5;
-    Vector3d f = vec(-2, 2);
-    Vector3d t = vec(-2, 2);
-    const double pick = u(rng);
-    if (pick < 0.15) {
-      f.setZero();
-    } else if (pick < 0.3) {
-      t.setZero();
-    } else if (pick < 0.4) {
-      f(static_cast<int>(3 * u(rng)) % 3) = 0.0;
-    } else if (pick < 0.5) {
-      t(static_cast<int>(3 * u(rng)) % 3) = 0.0;
-    }
-    p.h.col(i).head<3>() = f;
-    p.h.col(i).tail<3>() = t;
-  }
-  return p;
-}
+using testing::RandomInstance;
 
 // Cross-check of the two backends on seeded random instances (the acceptance test).
 // All 1000 instances are solved by the ipm and checked against its own KKT certificate
