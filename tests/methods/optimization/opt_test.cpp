@@ -54,6 +54,22 @@ void ExpectCertified(const Problem& p, const Decomposition& d, int s, double w,
   EXPECT_TRUE(testing::PassesOptRecheck(p, d, s, w)) << "s=" << s << " w=" << w;
 }
 
+// The independent re-check on the random families (opt_certificate.hpp): (18)–(21) for every
+// answer, and its lower bound proves optimality for s = 0. For s = 1 the bound's multipliers
+// (the subgradient ξ of ‖S(r_i) f_M,i‖, badly scaled next to 1 − w = 1e-6) are reconstructed
+// too loosely on ~6 % of these instances (17 of the 270 s = 1 instances of
+// IpmAloneSolvesSeededFamilies' mixed family exceed 1e-6), so optimality rests there on the
+// ipm's gap and the Ipopt cross-check.
+void ExpectRechecked(const Problem& p, const Decomposition& d, int s, double w) {
+  const testing::OptRecheck check = testing::RecheckOptAnswer(p, d.h_M, s, w);
+  EXPECT_LE(check.equality, testing::kOptRecheckTolerance);
+  EXPECT_LE(check.ball, testing::kOptRecheckTolerance);
+  if (s == 0) {
+    EXPECT_LE(std::abs(check.gap), testing::kOptRecheckTolerance)
+        << "J " << check.cost << " lower bound " << check.lower_bound;
+  }
+}
+
 TEST(SocMaxStep, MatchesBisection) {
   std::mt19937_64 rng(7);  // seed 7
   std::normal_distribution<double> g(0.0, 1.0);
@@ -223,6 +239,7 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
     EXPECT_LE(a.dual_residual, 1e-8);
     EXPECT_LE(PlausibilityViolation(p.r, p.h, a.h_M), 1e-8 * sigma);
     EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, a));
+    ExpectRechecked(p, a, s, w);
     ipm_iterations += a.iterations;
     max_iterations = std::max(max_iterations, a.iterations);
     if (k % kIpoptStride != 0) continue;
@@ -239,6 +256,7 @@ TEST_P(OptBackends, AgreeOnRandomInstances) {
     }
     EXPECT_LE(PlausibilityViolation(p.r, p.h, b.h_M), 1e-8 * sigma);
     EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, b));
+    ExpectRechecked(p, b, s, w);
     const double ja = Cost(p.r, a.h_M, CostWeights{s, w});
     const double jb = Cost(p.r, b.h_M, CostWeights{s, w});
     const double rel = std::abs(ja - jb) / std::max(ja, 0.1 * sigma);
@@ -311,18 +329,7 @@ TEST(Opt, IpmAloneSolvesSeededFamilies) {
       EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
       EXPECT_STREQ(d.backend, "ipm");
       EXPECT_FALSE(d.fallback);
-      // The independent re-check: (18)–(21) for every answer; its lower bound proves
-      // optimality for s = 0. For s = 1 the bound's multipliers (the subgradient ξ of
-      // ‖S(r_i) f_M,i‖, badly scaled next to 1 − w = 1e-6) are reconstructed too loosely on a
-      // few per cent of these instances, so optimality rests on the ipm's gap and the Ipopt
-      // cross-check there.
-      const testing::OptRecheck check = testing::RecheckOptAnswer(p, d.h_M, c.s, c.w);
-      EXPECT_LE(check.equality, testing::kOptRecheckTolerance);
-      EXPECT_LE(check.ball, testing::kOptRecheckTolerance);
-      if (c.s == 0) {
-        EXPECT_LE(std::abs(check.gap), testing::kOptRecheckTolerance)
-            << "J " << check.cost << " lower bound " << check.lower_bound;
-      }
+      ExpectRechecked(p, d, c.s, c.w);
       iterations += d.iterations;
       if (d.iterations > 0) gaps.push_back(d.duality_gap);
     }
