@@ -119,9 +119,8 @@ void Summarise(const char* what, const std::vector<Row>& rows, bool warm) {
       "%s: ok %d failed %d; iterations %d (mean %.3f); gap median %.2g p90 %.2g p99 %.2g max "
       "%.2g; sum J %.12g\n",
       what, ok, static_cast<int>(rows.size()) - ok, iterations,
-      static_cast<double>(iterations) / static_cast<double>(rows.size()),
-      Percentile(gaps, 0.5), Percentile(gaps, 0.9), Percentile(gaps, 0.99), Percentile(gaps, 1.0),
-      cost);
+      static_cast<double>(iterations) / static_cast<double>(rows.size()), Percentile(gaps, 0.5),
+      Percentile(gaps, 0.9), Percentile(gaps, 0.99), Percentile(gaps, 1.0), cost);
 }
 
 bool WriteBaseline(const std::string& path, const std::vector<Row>& rows) {

@@ -40,12 +40,12 @@ struct Ball {
 
 struct Effector {
   Vector3d r, f, t, f_m, t_m;
-  Matrix3d s_r;          // S(r)
-  Ball b1, b2, b3;       // (19) on f_M, (20) on S(r) f_M, (21) on t_M
-  bool f_eq = false;     // stationarity equation of the force part is used
+  Matrix3d s_r;       // S(r)
+  Ball b1, b2, b3;    // (19) on f_M, (20) on S(r) f_M, (21) on t_M
+  bool f_eq = false;  // stationarity equation of the force part is used
   bool t_eq = false;
   bool f_vanishes = false, t_vanishes = false;
-  int xi_column = -1;    // s = 1: ξ unknown (else fixed or absent)
+  int xi_column = -1;  // s = 1: ξ unknown (else fixed or absent)
   Vector3d xi = Vector3d::Zero();
 };
 
@@ -336,8 +336,8 @@ OptRecheck RecheckOptAnswer(const Problem& p, const Wrenches& h_M, int s, double
         const Vector3d n1 = -Unit(e.f);
         const Vector3d rf = e.r.cross(e.f);
         const bool b2_point = rf.norm() <= 2.0 * kPointBall * sigma;
-        const Vector3d v2 = has_r && !b2_point ? Vector3d(e.s_r.transpose() * -Unit(rf))
-                                               : Vector3d::Zero();
+        const Vector3d v2 =
+            has_r && !b2_point ? Vector3d(e.s_r.transpose() * -Unit(rf)) : Vector3d::Zero();
         double nu1 = 0.0, nu2 = 0.0;
         Vector3d m2 = Vector3d::Zero();  // free μ_2 of a point ball (20)
         Vector3d xi = Vector3d::Zero();

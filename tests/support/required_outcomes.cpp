@@ -1,7 +1,7 @@
 #include "tests/support/required_outcomes.hpp"
 
-#include <algorithm>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace wb::testing {

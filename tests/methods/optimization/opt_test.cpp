@@ -46,8 +46,7 @@ double Sigma(const Problem& p) {
 
 // Checks a decomposition's certificate: ok, invariants, plausibility, and the independent
 // re-check of (18)–(21) and optimality for weights (s, w) (opt_certificate.hpp).
-void ExpectCertified(const Problem& p, const Decomposition& d, int s, double w,
-                     double tol = 1e-8) {
+void ExpectCertified(const Problem& p, const Decomposition& d, int s, double w, double tol = 1e-8) {
   ASSERT_EQ(d.status, Status::kOk) << d.message;
   EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d));
   EXPECT_LE(PlausibilityViolation(p.r, p.h, d.h_M), tol * std::max(Sigma(p), 1e-300));

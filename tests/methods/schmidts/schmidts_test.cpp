@@ -95,8 +95,8 @@ TEST(Schmidts, MaximisesInternalForcesNotTheWrenchNorm) {
   EXPECT_TRUE(testing::SatisfiesDecompositionInvariants(p, d, 1e-8));
   EXPECT_LT(PlausibilityViolation(p.r, p.h, d.h_M), 2e-7);
   const double fi2 = d.h_I.topRows<3>().squaredNorm();
-  std::printf("f_I^T f_I = %.9f (maximum a b = %g), t_M,z = %.6f %.6f\n", fi2, a * b,
-              d.h_M(5, 0), d.h_M(5, 1));
+  std::printf("f_I^T f_I = %.9f (maximum a b = %g), t_M,z = %.6f %.6f\n", fi2, a * b, d.h_M(5, 0),
+              d.h_M(5, 1));
   // A feasible point within δ = 2e-7 of the balls changes 2a(a − y) by O(a δ): 1e-5 is loose
   // for that and far below the gap to the h_Iᵀh_I answer (f_Iᵀf_I ≈ 0).
   EXPECT_NEAR(fi2, a * b, 1e-5);
