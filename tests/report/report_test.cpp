@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -382,6 +383,94 @@ bias_N = 1e-6
     EXPECT_NEAR(std::strtod(r.at("F_I_mean").c_str(), nullptr), 1e-12, 1e-15) << r.at("F_I_mean");
   }
   EXPECT_TRUE(found);
+}
+
+// A scene's reference (a decomposition that equals a contender's formula) is its own row and
+// never a truth; the rows the scene catalogue marks as not fair contests carry their mark and a
+// note, only where the relation's parameter condition holds for the row's runs.
+TEST_F(ReportTest, ReferenceRowAndMarksOfRowsThatAreNotFairContests) {
+  const std::string db = RunInto(R"toml(
+name = "marks"
+seeds = [1]
+
+[[scenes]]
+id = "fake"
+label = "ref"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 3.0
+truth = false
+reference = true
+
+[[scenes]]
+id = "fake"
+label = "truth"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 4.0
+
+[[methods]]
+id = "split"
+)toml");
+  SceneCatalog scenes = testing::FakeScenes();
+  for (SceneEntry& e : scenes) {
+    if (e.info.id != "fake") continue;
+    e.info.reference = "the squeeze, which the split reports";
+    e.info.relations.push_back({"squeeze", "split", RowKind::kReferenceFormula, "reason R",
+                                "reference", "true"});
+    e.info.relations.push_back({"agree", "split", RowKind::kTruthFormula, "never: other scenario"});
+  }
+  ReportOptions options;
+  options.scenes = &scenes;
+  options.metrics = {"F_I_mean", "F_I_rmse", "F_I_reference_rmse"};
+  const std::string text = Report(db, options);
+  const std::string ref_block = text.substr(0, text.find("== marks / truth"));
+  const std::string truth_block = text.substr(text.find("== marks / truth"));
+  // The reference entry: a `reference` row with the squeeze, no truth, the mark and its notes.
+  EXPECT_NE(ref_block.find("split (=ref)"), std::string::npos) << text;
+  EXPECT_NE(ref_block.find("split (=ref) reference formula (reference = true): reason R"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(ref_block.find("reference (not a truth): the squeeze"), std::string::npos) << text;
+  std::istringstream lines(ref_block);
+  std::string line;
+  bool reference_row = false;
+  while (std::getline(lines, line)) {
+    if (line.rfind("reference ", 0) == 0 && line.find("(not a truth)") == std::string::npos) {
+      reference_row = true;
+      EXPECT_NE(line.find(" 3 "), std::string::npos) << line;  // F_I_mean of the reference
+    }
+    if (line.rfind("split", 0) == 0 && line.find("reference formula") == std::string::npos) {
+      // No truth: the truth-based rmse is undefined, the deviation from the reference is not.
+      EXPECT_NE(line.find(" - "), std::string::npos) << line;
+    }
+  }
+  EXPECT_TRUE(reference_row) << text;
+  // The truth entry: no reference row, no mark (its runs do not satisfy the condition).
+  EXPECT_EQ(truth_block.find("(=ref)"), std::string::npos) << text;
+  EXPECT_EQ(truth_block.find("(=truth)"), std::string::npos) << text;
+  EXPECT_EQ(truth_block.find("\nreference "), std::string::npos) << text;
+  // CSV: the relation column names the kind, empty for fair rows.
+  options.format = "csv";
+  const auto rows = ParseCsv(Report(db, options));
+  ASSERT_GT(rows.size(), 2u);
+  const auto& header = rows.front();
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("relation"), header.size());
+  int marked = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    if (rows[k].size() != header.size()) continue;
+    if (rows[k][col("method")] != "split") continue;
+    const bool in_ref = rows[k][col("entry")] == "ref";
+    EXPECT_EQ(rows[k][col("relation")], in_ref ? "reference formula" : "");
+    marked += in_ref ? 1 : 0;
+    if (in_ref) {
+      EXPECT_FALSE(rows[k][col("F_I_reference_rmse")].empty());
+    }
+  }
+  EXPECT_EQ(marked, 1);
 }
 
 }  // namespace

@@ -129,6 +129,7 @@ class FakeScene final : public Scene {
     double dt_s = 0.001;
     double squeeze_N = 2.0;
     bool truth = true;
+    bool reference = false;
     double fail_at_s = -1.0;
     void Visit(ParamVisitor& v) {
       v.Choice("scenario", &scenario, "agree: truth 0; squeeze: truth squeeze_N", "agree|squeeze");
@@ -136,6 +137,7 @@ class FakeScene final : public Scene {
       v.Real("dt_s", &dt_s, "step", "s", 1e-6, 1.0);
       v.Real("squeeze_N", &squeeze_N, "injected squeeze", "N", 0.0, 1e3);
       v.Flag("truth", &truth, "emit ground truth");
+      v.Flag("reference", &reference, "emit the squeeze as a reference (never a truth)");
       v.Real("fail_at_s", &fail_at_s, "throw at this time (negative: never)", "s", -1.0, 1e4);
     }
   };
@@ -174,6 +176,8 @@ class FakeScene final : public Scene {
       s.problem.linear_velocity = Vector3d(s.time_s, 0.0, 0.0);
       s.F_I_truth = params_.truth ? squeeze : std::nan("");
       s.T_I_truth = params_.truth ? 0.0 : std::nan("");
+      s.F_I_reference = params_.reference ? squeeze : std::nan("");
+      s.T_I_reference = params_.reference ? 0.0 : std::nan("");
       if (!sink(s)) return k + 1;
     }
     return k;
