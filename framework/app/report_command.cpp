@@ -8,6 +8,7 @@
 #include "framework/app/cli.hpp"
 #include "framework/catalog.hpp"
 #include "framework/report/report.hpp"
+#include "framework/report/table_format.hpp"
 #include "framework/results/database.hpp"
 
 namespace wb {
@@ -18,6 +19,11 @@ struct ReportCommandOptions {
   std::string experiment;
   std::string format = "table";
   std::string metrics;
+  std::string scenarios;
+  std::string methods;
+  std::string run;
+  bool wide = false;
+  std::string spread = "sd";
   bool by_run = false;
   bool means = false;
   std::string plots;
@@ -55,6 +61,12 @@ int RunReport(const ReportCommandOptions& opt) {
   report.experiment = opt.experiment;
   report.format = opt.format;
   report.metrics = SplitList(opt.metrics);
+  report.scenarios = SplitList(opt.scenarios);
+  report.methods = SplitList(opt.methods);
+  report.run = opt.run;
+  report.wide = opt.wide;
+  report.width = TerminalWidth();
+  report.spread = ParseSpreadStyle(opt.spread);
   if (opt.by_run || opt.means) report.by_run = opt.by_run;
   WriteReport(db, report, std::cout);
   return 0;
@@ -67,10 +79,29 @@ void AddReportCommand(CLI::App& app, CliState& state) {
   auto opt = std::make_shared<ReportCommandOptions>();
   report->add_option("--db", opt->db, "results database")->capture_default_str();
   report->add_option("--experiment", opt->experiment, "experiment name (default: all)");
-  report->add_option("--format", opt->format, "table format")
-      ->check(CLI::IsMember({"table", "markdown", "csv", "html"}))
+  report->add_option("--format", opt->format, "table format (latex: booktabs tables for papers)")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "latex", "html"}))
       ->capture_default_str();
-  report->add_option("--metrics", opt->metrics, "comma-separated metric columns");
+  report->add_option("--metrics", opt->metrics,
+                     "comma-separated metric columns (default: F_I_mean, T_I_mean, gamma_mean, "
+                     "F_I_rmse, T_I_rmse, solve_ns_median, failures)");
+  report->add_flag("--wide", opt->wide,
+                   "more default columns (maxima, false_disagreement_rate, "
+                   "plausibility_violation_max, solve_ns_p95) and no terminal width limit; "
+                   "otherwise text tables fit COLUMNS or the terminal (100 when unknown)");
+  report->add_option("--scenario", opt->scenarios, "only these scenarios (comma-separated)");
+  report->add_option("--method", opt->methods,
+                     "only these methods (comma-separated labels or ids)");
+  report->add_option("--run", opt->run,
+                     "only this run label, or the runs with all of its key=value parts "
+                     "(e.g. seed=2 or m_star_kg=1)");
+  report
+      ->add_option("--spread", opt->spread,
+                   "beside a mean over replicate runs (seeds, repetitions): sd = ± standard "
+                   "deviation, ci = ± half-width of the 95 % Student-t interval, both, none; "
+                   "CSV always has METRIC_sd, METRIC_ci95_low, METRIC_ci95_high")
+      ->check(CLI::IsMember({"none", "sd", "ci", "both"}))
+      ->capture_default_str();
   auto* by_run = report->add_flag(
       "--by-run", opt->by_run,
       "one row per (method, run) instead of run means (default: the experiment's report.by_run)");

@@ -147,6 +147,7 @@ int RunRun(const RunCommandOptions& opt) {
     report.format = format;
     report.metrics = spec.report.metrics;
     report.by_run = spec.report.by_run;
+    report.width = TerminalWidth();
     WriteReport(db, report, std::cout);
   }
   const std::string plots = !opt.plots.empty() ? opt.plots : spec.report.plots_dir;
@@ -186,7 +187,7 @@ void AddRunCommand(CLI::App& app, CliState& state) {
   run->add_option("--progress", opt->progress, "progress display")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   run->add_option("--format", opt->format, "final table format (default: report.format)")
-      ->check(CLI::IsMember({"table", "markdown", "csv", "html", "none"}));
+      ->check(CLI::IsMember({"table", "markdown", "csv", "latex", "html", "none"}));
   run->add_option("--plots", opt->plots, "render plots into this directory after the run");
   run->add_flag("--dry-run", opt->dry_run, "validate and list the scene runs and methods only");
   run->callback([opt, &state] {

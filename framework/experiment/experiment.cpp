@@ -642,11 +642,11 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
   if (const auto* rep = r.Table(root, "report", "")) {
     r.CheckKeys(*rep, "report.", {"format", "metrics", "plots", "by_run"});
     spec.report.format = r.String(*rep, "format", "report.", false).value_or("table");
-    const std::set<std::string> formats = {"table", "markdown", "csv", "html", "none"};
+    const std::set<std::string> formats = {"table", "markdown", "csv", "latex", "html", "none"};
     if (formats.count(spec.report.format) == 0) {
       r.Issue(Where(*rep->get("format")), "report.format",
               "'" + spec.report.format + "' is not a report format",
-              "one of table, markdown, csv, html, none");
+              "one of table, markdown, csv, latex, html, none");
     }
     spec.report.metrics =
         r.Strings(*rep, "metrics", "report.").value_or(std::vector<std::string>{});

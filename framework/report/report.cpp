@@ -14,6 +14,7 @@
 
 #include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
+#include "framework/report/table_format.hpp"
 #include "framework/scene.hpp"
 
 namespace wb {
@@ -221,6 +222,21 @@ std::string FormatHuman(const std::string& metric, double v, const NoiseFloor& f
   return buf;
 }
 
+/// A spread (standard deviation, interval half-width) in human formats: 2 significant digits,
+/// below the noise floor as 0.
+std::string FormatSpread(const std::string& metric, double v, const NoiseFloor& floor) {
+  if (!std::isfinite(v)) return "";
+  if (std::abs(v) < floor.For(metric)) return "0";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", v);
+  // 190 rather than 1.9e+02: two significant digits without an exponent below 1e6.
+  const double rounded = std::strtod(buf, nullptr);
+  if (std::abs(rounded) >= 10.0 && std::abs(rounded) < 1e6) {
+    std::snprintf(buf, sizeof buf, "%.0f", rounded);
+  }
+  return buf;
+}
+
 /// Machine formats (csv): the shortest text that reads back as the same double, NULL empty.
 std::string FormatMachine(double v) { return FormatRealExact(v); }
 
@@ -279,6 +295,9 @@ struct TableRow {
   NoiseFloor floor;  ///< of the row's runs
   std::string mark{};    ///< RowMark() of a row that is not a fair contest, else empty
   std::string relation{};  ///< RowKindName() of such a row (machine formats), else empty
+  /// Per value, its spread over the row's replicate runs (n < 2: none); empty when the row is
+  /// one run or a mean over runs that differ in more than seed and repetition.
+  std::vector<Spread> spreads{};
 };
 
 /// The mark of a row kind in human tables.
@@ -301,15 +320,55 @@ struct Table {
   std::vector<std::string> metrics;
   std::vector<TableRow> rows;
   std::vector<std::string> notes;  ///< one line per mark used, printed below the table
+  bool mixed_conditions = false;   ///< means over runs that differ in swept parameters
 
   std::string Title() const {
     return experiment + " / " + EntryTitle(entry, scene) +
            (scenario.empty() ? std::string() : " / " + scenario);
   }
+  /// Column labels with units ("F_I mean [N]") for the human formats.
   std::vector<std::string> Header() const {
+    std::vector<std::string> header = {"method", by_run ? "run" : "runs"};
+    for (const auto& m : metrics) header.push_back(HeadingOf(m).Label());
+    return header;
+  }
+  /// Column names as stored (metric names) for the machine formats.
+  std::vector<std::string> MachineHeader() const {
     std::vector<std::string> header = {"method", by_run ? "run" : "runs"};
     header.insert(header.end(), metrics.begin(), metrics.end());
     return header;
+  }
+  /// True when some row carries a spread over replicates.
+  bool HasSpreads() const {
+    return std::any_of(rows.begin(), rows.end(),
+                       [](const TableRow& r) { return !r.spreads.empty(); });
+  }
+  /// The table as text cells for the text, Markdown and LaTeX renderers.
+  TextTable ToText() const {
+    TextTable text;
+    text.title = Title();
+    const std::string caption = Caption();
+    if (!caption.empty()) text.captions.push_back(caption);
+    if (mixed_conditions) {
+      text.captions.push_back(
+          "means over runs with different parameter values (no spread): --by-run shows each run");
+    }
+    text.headings = {{"method", ""}, {by_run ? "run" : "runs", ""}};
+    for (const auto& m : metrics) text.headings.push_back(HeadingOf(m));
+    text.keys = MachineHeader();
+    for (const auto& row : rows) {
+      std::vector<TextCell> cells;
+      for (auto& c : HumanCells(row)) cells.push_back({std::move(c), "", ""});
+      for (std::size_t k = 0; k < row.spreads.size() && k < metrics.size(); ++k) {
+        const Spread& s = row.spreads[k];
+        if (s.n < 2 || !std::isfinite(s.sd)) continue;
+        cells[k + 2].sd = FormatSpread(metrics[k], s.sd, row.floor);
+        cells[k + 2].ci = FormatSpread(metrics[k], s.HalfWidth(), row.floor);
+      }
+      text.rows.push_back(std::move(cells));
+    }
+    text.notes = notes;
+    return text;
   }
   /// A row's cells in a human format.
   std::vector<std::string> HumanCells(const TableRow& row) const {
@@ -340,6 +399,36 @@ std::vector<double> CombineRuns(const std::vector<std::vector<double>>& per_run,
     out.push_back(v);
   }
   return out;
+}
+
+/// The spread of each metric over runs; none for counts (they add up over runs).
+std::vector<Spread> RunSpreads(const std::vector<std::vector<double>>& per_run,
+                               const std::vector<std::string>& metrics) {
+  std::vector<Spread> out;
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    std::vector<double> values;
+    for (const auto& run : per_run) values.push_back(run[k]);
+    out.push_back(IsCount(metrics[k]) ? Spread{} : SpreadOf(values));
+  }
+  return out;
+}
+
+/// True when the cells are two or more runs that differ only in seed and repetition (their run
+/// labels agree after `seed=…` and `rep=…` are removed): their spread estimates the scatter of
+/// one condition. Runs of a sweep differ in a parameter and get no spread.
+bool AreReplicates(const std::vector<const CellRow*>& cells) {
+  if (cells.size() < 2) return false;
+  auto condition = [](const std::string& label) {
+    std::string out;
+    std::stringstream in(label);
+    for (std::string part; std::getline(in, part, ',');) {
+      if (part.rfind("seed=", 0) != 0 && part.rfind("rep=", 0) != 0) out += part + ',';
+    }
+    return out;
+  };
+  const std::string first = condition(cells.front()->run);
+  return std::all_of(cells.begin(), cells.end(),
+                     [&](const CellRow* c) { return condition(c->run) == first; });
 }
 
 std::vector<double> MethodValues(const CellRow& c, const std::vector<std::string>& metrics) {
@@ -393,17 +482,22 @@ void AddMeanRows(const std::vector<const CellRow*>& group, Table* t) {
     for (const CellRow* c : by_method[method]) per_run.push_back(MethodValues(*c, t->metrics));
     t->rows.push_back(
         {method, std::to_string(per_run.size()), CombineRuns(per_run, t->metrics), floor});
+    if (AreReplicates(by_method[method])) t->rows.back().spreads = RunSpreads(per_run, t->metrics);
   }
   std::vector<std::vector<double>> truth, reference;
   for (const CellRow* c : by_method[order.front()]) {
     truth.push_back(TruthValues(*c, t->metrics));
     if (HasReference(*c)) reference.push_back(ReferenceValues(*c, t->metrics));
   }
+  const bool replicates = AreReplicates(by_method[order.front()]);
+  t->mixed_conditions = !replicates && by_method[order.front()].size() > 1;
   t->rows.push_back(
       {"truth", std::to_string(truth.size()), CombineRuns(truth, t->metrics), floor});
+  if (replicates) t->rows.back().spreads = RunSpreads(truth, t->metrics);
   if (!reference.empty()) {
     t->rows.push_back({"reference", std::to_string(reference.size()),
                        CombineRuns(reference, t->metrics), floor});
+    if (replicates) t->rows.back().spreads = RunSpreads(reference, t->metrics);
   }
 }
 
@@ -475,19 +569,20 @@ std::string HtmlEscape(const std::string& s) {
   return out;
 }
 
-/// Display width in columns (UTF-8 continuation bytes take none).
-std::size_t Width(const std::string& s) {
-  std::size_t w = 0;
-  for (unsigned char c : s) w += (c & 0xC0U) != 0x80U ? 1 : 0;
-  return w;
-}
-
-/// CSV: one line per row with the table's identity in front; a header line whenever the columns
-/// change (the first table, or an experiment shown by run after one shown by means).
+/// CSV: one line per row with the table's identity in front, the metrics under their stored
+/// names; a table with a spread over replicates adds METRIC_sd, METRIC_ci95_low and
+/// METRIC_ci95_high after the metrics (empty where a row has none). A header line whenever the
+/// columns change (the first table, or a table whose layout differs from the one before).
 void PrintCsv(const std::vector<Table>& tables, std::ostream& out) {
   std::vector<std::string> last_header;
   for (const auto& t : tables) {
-    const std::vector<std::string> header = t.Header();
+    std::vector<std::string> header = t.MachineHeader();
+    const bool spreads = t.HasSpreads();
+    if (spreads) {
+      for (const auto& m : t.metrics) {
+        for (const char* suffix : {"_sd", "_ci95_low", "_ci95_high"}) header.push_back(m + suffix);
+      }
+    }
     if (header != last_header) {
       out << "experiment,scene,entry,scenario";
       for (const auto& h : header) out << ',' << CsvField(h);
@@ -498,28 +593,16 @@ void PrintCsv(const std::vector<Table>& tables, std::ostream& out) {
       out << CsvField(t.experiment) << ',' << CsvField(t.scene) << ',' << CsvField(t.entry) << ','
           << CsvField(t.scenario) << ',' << CsvField(row.method) << ',' << CsvField(row.run);
       for (double v : row.values) out << ',' << FormatMachine(v);
+      if (spreads) {
+        for (std::size_t k = 0; k < t.metrics.size(); ++k) {
+          const Spread s = k < row.spreads.size() ? row.spreads[k] : Spread{};
+          const bool has = s.n >= 2 && std::isfinite(s.sd);
+          for (double v : {s.sd, s.ci_low, s.ci_high}) out << ',' << (has ? FormatMachine(v) : "");
+        }
+      }
       out << ',' << CsvField(row.relation) << '\n';
     }
   }
-}
-
-void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
-  out << (first ? "" : "\n") << "### " << t.Title() << "\n\n";
-  const std::string caption = t.Caption();
-  if (!caption.empty()) out << caption << "\n\n";
-  out << '|';
-  const auto header = t.Header();
-  for (const auto& h : header) out << ' ' << h << " |";
-  out << "\n|";
-  for (std::size_t k = 0; k < header.size(); ++k) out << (k == 0 ? " :--- |" : " ---: |");
-  out << '\n';
-  for (const auto& row : t.rows) {
-    out << '|';
-    for (const auto& cell : t.HumanCells(row)) out << ' ' << cell << " |";
-    out << '\n';
-  }
-  if (!t.notes.empty()) out << '\n';
-  for (const auto& note : t.notes) out << "- " << note << '\n';
 }
 
 void PrintHtml(const Table& t, std::ostream& out) {
@@ -541,46 +624,26 @@ void PrintHtml(const Table& t, std::ostream& out) {
   for (const auto& note : t.notes) out << "<p>" << HtmlEscape(note) << "</p>\n";
 }
 
-/// Aligned text: the first two columns left-aligned, the metrics right-aligned.
-void PrintText(const Table& t, bool first, std::ostream& out) {
-  std::vector<std::vector<std::string>> lines = {t.Header()};
-  for (const auto& row : t.rows) lines.push_back(t.HumanCells(row));
-  std::vector<std::size_t> widths(lines.front().size(), 0);
-  for (const auto& cells : lines) {
-    for (std::size_t k = 0; k < cells.size(); ++k) widths[k] = std::max(widths[k], Width(cells[k]));
-  }
-  auto line = [&](const std::vector<std::string>& cells) {
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      const std::string pad(widths[k] - Width(cells[k]), ' ');
-      out << (k == 0 ? "" : "  ") << (k < 2 ? cells[k] + pad : pad + cells[k]);
-    }
-    out << '\n';
-  };
-  out << (first ? "" : "\n") << "== " << t.Title() << " ==\n";
-  const std::string caption = t.Caption();
-  if (!caption.empty()) out << caption << '\n';
-  line(lines.front());
-  std::size_t total = 0;
-  for (auto w : widths) total += w + 2;
-  out << std::string(total - 2, '-') << '\n';
-  for (std::size_t k = 1; k < lines.size(); ++k) line(lines[k]);
-  for (const auto& note : t.notes) out << note << '\n';
-}
-
-void PrintTables(const std::vector<Table>& tables, const std::string& format, std::ostream& out) {
+void PrintTables(const std::vector<Table>& tables, const std::string& format,
+                 const TextLayout& layout, std::ostream& out) {
   if (format == "csv") return PrintCsv(tables, out);
   if (format == "html" && !tables.empty()) {
     out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>WrenchBench "
            "report</title></head><body>\n";
   }
+  if (format == "latex" && !tables.empty()) {
+    out << "% WrenchBench report: LaTeX tables, \\usepackage{booktabs} in the preamble\n";
+  }
   bool first = true;
   for (const auto& t : tables) {
     if (format == "markdown") {
-      PrintMarkdown(t, first, out);
+      PrintMarkdownTable(t.ToText(), layout, first, out);
+    } else if (format == "latex") {
+      PrintLatexTable(t.ToText(), layout, out);
     } else if (format == "html") {
       PrintHtml(t, out);
     } else {
-      PrintText(t, first, out);
+      PrintTextTable(t.ToText(), layout, first, out);
     }
     first = false;
   }
@@ -950,6 +1013,13 @@ void PlotSolveTimeVsN(const std::string& experiment,
 }  // namespace
 
 const std::vector<std::string>& DefaultReportMetrics() {
+  static const std::vector<std::string> metrics = {"F_I_mean", "T_I_mean", "gamma_mean",
+                                                   "F_I_rmse", "T_I_rmse", "solve_ns_median",
+                                                   "failures"};
+  return metrics;
+}
+
+const std::vector<std::string>& WideReportMetrics() {
   static const std::vector<std::string> metrics = {"F_I_mean",
                                                    "F_I_max",
                                                    "T_I_mean",
@@ -965,13 +1035,90 @@ const std::vector<std::string>& DefaultReportMetrics() {
   return metrics;
 }
 
+namespace {
+
+/// "a, b, c" of the distinct `values`, in order.
+std::string JoinDistinct(const std::vector<std::string>& values) {
+  std::set<std::string> seen;
+  std::string out;
+  for (const auto& v : values) {
+    if (seen.insert(v).second) out += (out.empty() ? "" : ", ") + (v.empty() ? "\"\"" : v);
+  }
+  return out;
+}
+
+/// True when run label `label` is `filter` or has every `key=value` part of `filter`.
+bool RunMatches(const std::string& label, const std::string& filter) {
+  if (label == filter) return true;
+  std::set<std::string> parts;
+  std::stringstream in(label);
+  for (std::string part; std::getline(in, part, ',');) parts.insert(part);
+  std::stringstream want(filter);
+  bool any = false;
+  for (std::string part; std::getline(want, part, ',');) {
+    if (part.empty()) continue;
+    if (parts.count(part) == 0) return false;
+    any = true;
+  }
+  return any;
+}
+
+/// True when method label `label` is one of `filters`, or its id (before `[`) is.
+bool MethodMatches(const std::string& label, const std::vector<std::string>& filters) {
+  const std::string id = label.substr(0, label.find('['));
+  return std::any_of(filters.begin(), filters.end(),
+                     [&](const std::string& f) { return f == label || f == id; });
+}
+
+/// Keeps the cells that pass the scenario, method and run filters; throws InputError naming the
+/// filter that leaves nothing, with the values it could have matched.
+std::vector<CellRow> FilterCells(std::vector<CellRow> cells, const ReportOptions& options) {
+  auto apply = [&](const std::string& option, const std::string& value, bool active, auto&& keep,
+                   auto&& name) {
+    if (!active) return;
+    std::vector<std::string> known;
+    std::vector<CellRow> kept;
+    for (auto& c : cells) {
+      known.push_back(name(c));
+      if (keep(c)) kept.push_back(std::move(c));
+    }
+    if (kept.empty()) {
+      throw InputError("no results match " + option + " " + value, option,
+                       "the selected results have: " + JoinDistinct(known));
+    }
+    cells = std::move(kept);
+  };
+  auto list = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& s : v) out += (out.empty() ? "" : ",") + s;
+    return out;
+  };
+  apply(
+      "--scenario", list(options.scenarios), !options.scenarios.empty(),
+      [&](const CellRow& c) {
+        return std::find(options.scenarios.begin(), options.scenarios.end(), c.scenario) !=
+               options.scenarios.end();
+      },
+      [](const CellRow& c) { return c.scenario; });
+  apply(
+      "--method", list(options.methods), !options.methods.empty(),
+      [&](const CellRow& c) { return MethodMatches(c.method, options.methods); },
+      [](const CellRow& c) { return c.method; });
+  apply(
+      "--run", options.run, !options.run.empty(), [&](const CellRow& c) { return RunMatches(c.run, options.run); },
+      [](const CellRow& c) { return c.run; });
+  return cells;
+}
+
+}  // namespace
+
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out) {
-  const std::set<std::string> formats = {"table", "markdown", "csv", "html"};
+  const std::set<std::string> formats = {"table", "markdown", "csv", "latex", "html"};
   if (formats.count(options.format) == 0) {
     throw InputError("unknown report format '" + options.format + "'", "--format",
-                     "table, markdown, csv or html");
+                     "table, markdown, csv, latex or html");
   }
-  const std::vector<CellRow> cells = LoadCells(db, options.experiment);
+  std::vector<CellRow> cells = LoadCells(db, options.experiment);
   if (cells.empty()) {
     std::vector<std::string> names;
     db.Query("SELECT DISTINCT experiment FROM experiment_cells ORDER BY experiment",
@@ -984,8 +1131,10 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
                      "--experiment",
                      known.empty() ? "run `bench run FILE.toml` first" : "experiments: " + known);
   }
+  cells = FilterCells(std::move(cells), options);
   const std::vector<std::string>& metrics =
-      options.metrics.empty() ? DefaultReportMetrics() : options.metrics;
+      !options.metrics.empty() ? options.metrics
+                               : (options.wide ? WideReportMetrics() : DefaultReportMetrics());
   {
     std::set<std::string> known;
     for (const auto& c : cells) {
@@ -1010,7 +1159,10 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
     }
     tables.push_back(BuildTable(group, metrics, by_run[experiment], options.scenes));
   }
-  PrintTables(tables, options.format, out);
+  TextLayout layout;
+  layout.width = options.wide ? 0 : options.width;
+  layout.spread = options.spread;
+  PrintTables(tables, options.format, layout, out);
 }
 
 std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {

@@ -2,8 +2,9 @@
 /// \file
 /// Reports from the results database (`bench report`): comparison tables (methods × metrics for
 /// each experiment, scene entry and scenario, with the ground truth beside them) as an aligned
-/// text table, Markdown, CSV or HTML; and plots of the paper's figure kinds rendered with
-/// gnuplot to PNG and SVG. Runs of different scene entries are never averaged or drawn together.
+/// text table fitted to the terminal's width, Markdown, CSV, LaTeX (booktabs) or HTML, with
+/// units in the headings and, for means over replicate runs, their spread; and plots of the
+/// paper's figure kinds rendered with gnuplot to PNG and SVG. Runs of different scene entries are never averaged or drawn together.
 ///
 /// CSV carries every digit (shortest round-trip text) and NULL as an empty cell; the human
 /// formats print 4 significant digits and show a value below the noise floor (1e-9 × the
@@ -15,18 +16,23 @@
 #include <string>
 #include <vector>
 
+#include "framework/report/table_format.hpp"
 #include "framework/results/database.hpp"
 #include "framework/scene.hpp"
 
 namespace wb {
 
-/// The columns of the comparison table when none are chosen.
+/// The columns of the comparison table when none are chosen: a set that fits 100 columns.
 const std::vector<std::string>& DefaultReportMetrics();
+
+/// The columns with `--wide`: the default set plus maxima, false disagreement, plausibility
+/// and the 95th percentile of the solve time.
+const std::vector<std::string>& WideReportMetrics();
 
 /// What to tabulate.
 struct ReportOptions {
   std::string experiment;            ///< experiment name; empty = every experiment
-  std::string format = "table";      ///< table | markdown | csv | html
+  std::string format = "table";      ///< table | markdown | csv | latex | html
   std::vector<std::string> metrics;  ///< columns; empty = DefaultReportMetrics()
   /// One row per (method, run) instead of the mean over each entry's runs; unset: as the
   /// experiment's `report.by_run` (from its newest stored definition).
@@ -35,12 +41,23 @@ struct ReportOptions {
   /// ("(=truth)", "(def)", "(=ref)", with a note below the table; CSV: a `relation` column);
   /// no marks when null.
   const SceneCatalog* scenes = nullptr;
+  std::vector<std::string> scenarios;  ///< only these scenarios; empty = all
+  std::vector<std::string> methods;    ///< only these method labels or ids; empty = all
+  std::string run;  ///< only this run label, or the runs with all its `key=value` parts
+  /// Text tables are fitted to this many columns (metric columns that do not fit are named
+  /// below the table); 0 = no limit. TerminalWidth() gives the terminal's.
+  std::size_t width = 0;
+  /// WideReportMetrics() when no metrics are chosen, and no width limit.
+  bool wide = false;
+  /// The spread shown beside a mean over replicate runs (seeds, repetitions) in the human
+  /// formats; CSV always carries the standard deviation and the 95 % interval.
+  SpreadStyle spread = SpreadStyle::kSd;
 };
 
 /// Writes the comparison tables, one per (experiment, scene entry, scenario), each with the
 /// scene's truth and, where the scene has one, its reference (a row "reference", never mixed
 /// into a truth-based column). Throws InputError
-/// for an unknown format, metric or experiment.
+/// for an unknown format, metric or experiment, and for a filter that matches nothing.
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out);
 
 /// What to plot.

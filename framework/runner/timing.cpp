@@ -2,6 +2,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <random>
@@ -60,6 +65,42 @@ class RecordingReporter final : public benchmark::BenchmarkReporter {
   std::unique_ptr<benchmark::BenchmarkReporter> inner_;
   std::vector<Run> runs_;
 };
+
+/// True for Google Benchmark's spellings of a true flag value ("true", "yes", "on", "1", any
+/// case), as in its own flag parsing.
+bool IsTruthy(std::string value) {
+  for (char& c : value) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return value == "true" || value == "yes" || value == "on" || value == "1" || value == "t" ||
+         value == "y";
+}
+
+/// The console reporter's options as Google Benchmark chooses them for its default reporter:
+/// colour as `--benchmark_color` says (`auto`, the default: only when standard output is a
+/// terminal that is not "dumb", so a redirected file gets no escape codes), a tabular layout
+/// only with `--benchmark_counters_tabular`. A reporter passed to RunSpecifiedBenchmarks does
+/// not read these flags itself.
+benchmark::ConsoleReporter::OutputOptions ConsoleOptions(const std::vector<std::string>& args) {
+  std::string color = "auto";
+  bool tabular = false;
+  for (const auto& a : args) {
+    if (a == "--benchmark_color") color = "true";
+    if (a.rfind("--benchmark_color=", 0) == 0) color = a.substr(18);
+    if (a == "--benchmark_counters_tabular") tabular = true;
+    if (a.rfind("--benchmark_counters_tabular=", 0) == 0) tabular = IsTruthy(a.substr(29));
+  }
+  bool use_color = false;
+  if (color == "auto") {
+    const char* term = std::getenv("TERM");
+    use_color = isatty(fileno(stdout)) != 0 && term != nullptr && *term != '\0' &&
+                std::string(term) != "dumb";
+  } else {
+    use_color = IsTruthy(color);
+  }
+  int options = benchmark::ConsoleReporter::OO_None;
+  if (use_color) options |= benchmark::ConsoleReporter::OO_Color;
+  if (tabular) options |= benchmark::ConsoleReporter::OO_Tabular;
+  return static_cast<benchmark::ConsoleReporter::OutputOptions>(options);
+}
 
 }  // namespace
 
@@ -157,7 +198,7 @@ std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
     inner = std::make_unique<benchmark::CSVReporter>();
 #pragma GCC diagnostic pop
   } else {
-    inner = std::make_unique<benchmark::ConsoleReporter>();
+    inner = std::make_unique<benchmark::ConsoleReporter>(ConsoleOptions(options.benchmark_args));
   }
   RecordingReporter reporter(std::move(inner));
   benchmark::RunSpecifiedBenchmarks(&reporter);
