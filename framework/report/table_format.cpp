@@ -239,7 +239,7 @@ void PrintTextTable(const TextTable& t, const TextLayout& layout, bool first, st
     units.push_back(h.unit.empty() ? "" : "[" + h.unit + "]");
   }
   line(names);
-  if (std::any_of(units.begin(), units.end(), [](const std::string& u) { return !u.empty(); })) {
+  if (std::any_of(shown.begin(), shown.end(), [&](std::size_t k) { return !units[k].empty(); })) {
     line(units);
   }
   out << std::string(total, '-') << '\n';

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/results/database.hpp"
 #include "framework/runner/runner.hpp"
@@ -382,6 +385,150 @@ bias_N = 1e-6
     EXPECT_NEAR(std::strtod(r.at("F_I_mean").c_str(), nullptr), 1e-12, 1e-15) << r.at("F_I_mean");
   }
   EXPECT_TRUE(found);
+}
+
+TEST_F(ReportTest, ReplicateRunsCarryTheirSpreadAndSweepsDoNot) {
+  // Three seeds of one condition (replicates), and a sweep over dt_s with the same seeds.
+  const std::string db = RunInto(R"toml(
+name = "spread"
+seeds = [1, 2, 3]
+[[scenes]]
+id = "fake"
+label = "replicates"
+scenarios = ["agree"]
+[[scenes]]
+id = "fake"
+label = "sweep"
+scenarios = ["agree"]
+[scenes.sweep]
+dt_s = [0.01, 0.02]
+[[methods]]
+id = "split"
+)toml");
+  // applied_F_max depends on the seeded noise of the fake scene's forces.
+  std::vector<double> per_seed;
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    r.Query(
+        "SELECT value FROM summary WHERE entry = 'replicates' AND method = 'split' AND "
+        "metric = 'applied_F_max' ORDER BY run",
+        [&](const auto&, const std::vector<DbValue>& v) {
+          per_seed.push_back(std::get<double>(v[0]));
+        });
+  }
+  ASSERT_EQ(per_seed.size(), 3U);
+  const double mean = (per_seed[0] + per_seed[1] + per_seed[2]) / 3.0;
+  double squares = 0.0;
+  for (double v : per_seed) squares += (v - mean) * (v - mean);
+  const double sd = std::sqrt(squares / 2.0);
+  ASSERT_GT(sd, 0.0);                             // the seeds differ
+  const double half = 4.302652729911275 * sd / std::sqrt(3.0);  // t_{0.975, 2} s / √3
+
+  ReportOptions options;
+  options.format = "csv";
+  options.metrics = {"applied_F_max", "samples"};
+  const auto records = CsvRecords(Report(db, options));
+  bool replicates = false, sweep = false;
+  for (const auto& r : records) {
+    if (r.at("method") != "split") continue;
+    if (r.at("entry") == "replicates") {
+      replicates = true;
+      // Sums and square roots of three doubles of about 2.3 N: a few ulps (1e-15 N) apart.
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max").c_str(), nullptr), mean, 1e-12);
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_sd").c_str(), nullptr), sd, 1e-12);
+      // The table's t quantile has 5 significant digits (12.706 … 2.042): 1e-4 relative.
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_ci95_low").c_str(), nullptr), mean - half,
+                  1e-4 * half);
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_ci95_high").c_str(), nullptr), mean + half,
+                  1e-4 * half);
+      EXPECT_EQ(r.at("samples_sd"), "");  // counts add up over runs, they have no spread
+    } else {
+      sweep = true;
+      // Runs of a sweep differ in dt_s: no spread over them.
+      EXPECT_EQ(r.count("applied_F_max_sd") == 0 ? "" : r.at("applied_F_max_sd"), "");
+    }
+  }
+  EXPECT_TRUE(replicates);
+  EXPECT_TRUE(sweep);
+
+  // Human formats: a "± sd" line under the row in text, "mean ± sd" in Markdown.
+  char sd_text[32];
+  std::snprintf(sd_text, sizeof sd_text, "%.2g", sd);
+  options.format = "table";
+  options.metrics = {"applied_F_max"};
+  const std::string text = Report(db, options);
+  EXPECT_NE(text.find("\u00b1 sd"), std::string::npos) << text;
+  EXPECT_NE(text.find(sd_text), std::string::npos) << sd_text << "\n" << text;
+  EXPECT_NE(text.find("--by-run shows each run"), std::string::npos) << text;  // the sweep
+  options.format = "markdown";
+  options.spread = SpreadStyle::kCi;
+  char ci_text[32];
+  std::snprintf(ci_text, sizeof ci_text, "%.2g", half);
+  const std::string md = Report(db, options);
+  EXPECT_NE(md.find(std::string(" \u00b1 ") + ci_text + " |"), std::string::npos)
+      << ci_text << "\n" << md;
+  options.spread = SpreadStyle::kNone;
+  EXPECT_EQ(Report(db, options).find("\u00b1"), std::string::npos);
+}
+
+TEST_F(ReportTest, HeadingsCarryUnitsAndCsvKeepsTheMetricNames) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.metrics = {"F_I_mean", "T_I_rmse", "solve_ns_median", "gamma_mean"};
+  options.format = "markdown";
+  const std::string md = Report(db, options);
+  EXPECT_NE(md.find("| method | runs | F_I mean [N] | T_I rmse [N m] | solve p50 [ns] | gamma mean |"),
+            std::string::npos)
+      << md;
+  options.format = "csv";
+  const std::string csv = Report(db, options);
+  EXPECT_EQ(csv.rfind("experiment,scene,entry,scenario,method,runs,F_I_mean,T_I_rmse,"
+                      "solve_ns_median,gamma_mean,relation\n",
+                      0),
+            0U)
+      << csv;
+}
+
+TEST_F(ReportTest, TextTablesFitTheGivenWidth) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.width = 50;
+  const std::string text = Report(db, options);
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::size_t width = 0;
+    for (unsigned char c : line) width += (c & 0xC0U) != 0x80U ? 1 : 0;
+    EXPECT_LE(width, 50U) << line;
+  }
+  EXPECT_NE(text.find("not shown at 50 columns: "), std::string::npos) << text;
+  options.wide = true;  // every column of the wide set, however wide
+  const std::string wide = Report(db, options);
+  EXPECT_EQ(wide.find("not shown"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("plaus viol max"), std::string::npos) << wide;
+}
+
+TEST_F(ReportTest, FiltersThatMatchNothingNameTheirOption) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.methods = {"nosuch"};
+  try {
+    Report(db, options);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--method"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("split"), std::string::npos) << e.what();
+  }
+  options.methods = {"split"};
+  options.run = "dt_s=0.02";  // two of the sweep's four runs, none of the second entry
+  options.format = "csv";
+  options.metrics = {"samples"};
+  options.by_run = true;
+  std::multiset<std::string> runs;
+  for (const auto& r : CsvRecords(Report(db, options))) {
+    if (r.at("method") == "split") runs.insert(r.at("run"));
+  }
+  EXPECT_EQ(runs, (std::multiset<std::string>{"seed=1,dt_s=0.02,duration_s=0.1",
+                                              "seed=1,dt_s=0.02,duration_s=0.2"}));
 }
 
 }  // namespace
