@@ -84,7 +84,7 @@ void AddReportCommand(CLI::App& app, CliState& state) {
       ->capture_default_str();
   report->add_option("--metrics", opt->metrics,
                      "comma-separated metric columns (default: F_I_mean, T_I_mean, gamma_mean, "
-                     "F_I_rmse, T_I_rmse, solve_ns_median, failures)");
+                     "F_I_rmse, T_I_rmse, failures, solve_ns_median)");
   report->add_flag("--wide", opt->wide,
                    "more default columns (maxima, false_disagreement_rate, "
                    "plausibility_violation_max, solve_ns_p95) and no terminal width limit; "

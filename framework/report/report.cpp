@@ -1013,9 +1013,10 @@ void PlotSolveTimeVsN(const std::string& experiment,
 }  // namespace
 
 const std::vector<std::string>& DefaultReportMetrics() {
+  // failures before the solve time: when a narrow terminal leaves a column out, it is the last.
   static const std::vector<std::string> metrics = {"F_I_mean", "T_I_mean", "gamma_mean",
-                                                   "F_I_rmse", "T_I_rmse", "solve_ns_median",
-                                                   "failures"};
+                                                   "F_I_rmse", "T_I_rmse", "failures",
+                                                   "solve_ns_median"};
   return metrics;
 }
 
