@@ -4,7 +4,8 @@
 /// each experiment, scene entry and scenario, with the ground truth beside them) as an aligned
 /// text table fitted to the terminal's width, Markdown, CSV, LaTeX (booktabs) or HTML, with
 /// units in the headings and, for means over replicate runs, their spread; and plots of the
-/// paper's figure kinds rendered with gnuplot to PNG and SVG. Runs of different scene entries are never averaged or drawn together.
+/// paper's figure kinds rendered with gnuplot to PNG and SVG. Runs of different scene entries are
+/// never averaged or drawn together.
 ///
 /// CSV carries every digit (shortest round-trip text) and NULL as an empty cell; the human
 /// formats print 4 significant digits and show a value below the noise floor (1e-9 × the

@@ -1,7 +1,6 @@
 #include "framework/runner/timing.hpp"
 
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <cctype>

@@ -44,10 +44,12 @@ class ReportCliTest : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() / ("wb_report_cli_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    // The walker experiment as shipped, shortened to 4 s (twice the speed ramp) so that the test stays quick.
+    // The walker experiment as shipped, shortened to 4 s (twice the speed ramp) so that the test
+    // stays quick.
     const Result run = Bench("run " + std::string(WB_SOURCE_DIR) +
                              "/experiments/walker.toml --set 'scenes[0].params.duration_s=4' "
-                             "--db " + Db() + " --progress none --format none");
+                             "--db " +
+                             Db() + " --progress none --format none");
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
@@ -82,8 +84,8 @@ TEST_F(ReportCliTest, TheDefaultTableFitsOneHundredColumnsWithUnits) {
   for (const auto& line : Lines(r.out)) EXPECT_LE(Width(line), 100U) << line;
   // Every default column is shown (none left out), with its unit.
   EXPECT_EQ(r.out.find("not shown"), std::string::npos) << r.out;
-  for (const char* heading : {"F_I mean", "T_I mean", "F_I rmse", "solve p50", "[N]", "[N m]",
-                              "[ns]"}) {
+  for (const char* heading :
+       {"F_I mean", "T_I mean", "F_I rmse", "solve p50", "[N]", "[N m]", "[ns]"}) {
     EXPECT_NE(r.out.find(heading), std::string::npos) << heading << "\n" << r.out;
   }
   // Both scenarios, each method once per table.
@@ -129,9 +131,9 @@ TEST_F(ReportCliTest, FiltersSelectRowsAndSayWhenNothingMatches) {
 TEST_F(ReportCliTest, LatexIsBooktabsWithEscapedUnderscoresAndUnits) {
   const Result r = Bench("report --db " + Db() + " --format latex --scenario turning");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* part : {"\\begin{tabular}", "\\toprule", "\\midrule", "\\bottomrule",
-                           "F\\_I mean [N]", "T\\_I rmse [N m]", "solve p50 [ns]",
-                           "virtual\\_linkage"}) {
+  for (const char* part :
+       {"\\begin{tabular}", "\\toprule", "\\midrule", "\\bottomrule", "F\\_I mean [N]",
+        "T\\_I rmse [N m]", "solve p50 [ns]", "virtual\\_linkage"}) {
     EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
   }
   // No unescaped underscore outside a command: every '_' follows a backslash.

@@ -421,7 +421,7 @@ id = "split"
   double squares = 0.0;
   for (double v : per_seed) squares += (v - mean) * (v - mean);
   const double sd = std::sqrt(squares / 2.0);
-  ASSERT_GT(sd, 0.0);                             // the seeds differ
+  ASSERT_GT(sd, 0.0);                                           // the seeds differ
   const double half = 4.302652729911275 * sd / std::sqrt(3.0);  // t_{0.975, 2} s / √3
 
   ReportOptions options;
@@ -465,8 +465,8 @@ id = "split"
   char ci_text[32];
   std::snprintf(ci_text, sizeof ci_text, "%.2g", half);
   const std::string md = Report(db, options);
-  EXPECT_NE(md.find(std::string(" \u00b1 ") + ci_text + " |"), std::string::npos)
-      << ci_text << "\n" << md;
+  EXPECT_NE(md.find(std::string(" \u00b1 ") + ci_text + " |"), std::string::npos) << ci_text << "\n"
+                                                                                  << md;
   options.spread = SpreadStyle::kNone;
   EXPECT_EQ(Report(db, options).find("\u00b1"), std::string::npos);
 }
@@ -477,8 +477,9 @@ TEST_F(ReportTest, HeadingsCarryUnitsAndCsvKeepsTheMetricNames) {
   options.metrics = {"F_I_mean", "T_I_rmse", "solve_ns_median", "gamma_mean"};
   options.format = "markdown";
   const std::string md = Report(db, options);
-  EXPECT_NE(md.find("| method | runs | F_I mean [N] | T_I rmse [N m] | solve p50 [ns] | gamma mean |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| method | runs | F_I mean [N] | T_I rmse [N m] | solve p50 [ns] | gamma mean |"),
+      std::string::npos)
       << md;
   options.format = "csv";
   const std::string csv = Report(db, options);

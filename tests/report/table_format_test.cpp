@@ -19,7 +19,7 @@ TEST(TableFormat, StudentTQuantileMatchesTablesAndJoinsTheExpansion) {
   EXPECT_NEAR(StudentT975(1), 12.706, 1e-3);
   EXPECT_NEAR(StudentT975(2), 4.3027, 1e-3);
   EXPECT_NEAR(StudentT975(10), 2.2281, 1e-3);
-  EXPECT_NEAR(StudentT975(40), 2.0211, 1e-4);   // the expansion beyond the table
+  EXPECT_NEAR(StudentT975(40), 2.0211, 1e-4);  // the expansion beyond the table
   EXPECT_NEAR(StudentT975(60), 2.0003, 1e-4);
   EXPECT_NEAR(StudentT975(120), 1.9799, 1e-4);
   EXPECT_NEAR(StudentT975(1000000), 1.95996, 1e-4);
