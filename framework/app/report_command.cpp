@@ -94,7 +94,7 @@ void AddReportCommand(CLI::App& app, CliState& state) {
                      "only these methods (comma-separated labels or ids)");
   report->add_option("--run", opt->run,
                      "only this run label, or the runs with all of its key=value parts "
-                     "(e.g. seed=2 or m_star_kg=1)");
+                     "(e.g. seed=2 or alpha_peak=0.5)");
   report
       ->add_option("--spread", opt->spread,
                    "beside a mean over replicate runs (seeds, repetitions): sd = ± standard "
