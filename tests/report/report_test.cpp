@@ -474,6 +474,7 @@ id = "split"
     }
   }
   EXPECT_EQ(marked, 1);
+}
 
 TEST_F(ReportTest, ReplicateRunsCarryTheirSpreadAndSweepsDoNot) {
   // Three seeds of one condition (replicates), and a sweep over dt_s with the same seeds.
