@@ -67,7 +67,7 @@ SceneInfo CooperativeArmsScene::StaticInfo() {
       "inverse-dynamics control with load distribution G*_1, G*_2 or G*_3, in Bullet";
   info.truth = "none: no independent truth is known for this scene";
   info.reference =
-      "Verginis eq. 11 internal wrench (zero for G*_1 by Thm. 2), = inertia_weighted's formula";
+      "the internal wrench of Verginis eq. 11 (zero for G*_1 by Thm. 2)";
   const std::string why =
       "with rigid grasps Verginis eq. 11 is h - M G^T (G M G^T)^-1 G h, these methods' formula";
   info.relations = {{"", "inertia_weighted", RowKind::kReferenceFormula, why},
