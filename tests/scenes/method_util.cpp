@@ -12,34 +12,39 @@
 
 namespace wb::testing {
 
-std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sample>& samples,
-                                    const ParamValues& params) {
+namespace {
+
+/// Decomposes every sample with method `id` and collects `pick(sample, decomposition)`; a
+/// non-ok status is a test failure.
+template <class T, class Pick>
+std::vector<T> Collect(const std::string& id, const std::vector<Sample>& samples,
+                       const ParamValues& params, Pick pick) {
   std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), id, params);
-  std::vector<Disagreement> out;
+  std::vector<T> out;
   out.reserve(samples.size());
   Decomposition d;
   for (const Sample& s : samples) {
     d.status = Status::kOk;
     const Status st = m->Decompose(s.problem, &d);
     EXPECT_EQ(st, Status::kOk) << id << " at t = " << s.time_s << ": " << d.message;
-    out.push_back(MethodDisagreement(s.problem.r, d));
+    out.push_back(pick(s, d));
   }
   return out;
 }
 
+}  // namespace
+
+std::vector<Disagreement> RunMethod(const std::string& id, const std::vector<Sample>& samples,
+                                    const ParamValues& params) {
+  return Collect<Disagreement>(id, samples, params, [](const Sample& s, const Decomposition& d) {
+    return MethodDisagreement(s.problem.r, d);
+  });
+}
+
 std::vector<Wrenches> RunMethodInternal(const std::string& id, const std::vector<Sample>& samples,
                                         const ParamValues& params) {
-  std::unique_ptr<Method> m = CreateMethod(BuiltinMethods(), id, params);
-  std::vector<Wrenches> out;
-  out.reserve(samples.size());
-  Decomposition d;
-  for (const Sample& s : samples) {
-    d.status = Status::kOk;
-    const Status st = m->Decompose(s.problem, &d);
-    EXPECT_EQ(st, Status::kOk) << id << " at t = " << s.time_s << ": " << d.message;
-    out.push_back(d.h_I);
-  }
-  return out;
+  return Collect<Wrenches>(id, samples, params,
+                           [](const Sample&, const Decomposition& d) { return d.h_I; });
 }
 
 bool MethodAvailable(const std::string& id) {
