@@ -28,6 +28,7 @@ int RunCli(int argc, char** argv) {
   AddTimingCommand(app, state);
   AddAnalyzeCommand(app, state);
   AddExportCommand(app, state);
+  AddCompareCommand(app, state);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -33,6 +33,8 @@ void AddMergeCommand(CLI::App& app, CliState& state);
 void AddTimingCommand(CLI::App& app, CliState& state);
 /// `bench analyze RECORDING.csv --grasp DESCRIPTION.toml …` (recorded sensor data).
 void AddAnalyzeCommand(CLI::App& app, CliState& state);
+/// `bench compare [--db A] [--baseline-db B] [--experiment E] [--baseline-code-version V] …`.
+void AddCompareCommand(CLI::App& app, CliState& state);
 /// `bench export-recording --scene ID --out REC.csv --grasp-out GRASP.toml …`.
 void AddExportCommand(CLI::App& app, CliState& state);
 

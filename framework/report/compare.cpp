@@ -1,0 +1,500 @@
+#include "framework/report/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "framework/core/error.hpp"
+
+namespace wb {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string SqlQuote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+std::string Text(const DbValue& v) { return FormatDbValueExact(v); }
+
+double Real(const DbValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) return *d;
+  if (const auto* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
+  return kNaN;
+}
+
+// The columns that identify a cell apart from its code version.
+constexpr const char* kIdentityColumns =
+    "sr.scene, sr.scenario, sr.params_json, sr.seed, sr.repetition, mc.config_key, c.cost_s, "
+    "c.cost_w, c.tolerance_abs_N, c.tolerance_abs_Nm, c.tolerance_rel, c.series_every";
+constexpr std::size_t kIdentityCount = 12;
+
+std::string Identity(const std::vector<DbValue>& v, std::size_t first) {
+  std::string id;
+  for (std::size_t k = first; k < first + kIdentityCount; ++k) id += Text(v[k]) + '\x1f';
+  return id;
+}
+
+// The run label without its repetition part, so a row collects its repetitions.
+std::string RunWithoutRepetition(const std::string& run) {
+  const auto pos = run.find(",rep=");
+  if (pos == std::string::npos) return run;
+  const auto end = run.find(',', pos + 1);
+  return run.substr(0, pos) + (end == std::string::npos ? "" : run.substr(end));
+}
+
+struct RowKey {
+  std::string entry, scenario, run, method;
+  auto operator<=>(const RowKey&) const = default;
+  std::string Label() const {
+    return entry + (scenario.empty() ? "" : " / " + scenario) + "  " + run + "  " + method;
+  }
+};
+
+struct Side {
+  std::string name;
+  std::map<RowKey, std::vector<long long>> cells;  // row → cell ids (its repetitions)
+};
+
+struct MemberCell {
+  RowKey key;
+  long long cell_id = 0;
+  std::string code_version;
+  std::string identity;
+};
+
+std::vector<MemberCell> Membership(ResultsDb& db, const std::string& experiment) {
+  std::vector<MemberCell> out;
+  db.Query(std::string("SELECT ec.entry, sr.scenario, ec.run_label, ec.method_label, c.cell_id, "
+                       "c.code_version, ") +
+               kIdentityColumns +
+               " FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key"
+               " JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id"
+               " JOIN method_configs mc ON mc.method_config_id = c.method_config_id"
+               " WHERE ec.experiment = " +
+               SqlQuote(experiment) + " ORDER BY ec.position",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             MemberCell m;
+             m.key = {Text(v[0]), Text(v[1]), RunWithoutRepetition(Text(v[2])), Text(v[3])};
+             m.cell_id = std::get<long long>(v[4]);
+             m.code_version = Text(v[5]);
+             m.identity = Identity(v, 6);
+             out.push_back(std::move(m));
+           });
+  return out;
+}
+
+struct StoredCell {
+  long long cell_id = 0;
+  std::string code_version, created_at;
+};
+
+// Every ok cell of the database by identity, all code versions.
+std::map<std::string, std::vector<StoredCell>> CellsByIdentity(ResultsDb& db) {
+  std::map<std::string, std::vector<StoredCell>> out;
+  db.Query(std::string("SELECT c.cell_id, c.code_version, c.created_at, ") + kIdentityColumns +
+               " FROM cells c JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id"
+               " JOIN method_configs mc ON mc.method_config_id = c.method_config_id"
+               " WHERE c.status = 'ok'",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             out[Identity(v, 3)].push_back({std::get<long long>(v[0]), Text(v[1]), Text(v[2])});
+           });
+  return out;
+}
+
+// Code versions stored for the experiment's cells: version → (cells, newest created_at).
+std::map<std::string, std::pair<int, std::string>> StoredVersions(
+    const std::vector<MemberCell>& members,
+    const std::map<std::string, std::vector<StoredCell>>& by_identity) {
+  std::map<std::string, std::pair<int, std::string>> out;
+  std::set<std::string> seen;
+  for (const auto& m : members) {
+    if (!seen.insert(m.identity).second) continue;
+    const auto it = by_identity.find(m.identity);
+    if (it == by_identity.end()) continue;
+    for (const auto& c : it->second) {
+      auto& [count, newest] = out[c.code_version];
+      ++count;
+      newest = std::max(newest, c.created_at);
+    }
+  }
+  return out;
+}
+
+std::string ResolveExperiment(ResultsDb& db, const std::string& db_path,
+                              const std::string& experiment) {
+  std::vector<std::string> names;
+  db.Query("SELECT DISTINCT experiment FROM experiment_cells ORDER BY experiment",
+           [&](const auto&, const std::vector<DbValue>& v) { names.push_back(Text(v[0])); });
+  std::string joined;
+  for (const auto& n : names) joined += (joined.empty() ? "" : ", ") + n;
+  if (experiment.empty()) {
+    if (names.size() == 1) return names[0];
+    throw InputError(db_path + " holds " + std::to_string(names.size()) + " experiments" +
+                         (names.empty() ? "" : " (" + joined + ")"),
+                     "--experiment", "name one with --experiment");
+  }
+  if (std::find(names.begin(), names.end(), experiment) == names.end()) {
+    throw InputError("no experiment '" + experiment + "' in " + db_path, "--experiment",
+                     names.empty() ? "the database holds no experiment" : "known: " + joined);
+  }
+  return experiment;
+}
+
+// The cells of one side, by row.
+Side LoadSide(const CompareSide& side, const std::vector<MemberCell>& members,
+              const std::map<std::string, std::vector<StoredCell>>& by_identity) {
+  Side out;
+  out.name = side.db + " " + side.experiment;
+  std::string version;
+  for (const auto& m : members) {
+    if (side.code_version.empty() || m.code_version == side.code_version) {
+      out.cells[m.key].push_back(m.cell_id);
+      version = m.code_version;
+      continue;
+    }
+    const auto it = by_identity.find(m.identity);
+    if (it == by_identity.end()) continue;
+    for (const auto& c : it->second) {
+      if (c.code_version == side.code_version) {
+        out.cells[m.key].push_back(c.cell_id);
+        break;
+      }
+    }
+  }
+  if (!side.code_version.empty()) version = side.code_version;
+  out.name += " @ " + (version.empty() ? std::string("?") : version);
+  for (auto& [key, ids] : out.cells) {
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  }
+  return out;
+}
+
+std::string IdList(const std::vector<long long>& ids) {
+  std::string out;
+  for (auto id : ids) out += (out.empty() ? "" : ",") + std::to_string(id);
+  return out;
+}
+
+// metric values per cell
+std::map<long long, std::map<std::string, double>> Aggregates(ResultsDb& db, const Side& side) {
+  std::vector<long long> ids;
+  for (const auto& [key, cell_ids] : side.cells) ids.insert(ids.end(), cell_ids.begin(), cell_ids.end());
+  std::map<long long, std::map<std::string, double>> out;
+  if (ids.empty()) return out;
+  db.Query("SELECT cell_id, metric, value FROM aggregates WHERE cell_id IN (" + IdList(ids) + ")",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             out[std::get<long long>(v[0])][Text(v[1])] = Real(v[2]);
+           });
+  return out;
+}
+
+std::vector<double> SolveTimes(ResultsDb& db, long long cell_id) {
+  std::vector<double> out;
+  db.Query("SELECT solve_ns FROM series WHERE status = 'ok' AND solve_ns IS NOT NULL AND "
+           "cell_id = " +
+               std::to_string(cell_id),
+           [&](const auto&, const std::vector<DbValue>& v) { out.push_back(Real(v[0])); });
+  return out;
+}
+
+double MeanOf(const std::vector<long long>& ids,
+              const std::map<long long, std::map<std::string, double>>& aggregates,
+              const std::string& metric) {
+  double sum = 0.0;
+  int count = 0;
+  for (auto id : ids) {
+    const auto cell = aggregates.find(id);
+    if (cell == aggregates.end()) continue;
+    const auto m = cell->second.find(metric);
+    if (m == cell->second.end() || std::isnan(m->second)) continue;
+    sum += m->second;
+    ++count;
+  }
+  return count == 0 ? kNaN : sum / count;
+}
+
+std::string Number(double v) {
+  if (std::isnan(v)) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", v);
+  return buffer;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+MannWhitneyResult MannWhitneyU(const std::vector<double>& a, const std::vector<double>& b) {
+  MannWhitneyResult r;
+  r.n_a = a.size();
+  r.n_b = b.size();
+  if (a.empty() || b.empty()) return r;
+  // Pool the samples (value, from a?) and rank them, ties sharing the average rank.
+  std::vector<std::pair<double, bool>> pooled;
+  pooled.reserve(a.size() + b.size());
+  for (double v : a) pooled.emplace_back(v, true);
+  for (double v : b) pooled.emplace_back(v, false);
+  std::sort(pooled.begin(), pooled.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  const double n = static_cast<double>(pooled.size());
+  double rank_sum_a = 0.0;
+  double tie_sum = 0.0;  // Σ (t³ − t) over groups of t tied values
+  for (std::size_t i = 0; i < pooled.size();) {
+    std::size_t j = i;
+    while (j < pooled.size() && pooled[j].first == pooled[i].first) ++j;
+    const double t = static_cast<double>(j - i);
+    const double average_rank = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0;
+    for (std::size_t k = i; k < j; ++k) {
+      if (pooled[k].second) rank_sum_a += average_rank;
+    }
+    tie_sum += t * t * t - t;
+    i = j;
+  }
+  const double na = static_cast<double>(r.n_a);
+  const double nb = static_cast<double>(r.n_b);
+  r.u_a = rank_sum_a - na * (na + 1.0) / 2.0;
+  const double mean_u = na * nb / 2.0;
+  const double variance = na * nb / 12.0 * ((n + 1.0) - (n > 1.0 ? tie_sum / (n * (n - 1.0)) : 0.0));
+  r.sigma = variance > 0.0 ? std::sqrt(variance) : 0.0;
+  if (r.sigma == 0.0) return r;  // every value tied: no evidence of a difference
+  r.z = std::max(0.0, std::abs(r.u_a - mean_u) - 0.5) / r.sigma;
+  r.p_value = std::erfc(r.z / std::sqrt(2.0));
+  return r;
+}
+
+const std::vector<std::string>& DefaultCompareMetrics() {
+  static const std::vector<std::string> metrics = {
+      "F_I_mean", "T_I_mean",   "F_I_rmse",        "T_I_rmse",       "gamma_mean",
+      "failures", "not_applicable", "solve_ns_median", "solve_ns_p95"};
+  return metrics;
+}
+
+Comparison Compare(const CompareOptions& options) {
+  CompareSide base = options.baseline;
+  CompareSide cont = options.contender;
+  if (base.db.empty()) base.db = cont.db;
+  ResultsDb db_c(cont.db, ResultsDb::Mode::kReadOnly);
+  cont.experiment = ResolveExperiment(db_c, cont.db, cont.experiment);
+  const bool same_db = base.db == cont.db;
+  std::optional<ResultsDb> db_b_storage;
+  if (!same_db) db_b_storage.emplace(base.db, ResultsDb::Mode::kReadOnly);
+  ResultsDb& db_b = same_db ? db_c : *db_b_storage;
+  if (base.experiment.empty()) base.experiment = cont.experiment;
+  base.experiment = ResolveExperiment(db_b, base.db, base.experiment);
+
+  const auto members_c = Membership(db_c, cont.experiment);
+  const auto identity_c = CellsByIdentity(db_c);
+  const auto members_b = same_db && base.experiment == cont.experiment
+                             ? members_c
+                             : Membership(db_b, base.experiment);
+  const auto identity_b = same_db ? identity_c : CellsByIdentity(db_b);
+
+  Comparison result;
+  const auto versions = StoredVersions(members_c, identity_c);
+  if (options.list_versions) {
+    std::vector<std::pair<std::string, std::string>> by_time;  // newest, line
+    for (const auto& [version, info] : versions) {
+      by_time.emplace_back(info.second, version + "  " + std::to_string(info.first) + " cells  " +
+                                            info.second);
+    }
+    std::sort(by_time.rbegin(), by_time.rend());
+    for (auto& [t, line] : by_time) result.versions.push_back(line);
+    return result;
+  }
+
+  const bool same_cells = same_db && base.experiment == cont.experiment;
+  if (same_cells && base.code_version.empty()) {
+    // The baseline is the newest other code version stored for the contender's cells.
+    std::string current = cont.code_version;
+    if (current.empty() && !members_c.empty()) current = members_c.front().code_version;
+    std::string newest_time;
+    for (const auto& [version, info] : versions) {
+      if (version != current && info.second > newest_time) {
+        newest_time = info.second;
+        base.code_version = version;
+      }
+    }
+    if (base.code_version.empty()) {
+      throw InputError("only one code version (" + current + ") of experiment '" +
+                           cont.experiment + "' is stored in " + cont.db,
+                       "--baseline-code-version",
+                       "compare with another database (--baseline-db) or experiment "
+                       "(--baseline-experiment)");
+    }
+  }
+  const Side side_b = LoadSide(base, members_b, identity_b);
+  const Side side_c = LoadSide(cont, members_c, identity_c);
+  result.baseline_name = side_b.name;
+  result.contender_name = side_c.name;
+  if (side_b.cells.empty()) {
+    throw InputError("no stored cells for the baseline " + side_b.name, "--baseline-code-version",
+                     "list the stored versions with --list-versions");
+  }
+  if (side_c.cells.empty()) {
+    throw InputError("no stored cells for the contender " + side_c.name, "--code-version",
+                     "list the stored versions with --list-versions");
+  }
+  if (side_b.cells == side_c.cells && same_db) {
+    throw InputError("baseline and contender are the same cells (" + side_c.name + ")", "",
+                     "choose another --baseline-code-version, --baseline-db or "
+                     "--baseline-experiment");
+  }
+
+  const auto agg_b = Aggregates(db_b, side_b);
+  const auto agg_c = Aggregates(db_c, side_c);
+  const auto& metrics = options.metrics.empty() ? DefaultCompareMetrics() : options.metrics;
+  for (const auto& [key, ids] : side_b.cells) {
+    if (side_c.cells.count(key) == 0) result.only_baseline.push_back(key.Label());
+  }
+  for (const auto& [key, ids_c] : side_c.cells) {
+    const auto it = side_b.cells.find(key);
+    if (it == side_b.cells.end()) {
+      result.only_contender.push_back(key.Label());
+      continue;
+    }
+    const auto& ids_b = it->second;
+    // Timing samples: repetitions where both sides have them, else per-sample solve times.
+    std::vector<double> times_b, times_c;
+    std::string kind;
+    if (ids_b.size() >= 2 && ids_c.size() >= 2) {
+      kind = "repetitions";
+      for (auto id : ids_b) times_b.push_back(MeanOf({id}, agg_b, "solve_ns_median"));
+      for (auto id : ids_c) times_c.push_back(MeanOf({id}, agg_c, "solve_ns_median"));
+      std::erase_if(times_b, [](double v) { return std::isnan(v); });
+      std::erase_if(times_c, [](double v) { return std::isnan(v); });
+    } else {
+      kind = "samples";
+      for (auto id : ids_b) {
+        const auto t = SolveTimes(db_b, id);
+        times_b.insert(times_b.end(), t.begin(), t.end());
+      }
+      for (auto id : ids_c) {
+        const auto t = SolveTimes(db_c, id);
+        times_c.insert(times_c.end(), t.begin(), t.end());
+      }
+    }
+    bool tested = false;
+    MannWhitneyResult test;
+    for (const auto& metric : metrics) {
+      CompareRow row;
+      row.entry = key.entry;
+      row.scenario = key.scenario;
+      row.run = key.run;
+      row.method = key.method;
+      row.metric = metric;
+      row.baseline = MeanOf(ids_b, agg_b, metric);
+      row.contender = MeanOf(ids_c, agg_c, metric);
+      row.timing = metric.rfind("solve_ns", 0) == 0;
+      if (row.timing && times_b.size() >= 2 && times_c.size() >= 2) {
+        if (!tested) test = MannWhitneyU(times_b, times_c);
+        tested = true;
+        row.samples = kind;
+        row.n_baseline = times_b.size();
+        row.n_contender = times_c.size();
+        row.p_value = test.p_value;
+        const bool significant = test.p_value < options.alpha;
+        const double rel = (row.contender - row.baseline) / std::abs(row.baseline);
+        row.regression = significant && rel > options.threshold;
+        row.improvement = significant && rel < -options.threshold;
+        if (row.regression) ++result.regressions;
+      }
+      result.rows.push_back(std::move(row));
+    }
+  }
+  return result;
+}
+
+void WriteComparison(const Comparison& c, const CompareOptions& options, const std::string& format,
+                     std::ostream& out) {
+  if (!c.versions.empty() || options.list_versions) {
+    out << "code version  cells  newest\n";
+    for (const auto& line : c.versions) out << line << '\n';
+    return;
+  }
+  auto verdict = [](const CompareRow& r) -> std::string {
+    if (!r.timing) return "";
+    if (r.samples.empty()) return "untested";
+    if (r.regression) return "SLOWER";
+    if (r.improvement) return "faster";
+    return "same";
+  };
+  if (format == "csv") {
+    out << "entry,scenario,run,method,metric,baseline,contender,difference,relative,samples,"
+           "n_baseline,n_contender,p_value,verdict\n";
+    for (const auto& r : c.rows) {
+      const double diff = r.contender - r.baseline;
+      const double rel = diff / std::abs(r.baseline);
+      out << CsvField(r.entry) << ',' << CsvField(r.scenario) << ',' << CsvField(r.run) << ','
+          << CsvField(r.method) << ',' << r.metric << ',' << FormatRealExact(r.baseline) << ','
+          << FormatRealExact(r.contender) << ',' << FormatRealExact(diff) << ','
+          << (std::isfinite(rel) ? FormatRealExact(rel) : "") << ',' << r.samples << ','
+          << (r.samples.empty() ? "" : std::to_string(r.n_baseline)) << ','
+          << (r.samples.empty() ? "" : std::to_string(r.n_contender)) << ','
+          << (r.samples.empty() ? "" : FormatRealExact(r.p_value)) << ',' << verdict(r) << '\n';
+    }
+    return;
+  }
+  if (format != "table") throw InputError("unknown format '" + format + "'", "--format");
+  out << "baseline:  " << c.baseline_name << "\ncontender: " << c.contender_name << '\n';
+  std::vector<std::vector<std::string>> table = {
+      {"run", "method", "metric", "baseline", "contender", "diff", "diff %", "p (U test)", ""}};
+  for (const auto& r : c.rows) {
+    const double diff = r.contender - r.baseline;
+    const double rel = diff / std::abs(r.baseline);
+    char percent[32] = "-";
+    if (std::isfinite(rel)) std::snprintf(percent, sizeof percent, "%+.1f%%", 100.0 * rel);
+    std::string p = "";
+    if (!r.samples.empty()) {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "%.3g (%zu/%zu %s)", r.p_value, r.n_baseline,
+                    r.n_contender, r.samples == "repetitions" ? "reps" : "samples");
+      p = buffer;
+    }
+    std::string run = r.entry + (r.scenario.empty() ? "" : "/" + r.scenario) + " " + r.run;
+    table.push_back({run, r.method, r.metric, Number(r.baseline), Number(r.contender),
+                     Number(diff), percent, p, verdict(r)});
+  }
+  std::vector<std::size_t> width(table[0].size(), 0);
+  for (const auto& row : table) {
+    for (std::size_t k = 0; k < row.size(); ++k) width[k] = std::max(width[k], row[k].size());
+  }
+  for (const auto& row : table) {
+    std::string line;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      std::string cell = row[k];
+      const bool left = k < 3 || k == row.size() - 1;
+      if (cell.size() < width[k]) {
+        const std::string pad(width[k] - cell.size(), ' ');
+        cell = left ? cell + pad : pad + cell;
+      }
+      line += (k == 0 ? "" : "  ") + cell;
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+  }
+  for (const auto& l : c.only_baseline) out << "only in the baseline: " << l << '\n';
+  for (const auto& l : c.only_contender) out << "only in the contender: " << l << '\n';
+  out << c.regressions << " timing regression" << (c.regressions == 1 ? "" : "s")
+      << " (U test p < " << options.alpha << ", slower by more than "
+      << 100.0 * options.threshold << " %)\n";
+}
+
+}  // namespace wb
