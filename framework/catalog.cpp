@@ -15,9 +15,9 @@ std::unique_ptr<Method> CreateMethod(const MethodCatalog& catalog, const std::st
                                      const ParamValues& values, const std::string& key_prefix) {
   const MethodEntry* entry = FindMethod(catalog, id);
   if (entry == nullptr) {
-    std::string known;
-    for (const auto& e : catalog) known += (known.empty() ? "" : ", ") + e.info.id;
-    throw InputError("unknown method '" + id + "'", key_prefix, "known: " + known);
+    std::vector<std::string> known;
+    for (const auto& e : catalog) known.push_back(e.info.id);
+    throw InputError("unknown method '" + id + "'", key_prefix, UnknownNameHint(id, known));
   }
   if (!entry->available) {
     throw InputError("method '" + id + "' is not available in this build", key_prefix,

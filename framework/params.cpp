@@ -266,10 +266,9 @@ void ApplyParamValues(const ParamValues& values, const std::string& key_prefix,
   visit(binder);
   for (const auto& [key, v] : values) {
     if (binder.seen().count(key) == 0) {
-      std::string known;
-      for (const auto& name : binder.seen()) known += (known.empty() ? "" : ", ") + name;
+      const std::vector<std::string> known(binder.seen().begin(), binder.seen().end());
       issues->Add(InputIssue{v.file, v.line, v.column, key_prefix + key, "unknown parameter",
-                             known.empty() ? "this takes no parameters" : "known: " + known});
+                             UnknownNameHint(key, known, "this takes no parameters")});
     }
   }
 }

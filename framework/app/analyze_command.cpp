@@ -1,6 +1,6 @@
 /// \file
 /// `bench analyze RECORDING.csv --grasp DESCRIPTION.toml`: every method and measure on recorded
-/// sensor data (SPEC §6, Donner2018 Sec. VI), into the same database and reports as simulated
+/// sensor data (Donner2018 Sec. VI), into the same database and reports as simulated
 /// runs. The recording becomes the scene `recording` of a one-run experiment whose parameters
 /// carry the recording's and the description's file names and SHA-256 hashes, so a changed
 /// file is a new cell and an unchanged one is not recomputed.
@@ -44,6 +44,12 @@ std::string ReadFile(const std::string& path, const std::string& what) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string SqlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out;
 }
 
 std::string TomlString(const std::string& s) {
@@ -175,15 +181,31 @@ int RunAnalyze(const AnalyzeOptions& opt) {
   const RunResult result = RunExperiment(plan, BuiltinMethods(), scenes, spec.database, options);
   std::cerr << "computed " << result.outcome.cells_computed << " cells, "
             << result.outcome.cells_skipped << " already stored -> " << spec.database << '\n';
+  ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
   if (opt.format != "none") {
-    ResultsDb db(spec.database, ResultsDb::Mode::kReadOnly);
     ReportOptions report;
     report.scenes = &scenes;
     report.experiment = spec.name;
     report.format = opt.format;
     WriteReport(db, report, std::cout);
   }
-  return result.outcome.cells_failed > 0 ? 1 : 0;
+  // A method for which no sample was applicable produced nothing to analyse: say so and why.
+  int inapplicable = 0;
+  db.Query(
+      "SELECT ec.method_label, c.samples, (SELECT GROUP_CONCAT(DISTINCT f.message) FROM failures f "
+      "WHERE f.cell_id = c.cell_id AND f.status = 'not_applicable') "
+      "FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
+      "JOIN aggregates a ON a.cell_id = c.cell_id AND a.metric = 'not_applicable' "
+      "WHERE ec.experiment = '" + SqlEscape(spec.name) + "' AND c.samples > 0 AND a.value = c.samples "
+      "ORDER BY ec.position",
+      [&](const auto&, const std::vector<DbValue>& v) {
+        ++inapplicable;
+        std::cerr << "error: " << FormatDbValue(v[0]) << ": every one of the "
+                  << FormatDbValue(v[1]) << " samples is not_applicable";
+        if (const auto* why = std::get_if<std::string>(&v[2])) std::cerr << " (" << *why << ")";
+        std::cerr << '\n';
+      });
+  return result.outcome.cells_failed > 0 || inapplicable > 0 ? 1 : 0;
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "framework/app/cli.hpp"
 
 #include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "framework/core/error.hpp"
 
@@ -29,6 +32,29 @@ int RunCli(int argc, char** argv) {
   AddAnalyzeCommand(app, state);
   AddExportCommand(app, state);
   AddCompareCommand(app, state);
+  // `bench help [COMMAND]`: the same text as `bench [COMMAND] --help`.
+  auto* help = app.add_subcommand("help", "Print this help, or a command's: bench help COMMAND");
+  auto help_topic = std::make_shared<std::string>();
+  help->add_option("command", *help_topic, "command to describe");
+  help->callback([&app, help_topic, &state] {
+    if (help_topic->empty()) {
+      // app.help() would describe the selected subcommand, `help` itself.
+      std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
+      return;
+    }
+    CLI::App* sub = nullptr;
+    try {
+      sub = app.get_subcommand(*help_topic);
+    } catch (const CLI::OptionNotFound&) {
+    }
+    if (sub == nullptr || *help_topic == "help") {
+      std::vector<std::string> names;
+      for (const auto* s : app.get_subcommands({})) names.push_back(s->get_name());
+      throw InputError("unknown command '" + *help_topic + "'", "", UnknownNameHint(*help_topic, names));
+    }
+    std::cout << sub->help(app.get_name());
+    state.exit_code = 0;
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -50,6 +50,7 @@ int RunReport(const ReportCommandOptions& opt) {
     if (files.empty()) std::cerr << "nothing to plot\n";
     return 0;
   }
+  if (opt.format == "none") return 0;  // as in `bench run`: no table
   ReportOptions report;
   report.scenes = &BuiltinScenes();
   report.experiment = opt.experiment;
@@ -67,8 +68,8 @@ void AddReportCommand(CLI::App& app, CliState& state) {
   auto opt = std::make_shared<ReportCommandOptions>();
   report->add_option("--db", opt->db, "results database")->capture_default_str();
   report->add_option("--experiment", opt->experiment, "experiment name (default: all)");
-  report->add_option("--format", opt->format, "table format")
-      ->check(CLI::IsMember({"table", "markdown", "csv", "html"}))
+  report->add_option("--format", opt->format, "table format (none: no table)")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "html", "none"}))
       ->capture_default_str();
   report->add_option("--metrics", opt->metrics, "comma-separated metric columns");
   auto* by_run = report->add_flag(

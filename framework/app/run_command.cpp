@@ -1,11 +1,14 @@
 /// \file
-/// `bench run FILE.toml`: the main job (SPEC §6). Validates the whole experiment first, then
+/// `bench run FILE.toml`: the main job. Validates the whole experiment first, then
 /// records each scene run once, runs the methods over it, writes the results database, and
 /// prints the comparison table. Ctrl-C stops cleanly: committed cells stay, the rest is redone
 /// by re-running the same command.
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
+#include <map>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -15,6 +18,7 @@
 #include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/report/report.hpp"
+#include "framework/results/database.hpp"
 #include "framework/runner/aggregate.hpp"
 #include "framework/runner/runner.hpp"
 #include "framework/scene.hpp"
@@ -45,6 +49,37 @@ struct RunCommandOptions {
   std::vector<std::string> argv;
 };
 
+/// What the database already holds for a dry run.
+struct DryRunState {
+  std::set<std::string> done;  ///< the plan's cell keys stored with status ok
+  /// Wall time per sample [ns] of stored ok cells by (method config key, scene id), any code
+  /// version or scene parameters.
+  std::map<std::pair<std::string, std::string>, double> ns_per_sample;
+};
+
+DryRunState ReadDryRunState(const ExperimentPlan& plan, const std::string& path) {
+  DryRunState state;
+  if (!std::filesystem::exists(path)) return state;
+  ResultsDb db(path, ResultsDb::Mode::kReadOnly);
+  state.done = db.CompletedCells(plan.cell_keys);
+  db.Query(
+      "SELECT mc.config_key, sr.scene, SUM(c.wall_ns), SUM(c.samples) FROM cells c "
+      "JOIN method_configs mc ON mc.method_config_id = c.method_config_id "
+      "JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id "
+      "WHERE c.status = 'ok' AND c.samples > 0 GROUP BY mc.config_key, sr.scene",
+      [&](const auto&, const std::vector<DbValue>& v) {
+        const auto* key = std::get_if<std::string>(&v[0]);
+        const auto* scene = std::get_if<std::string>(&v[1]);
+        const auto* ns = std::get_if<long long>(&v[2]);
+        const auto* samples = std::get_if<long long>(&v[3]);
+        if (key && scene && ns && samples && *samples > 0) {
+          state.ns_per_sample[{*key, *scene}] =
+              static_cast<double>(*ns) / static_cast<double>(*samples);
+        }
+      });
+  return state;
+}
+
 int RunRun(const RunCommandOptions& opt) {
   std::vector<std::string> overrides = opt.sets;
   if (!opt.db.empty()) overrides.push_back("database=" + opt.db);
@@ -59,11 +94,20 @@ int RunRun(const RunCommandOptions& opt) {
   } catch (const InputError& e) {
     issues.Add(e);
   }
-  const std::set<std::string> known(AggregateMetricNames().begin(), AggregateMetricNames().end());
-  for (const auto& m : spec.report.metrics) {
-    if (known.count(m) == 0) {
-      issues.Add(InputIssue{spec.file, 0, 0, "report.metrics", "unknown metric '" + m + "'",
-                            "see results/README.md for the metric names"});
+  const std::vector<std::string> known(AggregateMetricNames().begin(),
+                                       AggregateMetricNames().end());
+  for (std::size_t k = 0; k < spec.report.metrics.size(); ++k) {
+    const std::string& m = spec.report.metrics[k];
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
+      const SourceLocation where = k < spec.report.metrics_locations.size()
+                                       ? spec.report.metrics_locations[k]
+                                       : SourceLocation{spec.file, 0, 0};
+      const std::string nearest = NearestName(m, known);
+      issues.Add(InputIssue{where.file, where.line, where.column,
+                            "report.metrics[" + std::to_string(k) + "]",
+                            "unknown metric '" + m + "'",
+                            (nearest.empty() ? "" : "did you mean '" + nearest + "'? ") +
+                                std::string("results/README.md lists the metrics")});
     }
   }
   ShardSpec shard;
@@ -85,17 +129,50 @@ int RunRun(const RunCommandOptions& opt) {
   if (shard.count > 1) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
   std::cerr << '\n';
   if (opt.dry_run) {
+    const DryRunState stored = ReadDryRunState(plan, spec.database);
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const auto& run = plan.runs[i];
+      std::size_t done = 0;
+      for (std::size_t j = 0; j < plan.methods.size(); ++j) {
+        done += stored.done.count(plan.cell_key(i, j));
+      }
       std::cout << "run " << i << ": " << run.scene
                 << (run.entry == run.scene ? "" : " [" + run.entry + "]")
                 << (run.scenario.empty() ? "" : " / " + run.scenario) << "  " << run.label << "  (~"
-                << static_cast<long long>(run.expected_samples) << " samples)\n";
+                << static_cast<long long>(run.expected_samples) << " samples; " << done << " of "
+                << plan.methods.size() << " cells stored)\n";
     }
     for (const auto& m : plan.methods) {
       std::cout << "method " << m.label << ": " << m.method;
       for (const auto& [k, v] : m.effective) std::cout << ' ' << k << '=' << v;
       std::cout << '\n';
+    }
+    // The time left, from the stored per-sample wall time of each method on each scene.
+    double left_ns = 0.0;
+    std::string unknown;
+    std::size_t missing = 0;
+    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+      for (std::size_t j = 0; j < plan.methods.size(); ++j) {
+        if (stored.done.count(plan.cell_key(i, j)) != 0) continue;
+        ++missing;
+        const auto it = stored.ns_per_sample.find({plan.methods[j].config_key, plan.runs[i].scene});
+        if (it == stored.ns_per_sample.end()) {
+          if (unknown.empty()) unknown = plan.methods[j].label + " on " + plan.runs[i].scene;
+          continue;
+        }
+        left_ns += it->second * plan.runs[i].expected_samples;
+      }
+    }
+    std::cout << "stored: " << plan.cell_count() - missing << " of " << plan.cell_count()
+              << " cells; time left: ";
+    if (missing == 0) {
+      std::cout << "none\n";
+    } else if (!unknown.empty()) {
+      std::cout << "unknown (no stored cell of " << unknown << " to estimate from)\n";
+    } else {
+      std::cout << "~" << FormatDuration(left_ns * 1e-9)
+                << " of decompositions and measures (from the stored cells' wall time per "
+                   "sample; scene simulation not included)\n";
     }
     return 0;
   }
@@ -188,7 +265,9 @@ void AddRunCommand(CLI::App& app, CliState& state) {
   run->add_option("--format", opt->format, "final table format (default: report.format)")
       ->check(CLI::IsMember({"table", "markdown", "csv", "html", "none"}));
   run->add_option("--plots", opt->plots, "render plots into this directory after the run");
-  run->add_flag("--dry-run", opt->dry_run, "validate and list the scene runs and methods only");
+  run->add_flag("--dry-run", opt->dry_run,
+                "validate and list the scene runs and methods, the cells already stored and an "
+                "estimate of the time left; run nothing");
   run->callback([opt, &state] {
     // The command as recorded in experiments.command_line.
     opt->argv = {"bench", "run", opt->file};

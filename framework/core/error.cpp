@@ -1,5 +1,7 @@
 #include "framework/core/error.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <sstream>
 
 namespace wb {
@@ -49,6 +51,48 @@ void IssueCollector::Add(const InputError& error) {
 
 void IssueCollector::ThrowIfAny() const {
   if (!issues_.empty()) throw InputError(issues_);
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string NearestName(const std::string& name, const std::vector<std::string>& known) {
+  auto lower = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+  std::string best;
+  std::size_t best_distance = limit + 1;
+  for (const auto& k : known) {
+    const std::size_t d = lower(k) == lower(name) ? 0 : EditDistance(name, k);
+    if (d < best_distance) {
+      best_distance = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+std::string UnknownNameHint(const std::string& name, const std::vector<std::string>& known,
+                            const std::string& empty_hint) {
+  if (known.empty()) return empty_hint;
+  std::string list;
+  for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+  const std::string nearest = NearestName(name, known);
+  return (nearest.empty() ? "" : "did you mean '" + nearest + "'? ") + "known: " + list;
 }
 
 }  // namespace wb

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// The one error type for bad input and misuse (ARCHITECTURE.md "Errors"): it carries every
+/// The one error type for bad input and misuse: it carries every
 /// problem found, each with its location, key path and a hint, so users see them all at once.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,5 +61,17 @@ class IssueCollector {
  private:
   std::vector<InputIssue> issues_;
 };
+
+/// Levenshtein distance between `a` and `b` (insertions, deletions, substitutions; bytes).
+std::size_t EditDistance(const std::string& a, const std::string& b);
+
+/// The name among `known` nearest to `name` by EditDistance when it is close enough to be a
+/// likely typo (distance ≤ max(2, |name|/3), or `name` differs only in case), else "".
+std::string NearestName(const std::string& name, const std::vector<std::string>& known);
+
+/// The hint for an unknown `name`: "did you mean 'X'? known: a, b, …", or "known: a, b, …"
+/// when no known name is near; `empty_hint` when `known` is empty.
+std::string UnknownNameHint(const std::string& name, const std::vector<std::string>& known,
+                            const std::string& empty_hint = {});
 
 }  // namespace wb

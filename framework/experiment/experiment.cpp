@@ -7,8 +7,10 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "framework/experiment/hash.hpp"
 
@@ -130,7 +132,7 @@ class SpecReader {
       for (const auto& a : allowed) known = known || a == key.str();
       if (!known) {
         Issue(WhereKey(key, node), prefix + std::string(key.str()), "unknown key",
-              "known: " + JoinStrings(allowed));
+              UnknownNameHint(std::string(key.str()), allowed));
       }
     }
   }
@@ -540,6 +542,32 @@ void AddUnique(const InputError& e, std::set<std::string>* seen, IssueCollector*
   }
 }
 
+/// `sweep` without the axes whose key is not a parameter of the entry (`docs`); each such axis
+/// is reported once, at its own key path (`scenes[0].sweep.key`), not once per sweep point.
+SweepSpec KnownAxes(const SweepSpec& sweep, const std::vector<ParamDoc>& docs,
+                    const std::string& key_path, IssueCollector* issues) {
+  std::vector<std::string> names;
+  for (const auto& d : docs) names.push_back(d.name);
+  const auto known = [&](const std::string& key) {
+    return key == "scenario" || std::find(names.begin(), names.end(), key) != names.end();
+  };
+  SweepSpec out;
+  for (const auto& [axes, kind, into] :
+       {std::tuple{&sweep.grid, ".sweep.", &out.grid},
+        std::tuple{&sweep.paired, ".paired.", &out.paired}}) {
+    for (const auto& axis : *axes) {
+      if (known(axis.key)) {
+        into->push_back(axis);
+        continue;
+      }
+      issues->Add(InputIssue{axis.location.file, axis.location.line, axis.location.column,
+                             key_path + kind + axis.key, "unknown parameter",
+                             UnknownNameHint(axis.key, names, "this takes no parameters")});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::uint64_t RepetitionSeed(std::uint64_t seed, int repetition) {
@@ -561,6 +589,41 @@ ExperimentSpec LoadExperiment(const std::string& path, const std::vector<std::st
   return ParseExperiment(text.str(), path, overrides);
 }
 
+namespace {
+
+/// A top-level `methods = […]` (or `scenes = […]`) together with `[[methods]]` tables, which TOML
+/// forbids: the issue in our words, or nullopt when the text does not mix the two forms.
+std::optional<InputIssue> MixedArrayForms(const std::string& text, const std::string& file) {
+  for (const std::string name : {"methods", "scenes"}) {
+    const std::regex assigned("^[ \\t]*" + name + "[ \\t]*=");
+    const std::regex tables("^[ \\t]*\\[\\[[ \\t]*" + name + "[ \\t]*\\]\\]");
+    const std::regex any_table("^[ \\t]*\\[");
+    int line_no = 0;
+    int assigned_line = 0;
+    int table_line = 0;
+    bool top_level = true;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      if (std::regex_search(line, tables) && table_line == 0) table_line = line_no;
+      if (top_level && std::regex_search(line, assigned) && assigned_line == 0) {
+        assigned_line = line_no;
+      }
+      if (std::regex_search(line, any_table)) top_level = false;
+    }
+    if (assigned_line > 0 && table_line > 0) {
+      return InputIssue{file, table_line, 1, name,
+                        "'" + name + "' is given both as a list (line " +
+                            std::to_string(assigned_line) + ") and as [[" + name + "]] tables",
+                        "use one form: " + name + " = [\"a\", \"b\"] for plain ids, or one [[" +
+                            name + "]] table per entry (id = \"a\", with params, sweep, label)"};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
                                const std::vector<std::string>& overrides) {
   IssueCollector issues;
@@ -569,6 +632,7 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
     root = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     const SourceLocation loc = Where(e.source());
+    if (auto mixed = MixedArrayForms(text, file)) throw InputError(*mixed);
     throw InputError(InputIssue{
         file, loc.line, loc.column, {}, "TOML syntax: " + std::string(e.description()), {}});
   }
@@ -650,6 +714,13 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
     }
     spec.report.metrics =
         r.Strings(*rep, "metrics", "report.").value_or(std::vector<std::string>{});
+    if (const toml::node* metrics = rep->get("metrics")) {
+      const auto* a = metrics->as_array();
+      for (std::size_t k = 0; k < spec.report.metrics.size(); ++k) {
+        spec.report.metrics_locations.push_back(
+            a != nullptr && k < a->size() ? Where(*a->get(k)) : Where(*metrics));
+      }
+    }
     spec.report.plots_dir = r.String(*rep, "plots", "report.", false).value_or("");
     spec.report.by_run = r.Bool(*rep, "by_run", "report.").value_or(false);
   }
@@ -756,7 +827,7 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       issues.Add(
           InputIssue{s.location.file, s.location.line, s.location.column, s.key_path + ".id",
                      "unknown scene '" + s.id + "'",
-                     known.empty() ? "this build has no scenes" : "known: " + JoinStrings(known)});
+                     UnknownNameHint(s.id, known, "this build has no scenes")});
       continue;
     }
     std::vector<std::string> scenarios{""};
@@ -796,7 +867,9 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       scenarios = entry->info.scenarios;
     }
 
-    const std::vector<SweepPoint> points = SweepPoints(s.sweep);
+    const std::vector<SweepPoint> points =
+        SweepPoints(entry->describe ? KnownAxes(s.sweep, entry->describe(), s.key_path, &issues)
+                                    : s.sweep);
     for (const auto& scenario : scenarios) {
       for (const auto& point : points) {
         for (const std::uint64_t base_seed : spec.seeds) {
@@ -861,7 +934,7 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       for (const auto& e : methods) known.push_back(e.info.id);
       issues.Add(InputIssue{m.location.file, m.location.line, m.location.column,
                             m.key_path + (m.key_path.empty() ? "" : ".id"),
-                            "unknown method '" + m.id + "'", "known: " + JoinStrings(known)});
+                            "unknown method '" + m.id + "'", UnknownNameHint(m.id, known)});
       continue;
     }
     if (!entry->available) {
@@ -870,7 +943,9 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
                             entry->unavailable_reason});
       continue;
     }
-    for (const auto& point : SweepPoints(m.sweep)) {
+    for (const auto& point :
+         SweepPoints(entry->describe ? KnownAxes(m.sweep, entry->describe(), m.key_path, &issues)
+                                     : m.sweep)) {
       MethodPlan mp;
       mp.method = m.id;
       mp.key_path = m.key_path;

@@ -88,6 +88,7 @@ struct SeriesSpec {
 struct ReportSpec {
   std::string format = "table";      ///< table | markdown | csv | html | none
   std::vector<std::string> metrics;  ///< columns; empty = the default set
+  std::vector<SourceLocation> metrics_locations;  ///< of each `metrics` entry
   std::string plots_dir;             ///< when set, plots are rendered there after the run
   bool by_run = false;               ///< one row per (method, run) instead of averaging runs
 };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "framework/core/error.hpp"
@@ -45,9 +46,9 @@ class DescriptionReader {
       bool found = false;
       for (const char* name : known) found = found || k.str() == name;
       if (!found) {
-        std::string list;
-        for (const char* name : known) list += (list.empty() ? "" : ", ") + std::string(name);
-        Issue(&v, prefix + std::string(k.str()), "unknown key", "known: " + list);
+        const std::vector<std::string> names(known.begin(), known.end());
+        Issue(&v, prefix + std::string(k.str()), "unknown key",
+              UnknownNameHint(std::string(k.str()), names));
       }
     }
   }
@@ -188,8 +189,10 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
       Eigen::Matrix<double, 4, 1> q(1, 0, 0, 0);
       if (r.Vector<4>(*s, "orientation_wxyz", prefix, &q)) {
         if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
-          r.Issue(s->get("orientation_wxyz"), prefix + "orientation_wxyz",
-                  "quaternion is not of unit norm");
+          std::ostringstream msg;
+          msg << "quaternion has norm " << q.norm() << ", expected 1 within "
+              << kQuaternionNormTolerance;
+          r.Issue(s->get("orientation_wxyz"), prefix + "orientation_wxyz", msg.str());
         }
       }
       m.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
@@ -234,23 +237,55 @@ RecordingDescription ReadRecordingDescription(const std::string& path) {
 ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescription& desc) {
   IssueCollector issues;
   const std::string& src = table.source();
-  const auto require = [&](const std::string& name) {
+  const auto& header = table.columns();
+  // A missing column names what is expected and the header column nearest to it, if any.
+  const auto require = [&](const std::string& name, const std::string& what) {
     const int idx = table.Find(name);
-    if (idx < 0) issues.Add(InputIssue{src, 1, 0, name, "missing column", {}});
+    if (idx < 0) {
+      const std::string nearest = NearestName(name, header);
+      issues.Add(InputIssue{src, 1, 0, name, "missing column (" + what + ")",
+                            nearest.empty() ? "expected '" + name + "' in the header"
+                                            : "found '" + nearest + "', expected '" + name + "'"});
+    }
     return idx;
   };
-  const int t_col = require("time_s");
+  const int t_col = require("time_s", "time stamps");
+  const char* suffix[6] = {"_fx_N", "_fy_N", "_fz_N", "_tx_Nm", "_ty_Nm", "_tz_Nm"};
   std::vector<Column6> wrench_cols;
   for (const auto& s : desc.sensors) {
     Column6 c{};
-    const char* suffix[6] = {"_fx_N", "_fy_N", "_fz_N", "_tx_Nm", "_ty_Nm", "_tz_Nm"};
-    for (int k = 0; k < 6; ++k) c.idx[k] = require(s.name + suffix[k]);
+    for (int k = 0; k < 6; ++k) {
+      c.idx[k] = require(s.name + suffix[k], "sensor '" + s.name + "' of " + desc.source);
+    }
     wrench_cols.push_back(c);
+  }
+  // Wrench columns of a sensor the description does not name would be silently ignored.
+  std::set<std::string> unnamed;
+  std::string named;
+  for (const auto& s : desc.sensors) named += (named.empty() ? "" : ", ") + s.name;
+  for (const auto& column : header) {
+    for (const char* end : suffix) {
+      const std::string e(end);
+      if (column.size() <= e.size() || column.compare(column.size() - e.size(), e.size(), e) != 0) {
+        continue;
+      }
+      const std::string prefix = column.substr(0, column.size() - e.size());
+      bool known = false;
+      for (const auto& s : desc.sensors) known = known || s.name == prefix;
+      if (!known && unnamed.insert(prefix).second) {
+        issues.Add(InputIssue{src, 1, 0, column,
+                              "wrench column of a sensor '" + prefix + "' that " + desc.source +
+                                  " does not name (it names " + named + ")",
+                              "add a [[sensor]] with name = \"" + prefix +
+                                  "\" to the description, or remove the " + prefix +
+                                  "_* columns"});
+      }
+    }
   }
   int pose_cols[7];
   const char* pose_names[7] = {"object_px_m", "object_py_m", "object_pz_m", "object_qw",
                                "object_qx",   "object_qy",   "object_qz"};
-  for (int k = 0; k < 7; ++k) pose_cols[k] = require(pose_names[k]);
+  for (int k = 0; k < 7; ++k) pose_cols[k] = require(pose_names[k], "object pose, motion capture");
   const int fi_col = table.Find("F_I_truth_N");
   const int ti_col = table.Find("T_I_truth_Nm");
   issues.ThrowIfAny();
@@ -275,26 +310,57 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
     last_time = t;
     int sensor_cells = 0;
     int sensor_total = 0;
-    for (const auto& c : wrench_cols) {
-      for (int k = 0; k < 6; ++k) sensor_cells += table.present(row, c.idx[k]) ? 1 : 0;
+    int empty_col = -1;   // first empty and first filled sensor column of the row
+    int filled_col = -1;
+    std::string empty_sensor;
+    for (std::size_t i = 0; i < wrench_cols.size(); ++i) {
+      for (int k = 0; k < 6; ++k) {
+        const int col = wrench_cols[i].idx[k];
+        if (table.present(row, col)) {
+          ++sensor_cells;
+          if (filled_col < 0) filled_col = col;
+        } else if (empty_col < 0) {
+          empty_col = col;
+          empty_sensor = desc.sensors[i].name;
+        }
+      }
       sensor_total += 6;
     }
     if (sensor_cells == sensor_total) {
       sensor_rows.push_back(row);
     } else if (sensor_cells != 0) {
-      add_issue(row, "", "sensor columns are partly empty (a gap; fill all or none)");
+      add_issue(row, header[static_cast<std::size_t>(empty_col)],
+                "missing value of sensor '" + empty_sensor + "' while " +
+                    header[static_cast<std::size_t>(filled_col)] +
+                    " on the same row is filled (fill every sensor column of a row or none)");
     }
     int pose_cells = 0;
-    for (int k = 0; k < 7; ++k) pose_cells += table.present(row, pose_cols[k]) ? 1 : 0;
+    int pose_empty = -1;
+    int pose_filled = -1;
+    for (int k = 0; k < 7; ++k) {
+      if (table.present(row, pose_cols[k])) {
+        ++pose_cells;
+        if (pose_filled < 0) pose_filled = k;
+      } else if (pose_empty < 0) {
+        pose_empty = k;
+      }
+    }
     if (pose_cells == 7) {
       Eigen::Vector4d q(table.at(row, pose_cols[3]), table.at(row, pose_cols[4]),
                         table.at(row, pose_cols[5]), table.at(row, pose_cols[6]));
       if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
-        add_issue(row, "object_q", "quaternion norm " + std::to_string(q.norm()) + " is not 1");
+        std::ostringstream msg;
+        msg.precision(6);
+        msg << "quaternion (object_qw, object_qx, object_qy, object_qz) has norm " << q.norm()
+            << ", expected 1 within " << kQuaternionNormTolerance;
+        add_issue(row, "object_qw…object_qz", msg.str());
       }
       motion_rows.push_back(row);
     } else if (pose_cells != 0) {
-      add_issue(row, "object_p/q", "motion-capture columns are partly empty");
+      add_issue(row, pose_names[pose_empty],
+                std::string("missing motion-capture value while ") + pose_names[pose_filled] +
+                    " on the same row is filled (fill all seven object_* columns of a row or "
+                    "none)");
     }
   }
   if (motion_rows.size() < static_cast<size_t>(desc.filter_window)) {

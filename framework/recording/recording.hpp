@@ -74,8 +74,10 @@ struct ProcessedRecording {
 };
 
 /// Validates the table against the description and processes it; throws InputError naming the
-/// row (file line) of every problem: missing columns, non-monotonic time, partly filled groups,
-/// non-unit quaternions (|‖q‖ − 1| > 1e-3), too few motion samples, non-uniform motion rate.
+/// row (file line) of every problem: missing columns (with the nearest header column found),
+/// wrench columns of a sensor the description does not name, non-monotonic time, partly filled
+/// groups (naming the empty column and its sensor), non-unit quaternions (|‖q‖ − 1| > 1e-3),
+/// too few motion samples, non-uniform motion rate.
 ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescription& desc);
 
 /// Static info of the scene `recording` under which `bench analyze` runs a recording (the

@@ -167,6 +167,79 @@ TEST(ParseExperiment, SyntaxErrorHasItsPosition) {
   EXPECT_NE(issues[0].message.find("TOML syntax"), std::string::npos);
 }
 
+TEST(ParseExperiment, UnknownNamesSuggestTheNearestKnownOne) {
+  const auto issues = IssuesOf([] {
+    ParseExperiment("name = \"x\"\nseeeds = [1]\n[[scenes]]\nid = \"fake\"\nlable = \"a\"\n",
+                    "t.toml", {});
+  });
+  ASSERT_NE(Find(issues, "seeeds"), nullptr);
+  EXPECT_EQ(Find(issues, "seeeds")->hint.rfind("did you mean 'seeds'? known: ", 0), 0U)
+      << Find(issues, "seeeds")->hint;
+  ASSERT_NE(Find(issues, "scenes[0].lable"), nullptr);
+  EXPECT_EQ(Find(issues, "scenes[0].lable")->hint.rfind("did you mean 'label'?", 0), 0U);
+  // Nothing near: the list only.
+  const auto far = IssuesOf([] { ParseExperiment("zzzzzzzz = 1\n", "t.toml", {}); });
+  ASSERT_NE(Find(far, "zzzzzzzz"), nullptr);
+  EXPECT_EQ(Find(far, "zzzzzzzz")->hint.rfind("known: ", 0), 0U) << Find(far, "zzzzzzzz")->hint;
+}
+
+TEST(PlanExperiment, UnknownIdsAndParametersSuggestTheNearestKnownOne) {
+  const auto issues = IssuesOf([] {
+    Plan("[[scenes]]\nid = \"fak\"\n[[scenes]]\nid = \"fake\"\n[scenes.params]\ndt = 0.1\n"
+         "[[methods]]\nid = \"splti\"\n");
+  });
+  ASSERT_NE(Find(issues, "scenes[0].id"), nullptr);
+  EXPECT_NE(Find(issues, "scenes[0].id")->hint.find("did you mean 'fake'?"), std::string::npos);
+  ASSERT_NE(Find(issues, "methods[0].id"), nullptr);
+  EXPECT_NE(Find(issues, "methods[0].id")->hint.find("did you mean 'split'?"), std::string::npos);
+  ASSERT_NE(Find(issues, "scenes[1].params.dt"), nullptr);
+  EXPECT_NE(Find(issues, "scenes[1].params.dt")->hint.find("did you mean 'dt_s'?"),
+            std::string::npos);
+}
+
+TEST(ParseExperiment, MixingAMethodListWithMethodTablesIsExplained) {
+  const auto issues = IssuesOf([] {
+    ParseExperiment("name = \"x\"\nmethods = [\"split\"]\n\n[[methods]]\nid = \"iterative\"\n",
+                    "mix.toml", {});
+  });
+  ASSERT_EQ(issues.size(), 1U);
+  EXPECT_EQ(issues[0].ToString(),
+            "mix.toml:4:1: methods: 'methods' is given both as a list (line 2) and as [[methods]] "
+            "tables (use one form: methods = [\"a\", \"b\"] for plain ids, or one [[methods]] "
+            "table per entry (id = \"a\", with params, sweep, label))");
+  // A `methods` key inside another table is not the top-level list.
+  const auto other =
+      IssuesOf([] { ParseExperiment("[report]\nformat = \"table\"\nseeds = [\n", "o.toml", {}); });
+  ASSERT_EQ(other.size(), 1U);
+  EXPECT_NE(other[0].message.find("TOML syntax"), std::string::npos);
+}
+
+TEST(ParseExperiment, ReportMetricsCarryTheirPositions) {
+  const ExperimentSpec spec = ParseExperiment(
+      "name = \"x\"\nmethods = [\"split\"]\n[[scenes]]\nid = \"fake\"\n[report]\n"
+      "metrics = [\"F_I_rmse\",\n  \"gama_mean\"]\n",
+      "m.toml", {});
+  ASSERT_EQ(spec.report.metrics_locations.size(), 2U);
+  EXPECT_EQ(spec.report.metrics_locations[1].file, "m.toml");
+  EXPECT_EQ(spec.report.metrics_locations[1].line, 7);
+  EXPECT_EQ(spec.report.metrics_locations[1].column, 3);
+}
+
+TEST(PlanExperiment, ASweepOverAnUnknownKeyIsReportedOnceAtItsPath) {
+  const auto issues = IssuesOf([] {
+    Plan("[[scenes]]\nid = \"fake\"\n[scenes.sweep]\ndt = [0.01, 0.02, 0.03]\n"
+         "[[methods]]\nid = \"iterative\"\n[methods.paired]\ntolerence = [1e-6, 1e-7]\n");
+  });
+  ASSERT_EQ(issues.size(), 2U) << InputError(issues).what();
+  const InputIssue* dt = Find(issues, "scenes[0].sweep.dt");
+  ASSERT_NE(dt, nullptr) << InputError(issues).what();
+  EXPECT_EQ(dt->line, 4);
+  EXPECT_EQ(dt->column, 1);
+  EXPECT_EQ(dt->message, "unknown parameter");
+  EXPECT_NE(dt->hint.find("did you mean 'dt_s'?"), std::string::npos) << dt->hint;
+  EXPECT_NE(Find(issues, "methods[0].paired.tolerence"), nullptr) << InputError(issues).what();
+}
+
 TEST(PlanExperiment, ReportsUnknownIdsUnavailableMethodsAndBadParametersAllAtOnce) {
   const auto issues = IssuesOf([] {
     Plan(R"toml(

@@ -198,8 +198,43 @@ TEST(RecordingTest, ReportsBadRowsWithTheirLine) {
   for (const auto& l : lines) bad += l + "\n";
   const std::string e = ErrorText([&] { ProcessRecording(CsvTable::Parse(bad, "rec.csv"), d); });
   EXPECT_NE(e.find("rec.csv:4: time_s: time is not strictly increasing"), std::string::npos) << e;
-  EXPECT_NE(e.find("rec.csv:12: sensor columns are partly empty"), std::string::npos) << e;
-  EXPECT_NE(e.find("rec.csv:7: object_q: quaternion norm"), std::string::npos) << e;
+  // The empty cell is left_fx_N; the first filled one on the row is left_fy_N.
+  EXPECT_NE(e.find("rec.csv:12: left_fx_N: missing value of sensor 'left' while left_fy_N on the "
+                   "same row is filled"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("rec.csv:7: object_qw…object_qz: quaternion (object_qw, object_qx, object_qy, "
+                   "object_qz) has norm 0.5"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("expected 1 within 0.001"), std::string::npos) << e;
+}
+
+TEST(RecordingTest, WrenchColumnsOfAnUnnamedSensorAreAnError) {
+  // The description names only "left": the recording's "right" columns would be ignored.
+  std::string desc = kDescription;
+  desc.erase(desc.find("[[sensor]]\nname = \"right\""),
+             std::string("[[sensor]]\nname = \"right\"\nposition_m = [0.5, 0.0, 0.0]\n").size());
+  const RecordingDescription d = ParseRecordingDescription(desc, "g.toml");
+  ASSERT_EQ(d.sensors.size(), 1u);
+  const std::string e = ErrorText(
+      [&] { ProcessRecording(CsvTable::Parse(SyntheticCsv(0.2, Vector3d::Zero(), 0.0), "rec.csv"), d); });
+  EXPECT_NE(e.find("rec.csv:1: right_fx_N: wrench column of a sensor 'right' that g.toml does not "
+                   "name (it names left)"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(e.find("right_fy_N"), std::string::npos) << "reported once per sensor: " << e;
+}
+
+TEST(RecordingTest, MissingColumnNamesTheOneFoundNearIt) {
+  const RecordingDescription d = ParseRecordingDescription(kDescription, "g.toml");
+  std::string csv = SyntheticCsv(0.2, Vector3d::Zero(), 0.0);
+  csv.replace(csv.find("right_tz_Nm"), 11, "right_Tz_Nm");
+  const std::string e = ErrorText([&] { ProcessRecording(CsvTable::Parse(csv, "rec.csv"), d); });
+  EXPECT_NE(e.find("rec.csv:1: right_tz_Nm: missing column (sensor 'right' of g.toml) (found "
+                   "'right_Tz_Nm', expected 'right_tz_Nm')"),
+            std::string::npos)
+      << e;
 }
 
 TEST(RecordingTest, MissingColumnsAreNamed) {

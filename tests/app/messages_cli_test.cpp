@@ -1,0 +1,178 @@
+/// \file
+/// Integration test of `bench`'s user-facing texts and messages: `bench help`, `report --format
+/// none`, report.metrics errors with their position and the nearest metric name, `--dry-run`
+/// with the stored cells and the time left, `bench analyze` on a recording whose every sample is
+/// not_applicable or whose columns name a sensor the grasp file does not, and no reference to
+/// documents outside the repository in the docs, `bench list` or any `--help`.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+std::string RunBench(const std::string& args, int* exit_code) {
+  FILE* pipe = popen((std::string(WB_BENCH_PATH) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t k = fread(buf, 1, sizeof buf, pipe)) out.append(buf, k);
+  const int status = pclose(pipe);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class MessagesCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("wb_messages_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    db_ = (dir_ / "r.db").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Source(const std::string& relative) const {
+    return std::string(WB_SOURCE_DIR) + "/" + relative;
+  }
+  std::filesystem::path dir_;
+  std::string db_;
+};
+
+TEST_F(MessagesCliTest, HelpIsACommand) {
+  int code = -1;
+  const std::string all = RunBench("help", &code);
+  EXPECT_EQ(code, 0) << all;
+  int code2 = -1;
+  EXPECT_EQ(all, RunBench("--help", &code2));
+  EXPECT_NE(all.find("compare"), std::string::npos) << all;
+  const std::string run = RunBench("help run", &code);
+  EXPECT_EQ(code, 0) << run;
+  EXPECT_EQ(run, RunBench("run --help", &code2));
+  const std::string bad = RunBench("help reprot", &code);
+  EXPECT_EQ(code, 2) << bad;
+  EXPECT_NE(bad.find("unknown command 'reprot' (did you mean 'report'?"), std::string::npos)
+      << bad;
+}
+
+TEST_F(MessagesCliTest, ReportFormatNoneIsAccepted) {
+  int code = -1;
+  const std::string run =
+      RunBench("run " + Source("experiments/smoke.toml") + " --db " + db_ +
+                   " --format none --progress none",
+               &code);
+  ASSERT_EQ(code, 0) << run;
+  const std::string out = RunBench("report --db " + db_ + " --format none", &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_EQ(out, "");
+}
+
+TEST_F(MessagesCliTest, ReportMetricErrorsHaveTheirPositionAndTheNearestName) {
+  const auto file = dir_ / "m.toml";
+  std::ofstream(file) << "name = \"m\"\nmethods = [\"pm\"]\n[[scenes]]\nid = \"random\"\n"
+                         "[report]\nmetrics = [\"F_I_rmse\",\n           \"gama_mean\"]\n";
+  int code = -1;
+  const std::string out = RunBench("run " + file.string() + " --db " + db_, &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find(file.string() +
+                     ":7:12: report.metrics[1]: unknown metric 'gama_mean' (did you mean "
+                     "'gamma_mean'? results/README.md lists the metrics)"),
+            std::string::npos)
+      << out;
+}
+
+TEST_F(MessagesCliTest, DryRunShowsStoredCellsAndTheTimeLeft) {
+  const std::string smoke = Source("experiments/smoke.toml");
+  int code = -1;
+  std::string out = RunBench("run " + smoke + " --db " + db_ + " --dry-run", &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("0 of 3 cells stored"), std::string::npos) << out;
+  EXPECT_NE(out.find("stored: 0 of 6 cells; time left: unknown (no stored cell of pm on random"),
+            std::string::npos)
+      << out;
+  out = RunBench("run " + smoke + " --db " + db_ + " --format none --progress none", &code);
+  ASSERT_EQ(code, 0) << out;
+  out = RunBench("run " + smoke + " --db " + db_ + " --dry-run", &code);
+  EXPECT_NE(out.find("3 of 3 cells stored"), std::string::npos) << out;
+  EXPECT_NE(out.find("stored: 6 of 6 cells; time left: none"), std::string::npos) << out;
+  // Longer runs of the same methods: estimated from the stored cells' time per sample.
+  out = RunBench("run " + smoke + " --db " + db_ +
+                     " --set scenes[0].params.duration_s=2 --dry-run",
+                 &code);
+  EXPECT_NE(out.find("stored: 0 of 6 cells; time left: ~"), std::string::npos) << out;
+}
+
+TEST_F(MessagesCliTest, AnalyzeWhereEverySampleIsNotApplicableFails) {
+  // erhart_hirche needs effector masses, which a recording does not give.
+  const std::string data = Source("experiments/data/");
+  int code = -1;
+  const std::string out =
+      RunBench("analyze " + data + "beam_noisy.csv --grasp " + data + "beam_noisy.toml --db " +
+                   db_ + " --methods erhart_hirche,pm --progress none --format none",
+               &code);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("error: erhart_hirche: every one of the "), std::string::npos) << out;
+  EXPECT_NE(out.find("samples is not_applicable (erhart_hirche needs each effector's 'mass'"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("error: pm"), std::string::npos) << out;
+}
+
+TEST_F(MessagesCliTest, AnalyzeRejectsColumnsOfASensorTheGraspFileDoesNotName) {
+  const std::string data = Source("experiments/data/");
+  std::string grasp = ReadFile(data + "beam_noisy.toml");
+  grasp = grasp.substr(0, grasp.rfind("[[sensor]]"));  // drop e1
+  const auto file = dir_ / "one_sensor.toml";
+  std::ofstream(file) << grasp;
+  int code = -1;
+  const std::string out = RunBench("analyze " + data + "beam_noisy.csv --grasp " +
+                                       file.string() + " --db " + db_ + " --progress none",
+                                   &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("beam_noisy.csv:1: e1_fx_N: wrench column of a sensor 'e1' that " +
+                     file.string() + " does not name (it names e0)"),
+            std::string::npos)
+      << out;
+}
+
+TEST_F(MessagesCliTest, NoReferencesOutsideTheRepository) {
+  std::string texts;
+  for (const char* doc : {"README.md", "experiments/README.md", "results/README.md",
+                          "experiments/data/README.md"}) {
+    texts += ReadFile(Source(doc));
+  }
+  int code = -1;
+  for (const char* args : {"list methods --verbose", "list scenes --verbose", "--help"}) {
+    texts += RunBench(args, &code);
+    EXPECT_EQ(code, 0) << args;
+  }
+  for (const char* command : {"list", "decompose", "run", "report", "query", "merge", "timing",
+                              "analyze", "export-recording", "compare", "help"}) {
+    const std::string help = RunBench(std::string(command) + " --help", &code);
+    EXPECT_EQ(code, 0) << command << ": " << help;
+    texts += help;
+  }
+  // The usage lines name the binary by its path: not a reference.
+  for (std::size_t at; (at = texts.find(WB_BENCH_PATH)) != std::string::npos;) {
+    texts.erase(at, std::string(WB_BENCH_PATH).size());
+  }
+  for (const char* outside : {"SPEC", "ARCHITECTURE", "§", "/work/"}) {
+    EXPECT_EQ(texts.find(outside), std::string::npos)
+        << "'" << outside << "' in: "
+        << texts.substr(texts.find(outside) < 200 ? 0 : texts.find(outside) - 200, 400);
+  }
+}
+
+}  // namespace
