@@ -116,7 +116,10 @@ TEST_F(AnalyzeCliTest, BadRecordingIsReportedWithItsLine) {
                                        " --db " + db_ + " --progress none",
                                    &code);
   EXPECT_EQ(code, 2) << out;
-  EXPECT_NE(out.find("bad.csv:3: object_q: quaternion norm"), std::string::npos) << out;
+  EXPECT_NE(out.find("bad.csv:3: object_qw…object_qz: quaternion (object_qw, object_qx, "
+                     "object_qy, object_qz) has norm 2, expected 1 within 0.001"),
+            std::string::npos)
+      << out;
   EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing is written for invalid input";
 }
 
