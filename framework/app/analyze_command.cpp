@@ -196,8 +196,10 @@ int RunAnalyze(const AnalyzeOptions& opt) {
       "WHERE f.cell_id = c.cell_id AND f.status = 'not_applicable') "
       "FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
       "JOIN aggregates a ON a.cell_id = c.cell_id AND a.metric = 'not_applicable' "
-      "WHERE ec.experiment = '" + SqlEscape(spec.name) + "' AND c.samples > 0 AND a.value = c.samples "
-      "ORDER BY ec.position",
+      "WHERE ec.experiment = '" +
+          SqlEscape(spec.name) +
+          "' AND c.samples > 0 AND a.value = c.samples "
+          "ORDER BY ec.position",
       [&](const auto&, const std::vector<DbValue>& v) {
         ++inapplicable;
         std::cerr << "error: " << FormatDbValue(v[0]) << ": every one of the "

@@ -50,7 +50,8 @@ int RunCli(int argc, char** argv) {
     if (sub == nullptr || *help_topic == "help") {
       std::vector<std::string> names;
       for (const auto* s : app.get_subcommands({})) names.push_back(s->get_name());
-      throw InputError("unknown command '" + *help_topic + "'", "", UnknownNameHint(*help_topic, names));
+      throw InputError("unknown command '" + *help_topic + "'", "",
+                       UnknownNameHint(*help_topic, names));
     }
     std::cout << sub->help(app.get_name());
     state.exit_code = 0;

@@ -8,8 +8,8 @@
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <map>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 

@@ -552,9 +552,8 @@ SweepSpec KnownAxes(const SweepSpec& sweep, const std::vector<ParamDoc>& docs,
     return key == "scenario" || std::find(names.begin(), names.end(), key) != names.end();
   };
   SweepSpec out;
-  for (const auto& [axes, kind, into] :
-       {std::tuple{&sweep.grid, ".sweep.", &out.grid},
-        std::tuple{&sweep.paired, ".paired.", &out.paired}}) {
+  for (const auto& [axes, kind, into] : {std::tuple{&sweep.grid, ".sweep.", &out.grid},
+                                         std::tuple{&sweep.paired, ".paired.", &out.paired}}) {
     for (const auto& axis : *axes) {
       if (known(axis.key)) {
         into->push_back(axis);
@@ -612,7 +611,10 @@ std::optional<InputIssue> MixedArrayForms(const std::string& text, const std::st
       if (std::regex_search(line, any_table)) top_level = false;
     }
     if (assigned_line > 0 && table_line > 0) {
-      return InputIssue{file, table_line, 1, name,
+      return InputIssue{file,
+                        table_line,
+                        1,
+                        name,
                         "'" + name + "' is given both as a list (line " +
                             std::to_string(assigned_line) + ") and as [[" + name + "]] tables",
                         "use one form: " + name + " = [\"a\", \"b\"] for plain ids, or one [[" +
@@ -717,8 +719,8 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
     if (const toml::node* metrics = rep->get("metrics")) {
       const auto* a = metrics->as_array();
       for (std::size_t k = 0; k < spec.report.metrics.size(); ++k) {
-        spec.report.metrics_locations.push_back(
-            a != nullptr && k < a->size() ? Where(*a->get(k)) : Where(*metrics));
+        spec.report.metrics_locations.push_back(a != nullptr && k < a->size() ? Where(*a->get(k))
+                                                                              : Where(*metrics));
       }
     }
     spec.report.plots_dir = r.String(*rep, "plots", "report.", false).value_or("");
@@ -824,10 +826,9 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
     if (entry == nullptr) {
       std::vector<std::string> known;
       for (const auto& e : scenes) known.push_back(e.info.id);
-      issues.Add(
-          InputIssue{s.location.file, s.location.line, s.location.column, s.key_path + ".id",
-                     "unknown scene '" + s.id + "'",
-                     UnknownNameHint(s.id, known, "this build has no scenes")});
+      issues.Add(InputIssue{s.location.file, s.location.line, s.location.column, s.key_path + ".id",
+                            "unknown scene '" + s.id + "'",
+                            UnknownNameHint(s.id, known, "this build has no scenes")});
       continue;
     }
     std::vector<std::string> scenarios{""};
@@ -867,9 +868,8 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       scenarios = entry->info.scenarios;
     }
 
-    const std::vector<SweepPoint> points =
-        SweepPoints(entry->describe ? KnownAxes(s.sweep, entry->describe(), s.key_path, &issues)
-                                    : s.sweep);
+    const std::vector<SweepPoint> points = SweepPoints(
+        entry->describe ? KnownAxes(s.sweep, entry->describe(), s.key_path, &issues) : s.sweep);
     for (const auto& scenario : scenarios) {
       for (const auto& point : points) {
         for (const std::uint64_t base_seed : spec.seeds) {

@@ -86,11 +86,11 @@ struct SeriesSpec {
 
 /// `[report]`: what `bench run` prints at the end and where it draws plots.
 struct ReportSpec {
-  std::string format = "table";      ///< table | markdown | csv | html | none
-  std::vector<std::string> metrics;  ///< columns; empty = the default set
+  std::string format = "table";                   ///< table | markdown | csv | html | none
+  std::vector<std::string> metrics;               ///< columns; empty = the default set
   std::vector<SourceLocation> metrics_locations;  ///< of each `metrics` entry
-  std::string plots_dir;             ///< when set, plots are rendered there after the run
-  bool by_run = false;               ///< one row per (method, run) instead of averaging runs
+  std::string plots_dir;  ///< when set, plots are rendered there after the run
+  bool by_run = false;    ///< one row per (method, run) instead of averaging runs
 };
 
 /// A parsed, structurally checked experiment file.

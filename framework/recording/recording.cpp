@@ -277,8 +277,7 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
                               "wrench column of a sensor '" + prefix + "' that " + desc.source +
                                   " does not name (it names " + named + ")",
                               "add a [[sensor]] with name = \"" + prefix +
-                                  "\" to the description, or remove the " + prefix +
-                                  "_* columns"});
+                                  "\" to the description, or remove the " + prefix + "_* columns"});
       }
     }
   }
@@ -310,7 +309,7 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
     last_time = t;
     int sensor_cells = 0;
     int sensor_total = 0;
-    int empty_col = -1;   // first empty and first filled sensor column of the row
+    int empty_col = -1;  // first empty and first filled sensor column of the row
     int filled_col = -1;
     std::string empty_sensor;
     for (std::size_t i = 0; i < wrench_cols.size(); ++i) {

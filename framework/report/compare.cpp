@@ -191,7 +191,8 @@ std::string IdList(const std::vector<long long>& ids) {
 // metric values per cell
 std::map<long long, std::map<std::string, double>> Aggregates(ResultsDb& db, const Side& side) {
   std::vector<long long> ids;
-  for (const auto& [key, cell_ids] : side.cells) ids.insert(ids.end(), cell_ids.begin(), cell_ids.end());
+  for (const auto& [key, cell_ids] : side.cells)
+    ids.insert(ids.end(), cell_ids.begin(), cell_ids.end());
   std::map<long long, std::map<std::string, double>> out;
   if (ids.empty()) return out;
   db.Query("SELECT cell_id, metric, value FROM aggregates WHERE cell_id IN (" + IdList(ids) + ")",
@@ -203,10 +204,11 @@ std::map<long long, std::map<std::string, double>> Aggregates(ResultsDb& db, con
 
 std::vector<double> SolveTimes(ResultsDb& db, long long cell_id) {
   std::vector<double> out;
-  db.Query("SELECT solve_ns FROM series WHERE status = 'ok' AND solve_ns IS NOT NULL AND "
-           "cell_id = " +
-               std::to_string(cell_id),
-           [&](const auto&, const std::vector<DbValue>& v) { out.push_back(Real(v[0])); });
+  db.Query(
+      "SELECT solve_ns FROM series WHERE status = 'ok' AND solve_ns IS NOT NULL AND "
+      "cell_id = " +
+          std::to_string(cell_id),
+      [&](const auto&, const std::vector<DbValue>& v) { out.push_back(Real(v[0])); });
   return out;
 }
 
@@ -272,7 +274,8 @@ MannWhitneyResult MannWhitneyU(const std::vector<double>& a, const std::vector<d
   const double nb = static_cast<double>(r.n_b);
   r.u_a = rank_sum_a - na * (na + 1.0) / 2.0;
   const double mean_u = na * nb / 2.0;
-  const double variance = na * nb / 12.0 * ((n + 1.0) - (n > 1.0 ? tie_sum / (n * (n - 1.0)) : 0.0));
+  const double variance =
+      na * nb / 12.0 * ((n + 1.0) - (n > 1.0 ? tie_sum / (n * (n - 1.0)) : 0.0));
   r.sigma = variance > 0.0 ? std::sqrt(variance) : 0.0;
   if (r.sigma == 0.0) return r;  // every value tied: no evidence of a difference
   r.z = std::max(0.0, std::abs(r.u_a - mean_u) - 0.5) / r.sigma;
@@ -282,7 +285,7 @@ MannWhitneyResult MannWhitneyU(const std::vector<double>& a, const std::vector<d
 
 const std::vector<std::string>& DefaultCompareMetrics() {
   static const std::vector<std::string> metrics = {
-      "F_I_mean", "T_I_mean",   "F_I_rmse",        "T_I_rmse",       "gamma_mean",
+      "F_I_mean", "T_I_mean",       "F_I_rmse",        "T_I_rmse",    "gamma_mean",
       "failures", "not_applicable", "solve_ns_median", "solve_ns_p95"};
   return metrics;
 }
@@ -302,9 +305,8 @@ Comparison Compare(const CompareOptions& options) {
 
   const auto members_c = Membership(db_c, cont.experiment);
   const auto identity_c = CellsByIdentity(db_c);
-  const auto members_b = same_db && base.experiment == cont.experiment
-                             ? members_c
-                             : Membership(db_b, base.experiment);
+  const auto members_b =
+      same_db && base.experiment == cont.experiment ? members_c : Membership(db_b, base.experiment);
   const auto identity_b = same_db ? identity_c : CellsByIdentity(db_b);
 
   Comparison result;
@@ -312,8 +314,8 @@ Comparison Compare(const CompareOptions& options) {
   if (options.list_versions) {
     std::vector<std::pair<std::string, std::string>> by_time;  // newest, line
     for (const auto& [version, info] : versions) {
-      by_time.emplace_back(info.second, version + "  " + std::to_string(info.first) + " cells  " +
-                                            info.second);
+      by_time.emplace_back(info.second,
+                           version + "  " + std::to_string(info.first) + " cells  " + info.second);
     }
     std::sort(by_time.rbegin(), by_time.rend());
     for (auto& [t, line] : by_time) result.versions.push_back(line);
@@ -333,8 +335,8 @@ Comparison Compare(const CompareOptions& options) {
       }
     }
     if (base.code_version.empty()) {
-      throw InputError("only one code version (" + current + ") of experiment '" +
-                           cont.experiment + "' is stored in " + cont.db,
+      throw InputError("only one code version (" + current + ") of experiment '" + cont.experiment +
+                           "' is stored in " + cont.db,
                        "--baseline-code-version",
                        "compare with another database (--baseline-db) or experiment "
                        "(--baseline-experiment)");
@@ -469,8 +471,8 @@ void WriteComparison(const Comparison& c, const CompareOptions& options, const s
       p = buffer;
     }
     std::string run = r.entry + (r.scenario.empty() ? "" : "/" + r.scenario) + " " + r.run;
-    table.push_back({run, r.method, r.metric, Number(r.baseline), Number(r.contender),
-                     Number(diff), percent, p, verdict(r)});
+    table.push_back({run, r.method, r.metric, Number(r.baseline), Number(r.contender), Number(diff),
+                     percent, p, verdict(r)});
   }
   std::vector<std::size_t> width(table[0].size(), 0);
   for (const auto& row : table) {
@@ -492,9 +494,8 @@ void WriteComparison(const Comparison& c, const CompareOptions& options, const s
   }
   for (const auto& l : c.only_baseline) out << "only in the baseline: " << l << '\n';
   for (const auto& l : c.only_contender) out << "only in the contender: " << l << '\n';
-  out << c.regressions << " timing regression" << (c.regressions == 1 ? "" : "s")
-      << " (U test p < " << options.alpha << ", slower by more than "
-      << 100.0 * options.threshold << " %)\n";
+  out << c.regressions << " timing regression" << (c.regressions == 1 ? "" : "s") << " (U test p < "
+      << options.alpha << ", slower by more than " << 100.0 * options.threshold << " %)\n";
 }
 
 }  // namespace wb

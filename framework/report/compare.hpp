@@ -26,12 +26,12 @@ namespace wb {
 
 /// Result of a two-sided Mann–Whitney U test.
 struct MannWhitneyResult {
-  std::size_t n_a = 0;  ///< size of sample a
-  std::size_t n_b = 0;  ///< size of sample b
-  double u_a = 0.0;     ///< U statistic of sample a: R_a − n_a(n_a+1)/2
-  double sigma = 0.0;   ///< tie-corrected standard deviation of U under H0
-  double z = 0.0;       ///< (|U_a − n_a n_b/2| − ½) / σ, continuity-corrected, ≥ 0
-  double p_value = 1.0; ///< two-sided, normal approximation; 1 when σ = 0 or a sample is empty
+  std::size_t n_a = 0;   ///< size of sample a
+  std::size_t n_b = 0;   ///< size of sample b
+  double u_a = 0.0;      ///< U statistic of sample a: R_a − n_a(n_a+1)/2
+  double sigma = 0.0;    ///< tie-corrected standard deviation of U under H0
+  double z = 0.0;        ///< (|U_a − n_a n_b/2| − ½) / σ, continuity-corrected, ≥ 0
+  double p_value = 1.0;  ///< two-sided, normal approximation; 1 when σ = 0 or a sample is empty
 };
 
 /// Two-sided Mann–Whitney U test of samples `a` and `b`: average ranks for ties, the normal
@@ -49,12 +49,12 @@ struct CompareSide {
 
 /// What to compare and how to judge timings.
 struct CompareOptions {
-  CompareSide baseline;                 ///< "old"
-  CompareSide contender;                ///< "new"
-  std::vector<std::string> metrics;     ///< empty = DefaultCompareMetrics()
-  double alpha = 0.05;                  ///< significance level of the U test
-  double threshold = 0.05;              ///< relative slow-down that counts as a regression
-  bool list_versions = false;           ///< only list the stored code versions
+  CompareSide baseline;              ///< "old"
+  CompareSide contender;             ///< "new"
+  std::vector<std::string> metrics;  ///< empty = DefaultCompareMetrics()
+  double alpha = 0.05;               ///< significance level of the U test
+  double threshold = 0.05;           ///< relative slow-down that counts as a regression
+  bool list_versions = false;        ///< only list the stored code versions
 };
 
 /// The metrics compared when none are chosen.
@@ -69,8 +69,8 @@ struct CompareRow {
   std::string samples;     ///< "repetitions" or "samples": what the U test compared; "" none
   std::size_t n_baseline = 0, n_contender = 0;  ///< sizes of the U test's samples
   double p_value = 1.0;                         ///< U test, two-sided
-  bool regression = false;  ///< significant (p < alpha) and slower by more than the threshold
-  bool improvement = false; ///< significant and faster by more than the threshold
+  bool regression = false;   ///< significant (p < alpha) and slower by more than the threshold
+  bool improvement = false;  ///< significant and faster by more than the threshold
 };
 
 /// A finished comparison.

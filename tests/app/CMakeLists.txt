@@ -7,7 +7,7 @@ target_compile_definitions(analyze_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE
                            WB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(analyze_cli_test bench)
 
-wb_add_gtest(messages_cli_test SOURCES messages_cli_test.cpp)
+wb_add_gtest(messages_cli_test SOURCES messages_cli_test.cpp LIBS wb_results)
 target_compile_definitions(messages_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE:bench>"
                            WB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(messages_cli_test bench)

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "framework/results/database.hpp"
+
 namespace {
 
 std::string RunBench(const std::string& args, int* exit_code) {
@@ -63,16 +65,14 @@ TEST_F(MessagesCliTest, HelpIsACommand) {
   EXPECT_EQ(run, RunBench("run --help", &code2));
   const std::string bad = RunBench("help reprot", &code);
   EXPECT_EQ(code, 2) << bad;
-  EXPECT_NE(bad.find("unknown command 'reprot' (did you mean 'report'?"), std::string::npos)
-      << bad;
+  EXPECT_NE(bad.find("unknown command 'reprot' (did you mean 'report'?"), std::string::npos) << bad;
 }
 
 TEST_F(MessagesCliTest, ReportFormatNoneIsAccepted) {
   int code = -1;
-  const std::string run =
-      RunBench("run " + Source("experiments/smoke.toml") + " --db " + db_ +
-                   " --format none --progress none",
-               &code);
+  const std::string run = RunBench(
+      "run " + Source("experiments/smoke.toml") + " --db " + db_ + " --format none --progress none",
+      &code);
   ASSERT_EQ(code, 0) << run;
   const std::string out = RunBench("report --db " + db_ + " --format none", &code);
   EXPECT_EQ(code, 0) << out;
@@ -86,10 +86,10 @@ TEST_F(MessagesCliTest, ReportMetricErrorsHaveTheirPositionAndTheNearestName) {
   int code = -1;
   const std::string out = RunBench("run " + file.string() + " --db " + db_, &code);
   EXPECT_EQ(code, 2) << out;
-  EXPECT_NE(out.find(file.string() +
-                     ":7:12: report.metrics[1]: unknown metric 'gama_mean' (did you mean "
-                     "'gamma_mean'? results/README.md lists the metrics)"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find(file.string() + ":7:12: report.metrics[1]: unknown metric 'gama_mean' (did you mean "
+                               "'gamma_mean'? results/README.md lists the metrics)"),
+      std::string::npos)
       << out;
 }
 
@@ -108,8 +108,7 @@ TEST_F(MessagesCliTest, DryRunShowsStoredCellsAndTheTimeLeft) {
   EXPECT_NE(out.find("3 of 3 cells stored"), std::string::npos) << out;
   EXPECT_NE(out.find("stored: 6 of 6 cells; time left: none"), std::string::npos) << out;
   // Longer runs of the same methods: estimated from the stored cells' time per sample.
-  out = RunBench("run " + smoke + " --db " + db_ +
-                     " --set scenes[0].params.duration_s=2 --dry-run",
+  out = RunBench("run " + smoke + " --db " + db_ + " --set scenes[0].params.duration_s=2 --dry-run",
                  &code);
   EXPECT_NE(out.find("stored: 0 of 6 cells; time left: ~"), std::string::npos) << out;
 }
@@ -137,8 +136,8 @@ TEST_F(MessagesCliTest, AnalyzeRejectsColumnsOfASensorTheGraspFileDoesNotName) {
   const auto file = dir_ / "one_sensor.toml";
   std::ofstream(file) << grasp;
   int code = -1;
-  const std::string out = RunBench("analyze " + data + "beam_noisy.csv --grasp " +
-                                       file.string() + " --db " + db_ + " --progress none",
+  const std::string out = RunBench("analyze " + data + "beam_noisy.csv --grasp " + file.string() +
+                                       " --db " + db_ + " --progress none",
                                    &code);
   EXPECT_EQ(code, 2) << out;
   EXPECT_NE(out.find("beam_noisy.csv:1: e1_fx_N: wrench column of a sensor 'e1' that " +
@@ -147,10 +146,46 @@ TEST_F(MessagesCliTest, AnalyzeRejectsColumnsOfASensorTheGraspFileDoesNotName) {
       << out;
 }
 
+TEST_F(MessagesCliTest, CompareFailsOnARegressionOnlyWhenAsked) {
+  const std::string smoke = Source("experiments/smoke.toml");
+  const std::string a = (dir_ / "a.db").string();
+  int code = -1;
+  for (const auto& db : {a, db_}) {
+    const std::string out =
+        RunBench("run " + smoke + " --db " + db + " --format none --progress none", &code);
+    ASSERT_EQ(code, 0) << out;
+  }
+  {
+    // The contender's pinv is a hundred times slower on every sample.
+    wb::ResultsDb w(db_, wb::ResultsDb::Mode::kReadWrite);
+    const std::string pinv =
+        "(SELECT c.cell_id FROM cells c JOIN method_configs m USING "
+        "(method_config_id) WHERE m.method = 'pinv')";
+    w.Query("UPDATE series SET solve_ns = 100 * solve_ns + 10000 WHERE cell_id IN " + pinv, {},
+            false);
+    w.Query(
+        "UPDATE aggregates SET value = 100 * value + 10000 WHERE metric LIKE 'solve_ns%' "
+        "AND cell_id IN " +
+            pinv,
+        {}, false);
+  }
+  const std::string args =
+      "compare --baseline-db " + a + " --db " + db_ + " --metrics solve_ns_median";
+  const std::string table = RunBench(args, &code);
+  EXPECT_EQ(code, 0) << table;
+  EXPECT_NE(table.find("SLOWER"), std::string::npos) << table;
+  const std::string failing = RunBench(args + " --fail-on-regression", &code);
+  EXPECT_EQ(code, 1) << failing;
+  // Same database, one code version: nothing to compare with, said so.
+  const std::string alone = RunBench("compare --db " + a, &code);
+  EXPECT_EQ(code, 2) << alone;
+  EXPECT_NE(alone.find("only one code version"), std::string::npos) << alone;
+}
+
 TEST_F(MessagesCliTest, NoReferencesOutsideTheRepository) {
   std::string texts;
-  for (const char* doc : {"README.md", "experiments/README.md", "results/README.md",
-                          "experiments/data/README.md"}) {
+  for (const char* doc :
+       {"README.md", "experiments/README.md", "results/README.md", "experiments/data/README.md"}) {
     texts += ReadFile(Source(doc));
   }
   int code = -1;
@@ -170,8 +205,8 @@ TEST_F(MessagesCliTest, NoReferencesOutsideTheRepository) {
   }
   for (const char* outside : {"SPEC", "ARCHITECTURE", "§", "/work/"}) {
     EXPECT_EQ(texts.find(outside), std::string::npos)
-        << "'" << outside << "' in: "
-        << texts.substr(texts.find(outside) < 200 ? 0 : texts.find(outside) - 200, 400);
+        << "'" << outside
+        << "' in: " << texts.substr(texts.find(outside) < 200 ? 0 : texts.find(outside) - 200, 400);
   }
 }
 

@@ -185,8 +185,9 @@ TEST(ParseExperiment, UnknownNamesSuggestTheNearestKnownOne) {
 
 TEST(PlanExperiment, UnknownIdsAndParametersSuggestTheNearestKnownOne) {
   const auto issues = IssuesOf([] {
-    Plan("[[scenes]]\nid = \"fak\"\n[[scenes]]\nid = \"fake\"\n[scenes.params]\ndt = 0.1\n"
-         "[[methods]]\nid = \"splti\"\n");
+    Plan(
+        "[[scenes]]\nid = \"fak\"\n[[scenes]]\nid = \"fake\"\n[scenes.params]\ndt = 0.1\n"
+        "[[methods]]\nid = \"splti\"\n");
   });
   ASSERT_NE(Find(issues, "scenes[0].id"), nullptr);
   EXPECT_NE(Find(issues, "scenes[0].id")->hint.find("did you mean 'fake'?"), std::string::npos);
@@ -227,8 +228,9 @@ TEST(ParseExperiment, ReportMetricsCarryTheirPositions) {
 
 TEST(PlanExperiment, ASweepOverAnUnknownKeyIsReportedOnceAtItsPath) {
   const auto issues = IssuesOf([] {
-    Plan("[[scenes]]\nid = \"fake\"\n[scenes.sweep]\ndt = [0.01, 0.02, 0.03]\n"
-         "[[methods]]\nid = \"iterative\"\n[methods.paired]\ntolerence = [1e-6, 1e-7]\n");
+    Plan(
+        "[[scenes]]\nid = \"fake\"\n[scenes.sweep]\ndt = [0.01, 0.02, 0.03]\n"
+        "[[methods]]\nid = \"iterative\"\n[methods.paired]\ntolerence = [1e-6, 1e-7]\n");
   });
   ASSERT_EQ(issues.size(), 2U) << InputError(issues).what();
   const InputIssue* dt = Find(issues, "scenes[0].sweep.dt");

@@ -217,8 +217,9 @@ TEST(RecordingTest, WrenchColumnsOfAnUnnamedSensorAreAnError) {
              std::string("[[sensor]]\nname = \"right\"\nposition_m = [0.5, 0.0, 0.0]\n").size());
   const RecordingDescription d = ParseRecordingDescription(desc, "g.toml");
   ASSERT_EQ(d.sensors.size(), 1u);
-  const std::string e = ErrorText(
-      [&] { ProcessRecording(CsvTable::Parse(SyntheticCsv(0.2, Vector3d::Zero(), 0.0), "rec.csv"), d); });
+  const std::string e = ErrorText([&] {
+    ProcessRecording(CsvTable::Parse(SyntheticCsv(0.2, Vector3d::Zero(), 0.0), "rec.csv"), d);
+  });
   EXPECT_NE(e.find("rec.csv:1: right_fx_N: wrench column of a sensor 'right' that g.toml does not "
                    "name (it names left)"),
             std::string::npos)

@@ -86,9 +86,9 @@ class CompareTest : public ::testing::Test {
 
   std::string Run(const std::string& toml, const std::string& code_version,
                   const std::string& name = "r.db") const {
-    const ExperimentPlan plan = PlanExperiment(ParseExperiment(toml, "cmp.toml", {}),
-                                               testing::FakeMethods(), testing::FakeScenes(),
-                                               code_version);
+    const ExperimentPlan plan =
+        PlanExperiment(ParseExperiment(toml, "cmp.toml", {}), testing::FakeMethods(),
+                       testing::FakeScenes(), code_version);
     RunOptions options;
     options.jobs = 1;
     options.progress = ProgressStyle::kNone;
@@ -120,7 +120,7 @@ TEST_F(CompareTest, TwoCodeVersionsInOneDatabase) {
   EXPECT_TRUE(c.only_contender.empty());
   const auto* f = Find(c, "split", "F_I_mean");
   ASSERT_NE(f, nullptr);
-  EXPECT_NEAR(f->baseline, 2.0, 1e-9);  // the squeeze, recovered exactly by the split
+  EXPECT_NEAR(f->baseline, 2.0, 1e-9);   // the squeeze, recovered exactly by the split
   EXPECT_EQ(f->baseline, f->contender);  // deterministic scene and method
   const auto* t = Find(c, "split", "solve_ns_median");
   ASSERT_NE(t, nullptr);
@@ -141,11 +141,13 @@ TEST_F(CompareTest, ASlowerContenderIsARegression) {
     const std::string split_cells =
         "(SELECT c.cell_id FROM cells c JOIN method_configs m USING (method_config_id) "
         "WHERE m.method = 'split')";
-    w.Query("UPDATE series SET solve_ns = 10 * solve_ns + 1000 WHERE cell_id IN " + split_cells,
-            {}, false);
-    w.Query("UPDATE aggregates SET value = 10 * value + 1000 WHERE metric LIKE 'solve_ns%' AND "
-            "cell_id IN " + split_cells,
-            {}, false);
+    w.Query("UPDATE series SET solve_ns = 10 * solve_ns + 1000 WHERE cell_id IN " + split_cells, {},
+            false);
+    w.Query(
+        "UPDATE aggregates SET value = 10 * value + 1000 WHERE metric LIKE 'solve_ns%' AND "
+        "cell_id IN " +
+            split_cells,
+        {}, false);
   }
   CompareOptions options;
   options.baseline.db = a;
@@ -157,7 +159,8 @@ TEST_F(CompareTest, ASlowerContenderIsARegression) {
   EXPECT_TRUE(split->regression);
   EXPECT_LT(split->p_value, 1e-10);  // 201 vs 201 samples, fully separated
   // The iterative cells were computed twice from the same inputs: same values.
-  EXPECT_EQ(Find(c, "iterative", "F_I_mean")->baseline, Find(c, "iterative", "F_I_mean")->contender);
+  EXPECT_EQ(Find(c, "iterative", "F_I_mean")->baseline,
+            Find(c, "iterative", "F_I_mean")->contender);
   EXPECT_GE(c.regressions, 1);
   std::ostringstream out;
   WriteComparison(c, options, "table", out);
