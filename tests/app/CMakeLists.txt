@@ -7,6 +7,11 @@ target_compile_definitions(analyze_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE
                            WB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(analyze_cli_test bench)
 
+wb_add_gtest(report_cli_test SOURCES report_cli_test.cpp)
+target_compile_definitions(report_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE:bench>"
+                           WB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(report_cli_test bench)
+
 wb_add_gtest(messages_cli_test SOURCES messages_cli_test.cpp LIBS wb_results)
 target_compile_definitions(messages_cli_test PRIVATE WB_BENCH_PATH="$<TARGET_FILE:bench>"
                            WB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

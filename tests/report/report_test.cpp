@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/results/database.hpp"
 #include "framework/runner/runner.hpp"
@@ -382,6 +386,238 @@ bias_N = 1e-6
     EXPECT_NEAR(std::strtod(r.at("F_I_mean").c_str(), nullptr), 1e-12, 1e-15) << r.at("F_I_mean");
   }
   EXPECT_TRUE(found);
+}
+
+// A scene's reference (a decomposition that equals a contender's formula) is its own row and
+// never a truth; the rows the scene catalogue marks as not fair contests carry their mark and a
+// note, only where the relation's parameter condition holds for the row's runs.
+TEST_F(ReportTest, ReferenceRowAndMarksOfRowsThatAreNotFairContests) {
+  const std::string db = RunInto(R"toml(
+name = "marks"
+seeds = [1]
+
+[[scenes]]
+id = "fake"
+label = "ref"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 3.0
+truth = false
+reference = true
+
+[[scenes]]
+id = "fake"
+label = "truth"
+scenarios = ["squeeze"]
+[scenes.params]
+squeeze_N = 4.0
+
+[[methods]]
+id = "split"
+)toml");
+  SceneCatalog scenes = testing::FakeScenes();
+  for (SceneEntry& e : scenes) {
+    if (e.info.id != "fake") continue;
+    e.info.reference = "the squeeze, which the split reports";
+    e.info.relations.push_back({"squeeze", "split", RowKind::kReferenceFormula, "reason R",
+                                "reference", "true"});
+    e.info.relations.push_back({"agree", "split", RowKind::kTruthFormula, "never: other scenario"});
+  }
+  ReportOptions options;
+  options.scenes = &scenes;
+  options.metrics = {"F_I_mean", "F_I_rmse", "F_I_reference_rmse"};
+  const std::string text = Report(db, options);
+  const std::string ref_block = text.substr(0, text.find("== marks / truth"));
+  const std::string truth_block = text.substr(text.find("== marks / truth"));
+  // The reference entry: a `reference` row with the squeeze, no truth, the mark and its notes.
+  EXPECT_NE(ref_block.find("split (=ref)"), std::string::npos) << text;
+  EXPECT_NE(ref_block.find("split (=ref) reference formula (reference = true): reason R"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(ref_block.find("reference (not a truth): the squeeze"), std::string::npos) << text;
+  std::istringstream lines(ref_block);
+  std::string line;
+  bool reference_row = false;
+  while (std::getline(lines, line)) {
+    if (line.rfind("reference ", 0) == 0 && line.find("(not a truth)") == std::string::npos) {
+      reference_row = true;
+      EXPECT_NE(line.find(" 3 "), std::string::npos) << line;  // F_I_mean of the reference
+    }
+    if (line.rfind("split", 0) == 0 && line.find("reference formula") == std::string::npos) {
+      // No truth: the truth-based rmse is undefined, the deviation from the reference is not.
+      EXPECT_NE(line.find(" - "), std::string::npos) << line;
+    }
+  }
+  EXPECT_TRUE(reference_row) << text;
+  // The truth entry: no reference row, no mark (its runs do not satisfy the condition).
+  EXPECT_EQ(truth_block.find("(=ref)"), std::string::npos) << text;
+  EXPECT_EQ(truth_block.find("(=truth)"), std::string::npos) << text;
+  EXPECT_EQ(truth_block.find("\nreference "), std::string::npos) << text;
+  // CSV: the relation column names the kind, empty for fair rows.
+  options.format = "csv";
+  const auto rows = ParseCsv(Report(db, options));
+  ASSERT_GT(rows.size(), 2u);
+  const auto& header = rows.front();
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("relation"), header.size());
+  int marked = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    if (rows[k].size() != header.size()) continue;
+    if (rows[k][col("method")] != "split") continue;
+    const bool in_ref = rows[k][col("entry")] == "ref";
+    EXPECT_EQ(rows[k][col("relation")], in_ref ? "reference formula" : "");
+    marked += in_ref ? 1 : 0;
+    if (in_ref) {
+      EXPECT_FALSE(rows[k][col("F_I_reference_rmse")].empty());
+    }
+  }
+  EXPECT_EQ(marked, 1);
+
+TEST_F(ReportTest, ReplicateRunsCarryTheirSpreadAndSweepsDoNot) {
+  // Three seeds of one condition (replicates), and a sweep over dt_s with the same seeds.
+  const std::string db = RunInto(R"toml(
+name = "spread"
+seeds = [1, 2, 3]
+[[scenes]]
+id = "fake"
+label = "replicates"
+scenarios = ["agree"]
+[[scenes]]
+id = "fake"
+label = "sweep"
+scenarios = ["agree"]
+[scenes.sweep]
+dt_s = [0.01, 0.02]
+[[methods]]
+id = "split"
+)toml");
+  // applied_F_max depends on the seeded noise of the fake scene's forces.
+  std::vector<double> per_seed;
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    r.Query(
+        "SELECT value FROM summary WHERE entry = 'replicates' AND method = 'split' AND "
+        "metric = 'applied_F_max' ORDER BY run",
+        [&](const auto&, const std::vector<DbValue>& v) {
+          per_seed.push_back(std::get<double>(v[0]));
+        });
+  }
+  ASSERT_EQ(per_seed.size(), 3U);
+  const double mean = (per_seed[0] + per_seed[1] + per_seed[2]) / 3.0;
+  double squares = 0.0;
+  for (double v : per_seed) squares += (v - mean) * (v - mean);
+  const double sd = std::sqrt(squares / 2.0);
+  ASSERT_GT(sd, 0.0);                                           // the seeds differ
+  const double half = 4.302652729911275 * sd / std::sqrt(3.0);  // t_{0.975, 2} s / √3
+
+  ReportOptions options;
+  options.format = "csv";
+  options.metrics = {"applied_F_max", "samples"};
+  const auto records = CsvRecords(Report(db, options));
+  bool replicates = false, sweep = false;
+  for (const auto& r : records) {
+    if (r.at("method") != "split") continue;
+    if (r.at("entry") == "replicates") {
+      replicates = true;
+      // Sums and square roots of three doubles of about 2.3 N: a few ulps (1e-15 N) apart.
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max").c_str(), nullptr), mean, 1e-12);
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_sd").c_str(), nullptr), sd, 1e-12);
+      // The table's t quantile has 5 significant digits (12.706 … 2.042): 1e-4 relative.
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_ci95_low").c_str(), nullptr), mean - half,
+                  1e-4 * half);
+      EXPECT_NEAR(std::strtod(r.at("applied_F_max_ci95_high").c_str(), nullptr), mean + half,
+                  1e-4 * half);
+      EXPECT_EQ(r.at("samples_sd"), "");  // counts add up over runs, they have no spread
+    } else {
+      sweep = true;
+      // Runs of a sweep differ in dt_s: no spread over them.
+      EXPECT_EQ(r.count("applied_F_max_sd") == 0 ? "" : r.at("applied_F_max_sd"), "");
+    }
+  }
+  EXPECT_TRUE(replicates);
+  EXPECT_TRUE(sweep);
+
+  // Human formats: a "± sd" line under the row in text, "mean ± sd" in Markdown.
+  char sd_text[32];
+  std::snprintf(sd_text, sizeof sd_text, "%.2g", sd);
+  options.format = "table";
+  options.metrics = {"applied_F_max"};
+  const std::string text = Report(db, options);
+  EXPECT_NE(text.find("\u00b1 sd"), std::string::npos) << text;
+  EXPECT_NE(text.find(sd_text), std::string::npos) << sd_text << "\n" << text;
+  EXPECT_NE(text.find("--by-run shows each run"), std::string::npos) << text;  // the sweep
+  options.format = "markdown";
+  options.spread = SpreadStyle::kCi;
+  char ci_text[32];
+  std::snprintf(ci_text, sizeof ci_text, "%.2g", half);
+  const std::string md = Report(db, options);
+  EXPECT_NE(md.find(std::string(" \u00b1 ") + ci_text + " |"), std::string::npos) << ci_text << "\n"
+                                                                                  << md;
+  options.spread = SpreadStyle::kNone;
+  EXPECT_EQ(Report(db, options).find("\u00b1"), std::string::npos);
+}
+
+TEST_F(ReportTest, HeadingsCarryUnitsAndCsvKeepsTheMetricNames) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.metrics = {"F_I_mean", "T_I_rmse", "solve_ns_median", "gamma_mean"};
+  options.format = "markdown";
+  const std::string md = Report(db, options);
+  EXPECT_NE(
+      md.find("| method | runs | F_I mean [N] | T_I rmse [N m] | solve p50 [ns] | gamma mean |"),
+      std::string::npos)
+      << md;
+  options.format = "csv";
+  const std::string csv = Report(db, options);
+  EXPECT_EQ(csv.rfind("experiment,scene,entry,scenario,method,runs,F_I_mean,T_I_rmse,"
+                      "solve_ns_median,gamma_mean,relation\n",
+                      0),
+            0U)
+      << csv;
+}
+
+TEST_F(ReportTest, TextTablesFitTheGivenWidth) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.width = 50;
+  const std::string text = Report(db, options);
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::size_t width = 0;
+    for (unsigned char c : line) width += (c & 0xC0U) != 0x80U ? 1 : 0;
+    EXPECT_LE(width, 50U) << line;
+  }
+  EXPECT_NE(text.find("not shown at 50 columns: "), std::string::npos) << text;
+  options.wide = true;  // every column of the wide set, however wide
+  const std::string wide = Report(db, options);
+  EXPECT_EQ(wide.find("not shown"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("plaus viol max"), std::string::npos) << wide;
+}
+
+TEST_F(ReportTest, FiltersThatMatchNothingNameTheirOption) {
+  const std::string db = RunInto(kTwoEntries);
+  ReportOptions options;
+  options.methods = {"nosuch"};
+  try {
+    Report(db, options);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--method"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("split"), std::string::npos) << e.what();
+  }
+  options.methods = {"split"};
+  options.run = "dt_s=0.02";  // two of the sweep's four runs, none of the second entry
+  options.format = "csv";
+  options.metrics = {"samples"};
+  options.by_run = true;
+  std::multiset<std::string> runs;
+  for (const auto& r : CsvRecords(Report(db, options))) {
+    if (r.at("method") == "split") runs.insert(r.at("run"));
+  }
+  EXPECT_EQ(runs, (std::multiset<std::string>{"seed=1,dt_s=0.02,duration_s=0.1",
+                                              "seed=1,dt_s=0.02,duration_s=0.2"}));
 }
 
 }  // namespace
