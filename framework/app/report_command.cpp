@@ -56,6 +56,7 @@ int RunReport(const ReportCommandOptions& opt) {
     if (files.empty()) std::cerr << "nothing to plot\n";
     return 0;
   }
+  if (opt.format == "none") return 0;  // as in `bench run`: no table
   ReportOptions report;
   report.scenes = &BuiltinScenes();
   report.experiment = opt.experiment;
@@ -79,8 +80,8 @@ void AddReportCommand(CLI::App& app, CliState& state) {
   auto opt = std::make_shared<ReportCommandOptions>();
   report->add_option("--db", opt->db, "results database")->capture_default_str();
   report->add_option("--experiment", opt->experiment, "experiment name (default: all)");
-  report->add_option("--format", opt->format, "table format (latex: booktabs tables for papers)")
-      ->check(CLI::IsMember({"table", "markdown", "csv", "latex", "html"}))
+  report->add_option("--format", opt->format, "table format (latex: booktabs tables for papers; none: no table)")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "latex", "html", "none"}))
       ->capture_default_str();
   report->add_option("--metrics", opt->metrics,
                      "comma-separated metric columns (default: F_I_mean, T_I_mean, gamma_mean, "
