@@ -33,7 +33,20 @@ struct Sample {
   double F_I_reference = std::numeric_limits<double>::quiet_NaN();
   double T_I_reference = std::numeric_limits<double>::quiet_NaN();  ///< reference T_I [N m]
   Wrenches h_I_reference;  ///< reference internal wrench (6 × n), empty where there is none
+  /// The object's CoM in the world [m], for trajectory plots; NaN where the scene has no pose
+  /// (snapshots, random problems).
+  Vector3d object_position = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// The object's heading [rad]: its rotation about the world z axis, atan2(R_yx, R_xx) of
+  /// {o} → world; NaN where the scene has no pose.
+  double object_heading_rad = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Sets `sample`'s object pose (Sample::object_position, object_heading_rad) from the CoM
+/// position and the rotation {o} → world.
+inline void SetObjectPose(const Vector3d& position_m, const Matrix3d& rotation, Sample* sample) {
+  sample->object_position = position_m;
+  sample->object_heading_rad = std::atan2(rotation(1, 0), rotation(0, 0));
+}
 
 /// How a method's row relates to a scenario's truth or reference, where the relation is not an
 /// independent contest (shown as a mark in reports and listed by `bench list scenes --verbose`).

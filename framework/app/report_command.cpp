@@ -1,12 +1,15 @@
 /// \file
 /// `bench report`: comparison tables from the results database, and plots with gnuplot.
 
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "framework/app/cli.hpp"
 #include "framework/catalog.hpp"
+#include "framework/core/error.hpp"
 #include "framework/report/report.hpp"
 #include "framework/results/database.hpp"
 
@@ -22,9 +25,18 @@ struct ReportCommandOptions {
   bool means = false;
   std::string plots;
   std::string plot_formats = "png,svg";
-  int plot_runs = 4;
+  int plot_runs = 0;
   std::string gnuplot = "gnuplot";
+  std::string out;
 };
+
+/// The file `--out DIR` writes for a format.
+std::string OutFileName(const std::string& format) {
+  if (format == "html") return "report.html";
+  if (format == "markdown") return "report.md";
+  if (format == "csv") return "report.csv";
+  return "report.txt";
+}
 
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> items;
@@ -56,7 +68,25 @@ int RunReport(const ReportCommandOptions& opt) {
   report.format = opt.format;
   report.metrics = SplitList(opt.metrics);
   if (opt.by_run || opt.means) report.by_run = opt.by_run;
-  WriteReport(db, report, std::cout);
+  report.methods = &BuiltinMethods();
+  report.gnuplot = opt.gnuplot;
+  if (opt.out.empty()) {
+    WriteReport(db, report, std::cout);
+    return 0;
+  }
+  const std::filesystem::path dir(opt.out);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create '" + opt.out + "': " + ec.message(), "--out");
+  if (opt.format == "html") report.plot_directory = (dir / "plots").string();
+  const std::filesystem::path file = dir / OutFileName(opt.format);
+  std::ostringstream text;
+  WriteReport(db, report, text);
+  std::ofstream out(file);
+  out << text.str();
+  out.close();
+  if (!out) throw InputError("cannot write '" + file.string() + "'", "--out");
+  std::cerr << "wrote " << file.string() << '\n';
   return 0;
 }
 
@@ -81,9 +111,13 @@ void AddReportCommand(CLI::App& app, CliState& state) {
       ->capture_default_str();
   report
       ->add_option("--plot-runs", opt->plot_runs,
-                   "time-series plots for at most this many runs per scene entry and scenario")
+                   "time-series plots for at most this many runs per scene entry and scenario "
+                   "(0: every run)")
       ->capture_default_str();
   report->add_option("--gnuplot", opt->gnuplot, "gnuplot executable")->capture_default_str();
+  report->add_option("--out", opt->out,
+                     "write DIR/report.html (.md, .csv, .txt) instead of standard output; html "
+                     "keeps its figures' SVG, .gp and .dat files in DIR/plots");
   report->callback([opt, &state] { state.exit_code = RunReport(*opt); });
 }
 

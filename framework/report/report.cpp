@@ -13,13 +13,13 @@
 #include <tuple>
 
 #include "framework/core/error.hpp"
+#include "framework/report/html_report.hpp"
+#include "framework/report/report_internal.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/scene.hpp"
 
 namespace wb {
-namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+namespace report_detail {
 
 std::string SqlQuote(const std::string& s) {
   std::string out = "'";
@@ -42,22 +42,6 @@ double ToReal(const DbValue& v) {
 }
 
 std::string ToText(const DbValue& v) { return FormatDbValue(v, ""); }
-
-/// One cell with its aggregates.
-struct CellRow {
-  std::string experiment, entry, scene, scenario, method, run;
-  long long position = 0;
-  long long cell_id = 0;
-  long long scene_run_id = 0;
-  long long effectors = 0;
-  std::map<std::string, double> values;
-
-  /// The value of `metric`, NaN when the cell has none.
-  double Value(const std::string& metric) const {
-    const auto it = values.find(metric);
-    return it == values.end() ? kNaN : it->second;
-  }
-};
 
 /// Cells of `experiment` (all when empty), in experiment order, with their aggregates.
 std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment) {
@@ -135,6 +119,13 @@ double MeanFinite(const std::vector<double>& values) {
   }
   return count > 0 ? sum / count : kNaN;
 }
+
+}  // namespace report_detail
+
+namespace {
+
+using namespace report_detail;
+
 
 /// The truth's value in a method column, or NaN.
 double TruthValue(const CellRow& cell, const std::string& metric) {
@@ -459,22 +450,6 @@ std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
-std::string HtmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 /// Display width in columns (UTF-8 continuation bytes take none).
 std::size_t Width(const std::string& s) {
   std::size_t w = 0;
@@ -522,25 +497,6 @@ void PrintMarkdown(const Table& t, bool first, std::ostream& out) {
   for (const auto& note : t.notes) out << "- " << note << '\n';
 }
 
-void PrintHtml(const Table& t, std::ostream& out) {
-  out << "<h3>" << HtmlEscape(t.Title()) << "</h3>\n<table border=\"1\">\n";
-  const std::string caption = t.Caption();
-  if (!caption.empty()) out << "<caption>" << HtmlEscape(caption) << "</caption>\n";
-  out << "<tr>";
-  for (const auto& h : t.Header()) out << "<th>" << HtmlEscape(h) << "</th>";
-  out << "</tr>\n";
-  for (const auto& row : t.rows) {
-    const auto cells = t.HumanCells(row);
-    out << "<tr>";
-    for (std::size_t k = 0; k < cells.size(); ++k) {
-      out << (k == 0 ? "<td>" : "<td align=\"right\">") << HtmlEscape(cells[k]) << "</td>";
-    }
-    out << "</tr>\n";
-  }
-  out << "</table>\n";
-  for (const auto& note : t.notes) out << "<p>" << HtmlEscape(note) << "</p>\n";
-}
-
 /// Aligned text: the first two columns left-aligned, the metrics right-aligned.
 void PrintText(const Table& t, bool first, std::ostream& out) {
   std::vector<std::vector<std::string>> lines = {t.Header()};
@@ -569,22 +525,27 @@ void PrintText(const Table& t, bool first, std::ostream& out) {
 
 void PrintTables(const std::vector<Table>& tables, const std::string& format, std::ostream& out) {
   if (format == "csv") return PrintCsv(tables, out);
-  if (format == "html" && !tables.empty()) {
-    out << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>WrenchBench "
-           "report</title></head><body>\n";
-  }
   bool first = true;
   for (const auto& t : tables) {
     if (format == "markdown") {
       PrintMarkdown(t, first, out);
-    } else if (format == "html") {
-      PrintHtml(t, out);
     } else {
       PrintText(t, first, out);
     }
     first = false;
   }
-  if (format == "html" && !tables.empty()) out << "</body></html>\n";
+}
+
+/// The tables as the human formats show them, for the HTML page.
+std::vector<TableText> TableTexts(const std::vector<Table>& tables) {
+  std::vector<TableText> texts;
+  for (const auto& t : tables) {
+    TableText text{t.experiment, t.entry, t.scene, t.scenario, t.Title(), t.Caption(),
+                   t.Header(),   {},      t.notes};
+    for (const auto& row : t.rows) text.rows.push_back(t.HumanCells(row));
+    texts.push_back(std::move(text));
+  }
+  return texts;
 }
 
 /// `report.by_run` of the newest stored definition of `experiment` (its effective TOML in
@@ -601,350 +562,6 @@ bool StoredByRun(ResultsDb& db, const std::string& experiment) {
   } catch (const InputError&) {
     return false;  // a definition this build cannot read: the default layout
   }
-}
-
-// ---- plots ------------------------------------------------------------------------------------
-
-std::string SafeName(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '-' || c == '_' || c == '.' || c == '=';
-    out += ok ? c : '_';
-  }
-  return out.empty() ? "_" : out;
-}
-
-std::string GnuplotString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string Num(double v) { return std::isfinite(v) ? FormatRealExact(v) : "NaN"; }
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-class Plotter {
- public:
-  Plotter(const PlotOptions& options) : options_(options) {
-    std::error_code ec;
-    std::filesystem::create_directories(options.directory, ec);
-    if (ec) {
-      throw InputError(
-          "cannot create the plot directory '" + options.directory + "': " + ec.message(),
-          "--plots");
-    }
-  }
-
-  /// Writes `data` to NAME.dat, a script drawing `body` (which refers to the data file as
-  /// DATA) into each format, and runs gnuplot.
-  void Render(const std::string& name, const std::string& data, const std::string& body,
-              bool tall = false) {
-    const std::string base = (std::filesystem::path(options_.directory) / SafeName(name)).string();
-    {
-      std::ofstream out(base + ".dat");
-      out << data;
-    }
-    std::ostringstream script;
-    script << "# Generated by bench report --plots; edit and run: gnuplot " << SafeName(name)
-           << ".gp\nDATA = " << GnuplotString(base + ".dat") << "\n";
-    const std::string size = tall ? "1000,900" : "1000,600";
-    std::vector<std::string> images;
-    for (const auto& format : options_.formats) {
-      const std::string image = base + "." + format;
-      if (format == "png") {
-        script << "set terminal pngcairo size " << size << " enhanced font 'Sans,10'\n";
-      } else if (format == "svg") {
-        script << "set terminal svg size " << size << " dynamic enhanced font 'Sans,10'\n";
-      } else {
-        throw InputError("unknown plot format '" + format + "'", "--plot-format", "png or svg");
-      }
-      script << "set output " << GnuplotString(image) << "\nreset\n" << body << "\nunset output\n";
-      images.push_back(image);
-    }
-    {
-      std::ofstream out(base + ".gp");
-      out << script.str();
-    }
-    const std::string command = ShellQuote(options_.gnuplot) + " " + ShellQuote(base + ".gp") +
-                                " 2>" + ShellQuote(base + ".log");
-    const int rc = std::system(command.c_str());
-    if (rc != 0) {
-      std::ifstream log(base + ".log");
-      std::stringstream text;
-      text << log.rdbuf();
-      throw InputError("gnuplot failed on " + base + ".gp: " + text.str(), "--plots",
-                       "install gnuplot (Debian package gnuplot-nox) or pass --gnuplot PATH");
-    }
-    std::filesystem::remove(base + ".log");
-    for (auto& image : images) written_.push_back(image);
-  }
-
-  const std::vector<std::string>& written() const { return written_; }
-
- private:
-  const PlotOptions& options_;
-  std::vector<std::string> written_;
-};
-
-std::string CommonStyle() {
-  return "set grid\nset key outside right top noenhanced\nset style data lines\n";
-}
-
-// ---- sweep plots ------------------------------------------------------------------------------
-
-/// Scene parameters of runs: run id → name → value text.
-using RunParams = std::map<long long, std::map<std::string, std::string>>;
-
-RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs) {
-  std::string run_list;
-  for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
-  RunParams params;
-  db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
-               run_list + ")",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             params[std::get<long long>(v[0])][ToText(v[1])] = ToText(v[2]);
-           });
-  return params;
-}
-
-std::string ParamOf(const RunParams& params, long long run, const std::string& key) {
-  const auto r = params.find(run);
-  if (r == params.end()) return "";
-  const auto v = r->second.find(key);
-  return v == r->second.end() ? "" : v->second;
-}
-
-/// Keys whose value differs between the runs of one entry: within an entry the fixed parameters
-/// are equal, so these are its swept keys (and parameters a scene derives from them).
-std::vector<std::string> VaryingKeys(const RunParams& params, const std::vector<long long>& runs) {
-  std::map<std::string, std::set<std::string>> values;
-  for (long long run : runs) {
-    const auto r = params.find(run);
-    if (r == params.end()) continue;
-    for (const auto& [key, value] : r->second) values[key].insert(value);
-  }
-  std::vector<std::string> keys;
-  for (const auto& [key, distinct] : values) {
-    if (distinct.size() > 1) keys.push_back(key);
-  }
-  return keys;
-}
-
-/// True when, over `runs`, each value of `a` comes with a single value of `b` (b moves with a).
-bool Determines(const RunParams& params, const std::vector<long long>& runs, const std::string& a,
-                const std::string& b) {
-  std::map<std::string, std::string> seen;
-  for (long long run : runs) {
-    const auto [it, fresh] = seen.emplace(ParamOf(params, run, a), ParamOf(params, run, b));
-    if (!fresh && it->second != ParamOf(params, run, b)) return false;
-  }
-  return true;
-}
-
-bool IsNumericKey(const RunParams& params, const std::vector<long long>& runs,
-                  const std::string& key) {
-  for (long long run : runs) {
-    if (!std::isfinite(ToReal(DbValue{ParamOf(params, run, key)}))) return false;
-  }
-  return true;
-}
-
-/// An x axis of sweep plots: a swept numeric key, and the other swept keys that are held fixed
-/// along each curve (keys paired with `key` move with it and are not among them).
-struct SweepAxisPlan {
-  std::string key;
-  std::vector<std::string> paired;  ///< keys that move with `key` (each determines the other)
-  std::vector<std::string> held;
-};
-
-/// One axis per swept numeric key; a key paired with an earlier axis (each determines the
-/// other) would repeat that plot and gets none.
-std::vector<SweepAxisPlan> PlanSweepAxes(const RunParams& params,
-                                         const std::vector<long long>& runs) {
-  const std::vector<std::string> varying = VaryingKeys(params, runs);
-  std::vector<SweepAxisPlan> axes;
-  for (const auto& key : varying) {
-    if (!IsNumericKey(params, runs, key)) continue;
-    bool paired_with_earlier = false;
-    for (const auto& axis : axes) {
-      paired_with_earlier = paired_with_earlier || (Determines(params, runs, axis.key, key) &&
-                                                    Determines(params, runs, key, axis.key));
-    }
-    if (paired_with_earlier) continue;
-    SweepAxisPlan axis{key, {}, {}};
-    for (const auto& other : varying) {
-      if (other == key) continue;
-      if (Determines(params, runs, key, other)) {
-        if (Determines(params, runs, other, key)) axis.paired.push_back(other);
-        continue;
-      }
-      // Of held keys paired among themselves the first one names the curve.
-      bool named = false;
-      for (const auto& held : axis.held) {
-        named = named ||
-                (Determines(params, runs, held, other) && Determines(params, runs, other, held));
-      }
-      if (!named) axis.held.push_back(other);
-    }
-    axes.push_back(std::move(axis));
-  }
-  return axes;
-}
-
-/// "alpha_peak=0.5,m_star_min_kg=2": the held keys' values of a run.
-std::string HeldLabel(const RunParams& params, long long run,
-                      const std::vector<std::string>& held) {
-  std::string label;
-  for (const auto& key : held) {
-    label += (label.empty() ? "" : ",") + key + "=" + ParamOf(params, run, key);
-  }
-  return label;
-}
-
-/// One curve of a sweep plot: a method at fixed values of the held keys; x → the F and T
-/// values of its runs there (several with seeds or repetitions, then averaged).
-struct SweepCurve {
-  std::string title;
-  std::size_t method_index = 0;
-  std::size_t held_index = 0;
-  std::map<double, std::pair<std::vector<double>, std::vector<double>>> points;
-};
-
-std::vector<SweepCurve> SweepCurves(const std::vector<const CellRow*>& group,
-                                    const RunParams& params, const SweepAxisPlan& axis,
-                                    const std::string& f_metric, const std::string& t_metric) {
-  std::vector<std::string> methods, helds;
-  std::map<std::pair<std::string, std::string>, SweepCurve> curves;
-  for (const CellRow* c : group) {
-    const std::string held = HeldLabel(params, c->scene_run_id, axis.held);
-    if (std::find(methods.begin(), methods.end(), c->method) == methods.end()) {
-      methods.push_back(c->method);
-    }
-    if (std::find(helds.begin(), helds.end(), held) == helds.end()) helds.push_back(held);
-    auto& p = curves[{c->method, held}]
-                  .points[ToReal(DbValue{ParamOf(params, c->scene_run_id, axis.key)})];
-    p.first.push_back(c->Value(f_metric));
-    p.second.push_back(c->Value(t_metric));
-  }
-  std::vector<SweepCurve> out;
-  for (std::size_t m = 0; m < methods.size(); ++m) {
-    for (std::size_t h = 0; h < helds.size(); ++h) {
-      const auto it = curves.find({methods[m], helds[h]});
-      if (it == curves.end()) continue;
-      SweepCurve curve = it->second;
-      curve.title = methods[m] + (helds[h].empty() ? "" : " " + helds[h]);
-      curve.method_index = m;
-      curve.held_index = h;
-      out.push_back(std::move(curve));
-    }
-  }
-  return out;
-}
-
-/// F_I and T_I error (or, without truth, the means) of one entry against one swept key, one
-/// curve per method and combination of the held keys: colour by method, dash and point type by
-/// combination.
-void PlotSweepAxis(const std::vector<const CellRow*>& group, const RunParams& params,
-                   const SweepAxisPlan& axis, const std::string& prefix, Plotter* plotter) {
-  bool has_truth = false;
-  for (const CellRow* c : group) has_truth = has_truth || std::isfinite(c->Value("F_I_rmse"));
-  const std::string f_metric = has_truth ? "F_I_rmse" : "F_I_mean";
-  const std::string t_metric = has_truth ? "T_I_rmse" : "T_I_mean";
-  const std::vector<SweepCurve> curves = SweepCurves(group, params, axis, f_metric, t_metric);
-  std::ostringstream data;
-  for (const auto& curve : curves) {
-    data << "# " << curve.title << "\n";
-    for (const auto& [x, ys] : curve.points) {
-      data << Num(x) << ' ' << Num(MeanFinite(ys.first)) << ' ' << Num(MeanFinite(ys.second))
-           << '\n';
-    }
-    data << "\n\n";
-  }
-  std::string held_note;
-  for (const auto& key : axis.held) held_note += (held_note.empty() ? "" : ", ") + key;
-  std::string x_label = axis.key;
-  for (const auto& key : axis.paired) x_label += " = " + key;
-  std::ostringstream body;
-  body << CommonStyle() << "set style data linespoints\nset multiplot layout 2,1 title "
-       << GnuplotString(prefix + ": " + (has_truth ? "error" : "disagreement") + " vs " + axis.key +
-                        (held_note.empty() ? "" : " (one curve per " + held_note + ")"))
-       << " noenhanced\nset xlabel " << GnuplotString(x_label) << " noenhanced\n";
-  // The curves are the same in both panels: one key, beside the upper one, leaves them wide.
-  if (curves.size() > 8) body << "set key font ',8' spacing 0.9\n";
-  // Both panels end where the key begins (about 6 px per character of its longest title).
-  std::size_t longest = 0;
-  for (const auto& curve : curves) longest = std::max(longest, curve.title.size());
-  const double right =
-      std::clamp(1.0 - (6.0 * static_cast<double>(longest) + 80.0) / 1000.0, 0.5, 0.85);
-  body << "set lmargin at screen 0.08\nset rmargin at screen " << Num(right) << "\n";
-  for (int panel = 0; panel < 2; ++panel) {
-    if (panel == 1) body << "unset key\n";
-    body << "set ylabel " << GnuplotString(panel == 0 ? f_metric + " [N]" : t_metric + " [N m]")
-         << " noenhanced\nplot ";
-    for (std::size_t k = 0; k < curves.size(); ++k) {
-      body << (k == 0 ? "" : ", ") << "DATA index " << k << " using 1:" << panel + 2 << " title "
-           << GnuplotString(curves[k].title) << " lc " << curves[k].method_index + 1 << " dt "
-           << curves[k].held_index % 5 + 1 << " pt " << curves[k].held_index % 13 + 1;
-    }
-    body << "\n";
-  }
-  body << "unset multiplot\n";
-  plotter->Render(prefix + "_vs_" + axis.key, data.str(), body.str(), true);
-}
-
-/// Median solve time against n (log-log) for the entries of one experiment that have several n:
-/// one curve per method, and per entry when more than one entry has them.
-void PlotSolveTimeVsN(const std::string& experiment,
-                      const std::vector<std::vector<const CellRow*>>& groups, Plotter* plotter) {
-  std::vector<const std::vector<const CellRow*>*> scaling;
-  for (const auto& group : groups) {
-    std::set<long long> ns;
-    for (const CellRow* c : group) ns.insert(c->effectors);
-    if (group.front()->experiment == experiment && ns.size() > 1) scaling.push_back(&group);
-  }
-  if (scaling.empty()) return;
-  std::vector<std::string> order;
-  std::map<std::string, std::map<long long, std::vector<double>>> points;
-  for (const auto* group : scaling) {
-    for (const CellRow* c : *group) {
-      const std::string title =
-          c->method + (scaling.size() > 1
-                           ? " (" + c->entry + (c->scenario.empty() ? "" : ", " + c->scenario) + ")"
-                           : "");
-      if (points.count(title) == 0) order.push_back(title);
-      points[title][c->effectors].push_back(c->Value("solve_ns_median"));
-    }
-  }
-  std::ostringstream data;
-  for (const auto& title : order) {
-    data << "# " << title << "\n";
-    for (const auto& [n, ys] : points[title]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
-    data << "\n\n";
-  }
-  std::ostringstream body;
-  body << CommonStyle() << "set style data linespoints\nset logscale xy\nset title "
-       << GnuplotString(experiment + ": median solve time vs n") << " noenhanced\n"
-       << "set xlabel 'effectors n'\nset ylabel 'solve time [ns]'\nplot ";
-  for (std::size_t m = 0; m < order.size(); ++m) {
-    body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
-         << GnuplotString(order[m]);
-  }
-  plotter->Render(experiment + "_solve_ns_vs_n", data.str(), body.str());
 }
 
 }  // namespace
@@ -1010,158 +627,8 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
     }
     tables.push_back(BuildTable(group, metrics, by_run[experiment], options.scenes));
   }
+  if (options.format == "html") return WriteHtmlPage(db, options, TableTexts(tables), out);
   PrintTables(tables, options.format, out);
-}
-
-std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {
-  Plotter plotter(options);
-  const std::vector<CellRow> cells = LoadCells(db, options.experiment);
-
-  for (const auto& group : GroupCells(cells)) {
-    const std::string prefix =
-        group.front()->experiment + "_" + group.front()->entry +
-        (group.front()->scenario.empty() ? "" : "_" + group.front()->scenario);
-    // Runs in order, with their cells.
-    std::vector<long long> runs;
-    std::map<long long, std::vector<const CellRow*>> by_run;
-    for (const CellRow* c : group) {
-      if (by_run.count(c->scene_run_id) == 0) runs.push_back(c->scene_run_id);
-      by_run[c->scene_run_id].push_back(c);
-    }
-
-    // F_I(t), T_I(t) per method with the truth; load and energy shares over time.
-    for (std::size_t r = 0; r < runs.size() && static_cast<int>(r) < options.max_runs; ++r) {
-      const auto& list = by_run[runs[r]];
-      std::ostringstream data;
-      std::vector<std::string> methods;
-      std::size_t points = 0;
-      for (const CellRow* c : list) {
-        data << "# " << c->method << "\n";
-        db.Query("SELECT time_s, F_I, T_I FROM series WHERE cell_id = " +
-                     std::to_string(c->cell_id) + " ORDER BY sample_index",
-                 [&](const auto&, const std::vector<DbValue>& v) {
-                   data << Num(ToReal(v[0])) << ' ' << Num(ToReal(v[1])) << ' ' << Num(ToReal(v[2]))
-                        << '\n';
-                   ++points;
-                 });
-        data << "\n\n";
-        methods.push_back(c->method);
-      }
-      if (points < 2 * list.size()) continue;  // not a time series (or no stored series)
-      data << "# truth\n";
-      std::size_t truth_points = 0;
-      db.Query("SELECT time_s, F_I_truth, T_I_truth FROM run_series WHERE scene_run_id = " +
-                   std::to_string(runs[r]) + " ORDER BY sample_index",
-               [&](const auto&, const std::vector<DbValue>& v) {
-                 data << Num(ToReal(v[0])) << ' ' << Num(ToReal(v[1])) << ' ' << Num(ToReal(v[2]))
-                      << '\n';
-                 ++truth_points;
-               });
-      const std::string name = prefix + "_" + list.front()->run;
-      for (const auto& [column, quantity, unit] :
-           {std::tuple<int, std::string, std::string>{2, "F_I", "N"},
-            std::tuple<int, std::string, std::string>{3, "T_I", "N m"}}) {
-        std::ostringstream body;
-        body << CommonStyle() << "set title " << GnuplotString(name + ": " + quantity + "(t)")
-             << " noenhanced\nset xlabel 'time [s]'\nset ylabel "
-             << GnuplotString(quantity + " [" + unit + "]") << "\nplot ";
-        for (std::size_t m = 0; m < methods.size(); ++m) {
-          body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:" << column << " title "
-               << GnuplotString(methods[m]) << " lw 1.5";
-        }
-        if (truth_points > 0) {
-          body << ", DATA index " << methods.size() << " using 1:" << column
-               << " title 'truth' lw 2 dt 2 lc rgb 'black'";
-        }
-        plotter.Render(name + "_" + quantity, data.str(), body.str());
-      }
-
-      // Load shares α_f,i and energy shares β_i of the applied wrench [Donner2018 eq. 25-26].
-      std::map<long long, std::ostringstream> per_effector;
-      db.Query(
-          "SELECT e.effector, s.time_s, e.alpha_f, e.alpha_t, e.beta FROM "
-          "run_series_effectors e JOIN run_series s ON s.scene_run_id = e.scene_run_id AND "
-          "s.sample_index = e.sample_index WHERE e.scene_run_id = " +
-              std::to_string(runs[r]) + " ORDER BY e.effector, e.sample_index",
-          [&](const auto&, const std::vector<DbValue>& v) {
-            per_effector[std::get<long long>(v[0])] << Num(ToReal(v[1])) << ' ' << Num(ToReal(v[2]))
-                                                    << ' ' << Num(ToReal(v[3])) << ' '
-                                                    << Num(ToReal(v[4])) << '\n';
-          });
-      if (!per_effector.empty()) {
-        std::ostringstream shares;
-        for (auto& [effector, text] : per_effector) {
-          shares << "# effector " << effector << "\n" << text.str() << "\n\n";
-        }
-        std::ostringstream body;
-        body << CommonStyle() << "set multiplot layout 3,1 title "
-             << GnuplotString(name + ": load and energy shares") << " noenhanced\n"
-             << "set yrange [-0.05:1.05]\n";
-        const char* titles[] = {"force load share {/Symbol a}_{f,i}",
-                                "torque load share {/Symbol a}_{t,i}",
-                                "energy share {/Symbol b}_i"};
-        for (int panel = 0; panel < 3; ++panel) {
-          body << "set ylabel " << GnuplotString(titles[panel]) << "\n"
-               << (panel == 2 ? "set xlabel 'time [s]'\n" : "unset xlabel\n") << "plot ";
-          std::size_t k = 0;
-          for (auto& [effector, text] : per_effector) {
-            body << (k == 0 ? "" : ", ") << "DATA index " << k << " using 1:" << panel + 2
-                 << " title 'effector " << effector + 1 << "'";
-            ++k;
-          }
-          body << "\n";
-        }
-        body << "unset multiplot\n";
-        plotter.Render(name + "_shares", shares.str(), body.str(), true);
-      }
-    }
-
-    // Error against each swept key of the entry, the other swept keys held fixed per curve.
-    if (runs.size() > 1) {
-      const RunParams params = LoadRunParams(db, runs);
-      for (const auto& axis : PlanSweepAxes(params, runs)) {
-        PlotSweepAxis(group, params, axis, prefix, &plotter);
-      }
-    }
-  }
-
-  // Solve time vs n (log-log) from the runs of each experiment.
-  const auto groups = GroupCells(cells);
-  std::set<std::string> experiments;
-  for (const auto& c : cells) experiments.insert(c.experiment);
-  for (const auto& experiment : experiments) PlotSolveTimeVsN(experiment, groups, &plotter);
-
-  // Solve time vs n from `bench timing` (Google Benchmark), when there are timings.
-  if (options.experiment.empty()) {
-    std::vector<std::string> order;
-    std::map<std::string, std::map<long long, std::vector<double>>> points;
-    db.Query(
-        "SELECT method, n, real_time_ns FROM timings WHERE aggregate IN ('', 'median') "
-        "ORDER BY method, n",
-        [&](const auto&, const std::vector<DbValue>& v) {
-          const std::string method = ToText(v[0]);
-          if (points.count(method) == 0) order.push_back(method);
-          points[method][std::get<long long>(v[1])].push_back(ToReal(v[2]));
-        });
-    if (!order.empty()) {
-      std::ostringstream data;
-      for (const auto& method : order) {
-        data << "# " << method << "\n";
-        for (const auto& [n, ys] : points[method]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
-        data << "\n\n";
-      }
-      std::ostringstream body;
-      body << CommonStyle() << "set style data linespoints\nset logscale xy\n"
-           << "set title 'bench timing: time per decomposition vs n'\n"
-           << "set xlabel 'effectors n'\nset ylabel 'time [ns]'\nplot ";
-      for (std::size_t m = 0; m < order.size(); ++m) {
-        body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
-             << GnuplotString(order[m]);
-      }
-      plotter.Render("timing_solve_ns_vs_n", data.str(), body.str());
-    }
-  }
-  return plotter.written();
 }
 
 }  // namespace wb

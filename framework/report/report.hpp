@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/catalog.hpp"
 #include "framework/results/database.hpp"
 #include "framework/scene.hpp"
 
@@ -35,12 +36,19 @@ struct ReportOptions {
   /// ("(=truth)", "(def)", "(=ref)", with a note below the table; CSV: a `relation` column);
   /// no marks when null.
   const SceneCatalog* scenes = nullptr;
+  /// html: method catalogue whose entries (name, citation, summary, invariance note) the page
+  /// lists for the methods of the report; none when null.
+  const MethodCatalog* methods = nullptr;
+  /// html: directory the figures are rendered into (kept with their .gp and .dat files); a
+  /// temporary directory, removed afterwards, when empty.
+  std::string plot_directory;
+  std::string gnuplot = "gnuplot";  ///< html: gnuplot executable for the figures
 };
 
 /// Writes the comparison tables, one per (experiment, scene entry, scenario), each with the
 /// scene's truth and, where the scene has one, its reference (a row "reference", never mixed
-/// into a truth-based column). Throws InputError
-/// for an unknown format, metric or experiment.
+/// into a truth-based column). Format html writes one self-contained page (see WriteHtmlPage).
+/// Throws InputError for an unknown format, metric or experiment.
 void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out);
 
 /// What to plot.
@@ -48,16 +56,24 @@ struct PlotOptions {
   std::string experiment;                          ///< empty = every experiment
   std::string directory;                           ///< output directory (created)
   std::vector<std::string> formats{"png", "svg"};  ///< image formats
-  int max_runs = 4;  ///< time-series plots for at most this many runs per entry and scenario
+  /// Time-series plots for at most this many runs per entry and scenario; 0 = every run.
+  int max_runs = 0;
   std::string gnuplot = "gnuplot";  ///< gnuplot executable
 };
 
-/// Renders the plots: F_I(t) and T_I(t) per method with the truth, load and energy shares over
-/// time, error vs each numeric parameter swept in a scene entry (one curve per method and
-/// combination of the entry's other swept parameters; paired parameters share a plot), solve
-/// time vs n (log-log, from the runs and from the `timings` table). Writes `NAME.dat` and `NAME.gp`
-/// beside each image so plots can be re-styled. Returns the image files written; throws InputError
-/// when gnuplot fails.
+/// Renders the plots, titled by scene entry and scenario ("walker, obstacle — internal force
+/// F_I(t)"). Per run of a time-series entry [Donner2018 Fig. 10, 11, 13]: F_I(t) and T_I(t) per
+/// method with the truth and the scene's reference, γ(t), the load shares α_f,i, α_t,i and
+/// energy share β_i, the energy shares β_lin,i and β_rot,i, the object's trajectory (CoM
+/// position and heading) and the applied forces and torques per effector (components that stay
+/// zero left out; per-effector figures for at most 8 effectors). Per entry: error vs each
+/// numeric parameter swept in it (one curve per method and combination of the entry's other
+/// swept parameters; paired parameters share a plot). Per experiment: solve time vs n (log-log,
+/// from the runs and from the `timings` table). Methods are drawn in a colour-blind-safe
+/// palette with a dash pattern, width and marker each, so curves that coincide stay visible.
+/// Writes `NAME.dat` and `NAME.gp` beside each image; the script names its files relative to
+/// the directory, so `gnuplot NAME.gp` run there re-renders it. Returns the image files
+/// written; throws InputError when gnuplot fails.
 std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options);
 
 }  // namespace wb

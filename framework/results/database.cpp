@@ -83,6 +83,10 @@ CREATE TABLE IF NOT EXISTS run_series (
   energy_flow_internal REAL,
   F_I_reference REAL,
   T_I_reference REAL,
+  object_x REAL,
+  object_y REAL,
+  object_z REAL,
+  object_heading REAL,
   PRIMARY KEY (scene_run_id, sample_index)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS run_series_effectors (
@@ -94,6 +98,12 @@ CREATE TABLE IF NOT EXISTS run_series_effectors (
   beta REAL,
   beta_lin REAL,
   beta_rot REAL,
+  f_x REAL,
+  f_y REAL,
+  f_z REAL,
+  t_x REAL,
+  t_y REAL,
+  t_z REAL,
   PRIMARY KEY (scene_run_id, sample_index, effector)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS method_configs (
@@ -200,10 +210,12 @@ CREATE TEMP TABLE IF NOT EXISTS stage_series (
 CREATE TEMP TABLE IF NOT EXISTS stage_run_series (
   stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, time_s REAL, F_I_truth REAL,
   T_I_truth REAL, energy_flow_internal REAL, F_I_reference REAL, T_I_reference REAL,
+  object_x REAL, object_y REAL, object_z REAL, object_heading REAL,
   PRIMARY KEY (stage_id, sample_index)) WITHOUT ROWID;
 CREATE TEMP TABLE IF NOT EXISTS stage_run_effectors (
   stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, effector INTEGER NOT NULL,
   alpha_f REAL, alpha_t REAL, beta REAL, beta_lin REAL, beta_rot REAL,
+  f_x REAL, f_y REAL, f_z REAL, t_x REAL, t_y REAL, t_z REAL,
   PRIMARY KEY (stage_id, sample_index, effector)) WITHOUT ROWID;
 )sql";
 
@@ -415,6 +427,24 @@ struct ResultsDb::Impl {
     if (db != nullptr) sqlite3_close_v2(db);
   }
 
+  /// Adds the nullable columns that version 2 gained before its release (the object pose in
+  /// `run_series`, the applied wrench in `run_series_effectors`) to a file written before them.
+  void AddLateColumns() {
+    const std::pair<const char*, std::vector<const char*>> kLate[] = {
+        {"run_series", {"object_x", "object_y", "object_z", "object_heading"}},
+        {"run_series_effectors", {"f_x", "f_y", "f_z", "t_x", "t_y", "t_z"}}};
+    for (const auto& [table, columns] : kLate) {
+      std::set<std::string> present;
+      Statement info(db, (std::string("SELECT name FROM pragma_table_info('") + table + "')").c_str());
+      while (info.Step()) present.insert(info.Text(0));
+      for (const char* column : columns) {
+        if (present.count(column) == 0) {
+          Exec((std::string("ALTER TABLE ") + table + " ADD COLUMN " + column + " REAL").c_str());
+        }
+      }
+    }
+  }
+
   /// Runs `sql`; on failure throws InputError naming the file, with SQLite's reason.
   void Exec(const char* sql) {
     char* error = nullptr;
@@ -587,6 +617,8 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
       info.Run();
       impl_->Exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
     });
+  } else if (version == kSchemaVersion && !impl_->read_only) {
+    impl_->AddLateColumns();
   } else if (version != kSchemaVersion) {
     throw InputError("the results database '" + path + "' has schema version " +
                          std::to_string(version) + ", this build reads version " +
@@ -728,20 +760,28 @@ void ResultsDb::StageRunSeries(std::int64_t stage, const std::vector<RunSeriesRo
   impl_->Transaction(false, [&] {
     Statement s(impl_->db,
                 "INSERT INTO temp.stage_run_series (stage_id, sample_index, time_s, F_I_truth, "
-                "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference) VALUES (?1, ?2, "
-                "?3, ?4, ?5, ?6, ?7, ?8)");
+                "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference, object_x, "
+                "object_y, object_z, object_heading) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+                "?10, ?11, ?12)");
     Statement e(impl_->db,
                 "INSERT INTO temp.stage_run_effectors (stage_id, sample_index, effector, alpha_f, "
-                "alpha_t, beta, beta_lin, beta_rot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+                "alpha_t, beta, beta_lin, beta_rot, f_x, f_y, f_z, t_x, t_y, t_z) VALUES (?1, "
+                "?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
     for (const auto& r : rows) {
       s.Bind(1, stage).Bind(2, r.sample_index).Bind(3, r.time_s).Bind(4, r.F_I_truth);
       s.Bind(5, r.T_I_truth).Bind(6, r.energy_flow_internal);
       s.Bind(7, r.F_I_reference).Bind(8, r.T_I_reference);
+      s.Bind(9, r.object_position[0]).Bind(10, r.object_position[1]);
+      s.Bind(11, r.object_position[2]).Bind(12, r.object_heading);
       s.Run();
       for (std::size_t i = 0; i < r.alpha_f.size(); ++i) {
         e.Bind(1, stage).Bind(2, r.sample_index).Bind(3, static_cast<std::int64_t>(i));
         e.Bind(4, r.alpha_f[i]).Bind(5, r.alpha_t[i]).Bind(6, r.beta[i]);
         e.Bind(7, r.beta_lin[i]).Bind(8, r.beta_rot[i]);
+        for (int k = 0; k < 6; ++k) {
+          e.Bind(9 + k, i < r.applied.size() ? r.applied[i][static_cast<std::size_t>(k)]
+                                        : std::numeric_limits<double>::quiet_NaN());
+        }
         e.Run();
       }
     }
@@ -769,17 +809,19 @@ void ResultsDb::CommitCell(const CellRecord& c, std::int64_t series_stage, std::
     if (run_inserted && run_stage >= 0) {
       Statement rs(impl_->db,
                    "INSERT INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, "
-                   "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference) SELECT ?1, "
-                   "sample_index, time_s, F_I_truth, T_I_truth, energy_flow_internal, "
-                   "F_I_reference, T_I_reference FROM temp.stage_run_series WHERE stage_id = ?2 "
-                   "ORDER BY sample_index");
+                   "T_I_truth, energy_flow_internal, F_I_reference, T_I_reference, object_x, "
+                   "object_y, object_z, object_heading) SELECT ?1, sample_index, time_s, "
+                   "F_I_truth, T_I_truth, energy_flow_internal, F_I_reference, T_I_reference, "
+                   "object_x, object_y, object_z, object_heading FROM temp.stage_run_series "
+                   "WHERE stage_id = ?2 ORDER BY sample_index");
       rs.Bind(1, run_id).Bind(2, run_stage);
       rs.Run();
       Statement re(impl_->db,
                    "INSERT INTO run_series_effectors (scene_run_id, sample_index, effector, "
-                   "alpha_f, alpha_t, beta, beta_lin, beta_rot) SELECT ?1, sample_index, "
-                   "effector, alpha_f, alpha_t, beta, beta_lin, beta_rot FROM "
-                   "temp.stage_run_effectors WHERE stage_id = ?2 ORDER BY sample_index, effector");
+                   "alpha_f, alpha_t, beta, beta_lin, beta_rot, f_x, f_y, f_z, t_x, t_y, t_z) "
+                   "SELECT ?1, sample_index, effector, alpha_f, alpha_t, beta, beta_lin, "
+                   "beta_rot, f_x, f_y, f_z, t_x, t_y, t_z FROM temp.stage_run_effectors WHERE "
+                   "stage_id = ?2 ORDER BY sample_index, effector");
       re.Bind(1, run_id).Bind(2, run_stage);
       re.Run();
     }
@@ -936,15 +978,15 @@ SELECT m.scene_run_id, p.name, p.value FROM src.scene_run_params p
   JOIN src.scene_runs s ON s.scene_run_id = p.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series (scene_run_id, sample_index, time_s, F_I_truth, T_I_truth,
-  energy_flow_internal, F_I_reference, T_I_reference)
+  energy_flow_internal, F_I_reference, T_I_reference, object_x, object_y, object_z, object_heading)
 SELECT m.scene_run_id, r.sample_index, r.time_s, r.F_I_truth, r.T_I_truth, r.energy_flow_internal,
-  r.F_I_reference, r.T_I_reference
+  r.F_I_reference, r.T_I_reference, r.object_x, r.object_y, r.object_z, r.object_heading
 FROM src.run_series r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO run_series_effectors (scene_run_id, sample_index, effector, alpha_f, alpha_t,
-  beta, beta_lin, beta_rot)
+  beta, beta_lin, beta_rot, f_x, f_y, f_z, t_x, t_y, t_z)
 SELECT m.scene_run_id, r.sample_index, r.effector, r.alpha_f, r.alpha_t, r.beta, r.beta_lin,
-  r.beta_rot
+  r.beta_rot, r.f_x, r.f_y, r.f_z, r.t_x, r.t_y, r.t_z
 FROM src.run_series_effectors r JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
   JOIN main.scene_runs m ON m.run_key = s.run_key;
 INSERT OR IGNORE INTO method_configs (config_key, method, citation, params_json)

@@ -9,8 +9,10 @@
 /// so an interrupted run never leaves a half-written cell and other connections are not blocked
 /// while a scene is simulated.
 
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -100,6 +102,14 @@ struct RunSeriesRow {
   double F_I_reference = 0.0;  ///< the scene's reference F_I [N] (Sample::F_I_reference), NaN if none
   double T_I_reference = 0.0;  ///< the scene's reference T_I [N m], NaN if none
   std::vector<double> alpha_f, alpha_t, beta, beta_lin, beta_rot;  ///< per effector
+  /// The object's CoM in the world [m] (Sample::object_position), NaN where the scene has none.
+  std::array<double, 3> object_position{std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN()};
+  /// Rotation about the world z axis [rad] (Sample::object_heading_rad), NaN if none.
+  double object_heading = std::numeric_limits<double>::quiet_NaN();
+  /// The applied wrench h_i = [f_x f_y f_z t_x t_y t_z] per effector [N; N m], in {o}.
+  std::vector<std::array<double, 6>> applied;
 };
 
 /// A group of failed samples of a cell, or a cell-level error (first_sample = -1).

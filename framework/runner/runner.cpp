@@ -145,6 +145,17 @@ class Worker {
           row.beta = copy(shares.beta);
           row.beta_lin = copy(shares.beta_lin);
           row.beta_rot = copy(shares.beta_rot);
+          for (int c = 0; c < 3; ++c) {
+            row.object_position[static_cast<std::size_t>(c)] = s.object_position[c];
+          }
+          row.object_heading = s.object_heading_rad;
+          row.applied.resize(static_cast<std::size_t>(n));
+          for (Eigen::Index i = 0; i < n; ++i) {
+            for (int c = 0; c < 6; ++c) {
+              row.applied[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] =
+                  s.problem.h(c, i);
+            }
+          }
           run_rows.push_back(std::move(row));
         }
         if (run_rows.size() >= kStageFlushRows) {

@@ -208,6 +208,7 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
     for (int i = 0; i < 2; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r[i]);
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
+    SetObjectPose(after.position_m, after.rotation, &sample);
 
     // Truth (see header): eq. 8 on f_x and eq. 8 on the pure torques t_z, valid when the
     // y-forces share a sign (i) or all z-torque contributions share a sign (ii); NaN otherwise.

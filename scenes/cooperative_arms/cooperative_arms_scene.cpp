@@ -242,6 +242,7 @@ std::int64_t CooperativeArmsScene::Record(std::uint64_t seed, const SampleSink& 
     for (int i = 0; i < kN; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r_o.col(i));
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
+    SetObjectPose(after.position_m, after.rotation, &sample);
     sample.h_I_reference.resize(6, kN);
     for (int i = 0; i < kN; ++i) {
       // The agents' internal wrench on the object is −h_int (reaction), in {o}.

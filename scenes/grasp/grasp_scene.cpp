@@ -369,6 +369,7 @@ std::int64_t GraspScene::Record(std::uint64_t seed, const SampleSink& sink) {
     }
     prob.linear_velocity = ideal_sensor ? st.linear_velocity : after.linear_velocity;
     prob.angular_velocity = ideal_sensor ? st.angular_velocity : after.angular_velocity;
+    SetObjectPose(ideal_sensor ? st.position_m : after.position_m, R_s, &sample);
     sample.time_s = static_cast<double>(k + 1) * dt;
     // The grip is the plausible internal part when the shares are helix shares a_i u_i with
     // a_i ≥ 0 and cos φ > 0 (see the header); otherwise no exact truth.

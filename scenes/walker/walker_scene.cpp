@@ -256,6 +256,7 @@ std::int64_t WalkerScene::Record(std::uint64_t seed, const SampleSink& sink) {
     prob.h.col(1) = bullet::SensedWrench(*drive_sensor, st.rotation, r2);
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
+    SetObjectPose(after.position_m, after.rotation, &sample);
     if (obstacle) {
       double fI1 = 0.0, fI2 = 0.0;
       OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
