@@ -1,3 +1,11 @@
-# Reports (tables, plots) over databases written by the runner with fake scenes and methods.
+# Reports (tables, plots, the HTML page) over databases written by the runner with fake scenes
+# and methods.
 wb_add_gtest(report_test SOURCES report_test.cpp
              LIBS wb_report wb_runner wb_runner_test_fakes)
+wb_add_gtest(plots_test SOURCES plots_test.cpp
+             LIBS wb_report wb_runner wb_runner_test_fakes)
+# The HTML page test keeps its headless-Chromium screenshot here (a CI artefact).
+wb_add_gtest(html_report_test SOURCES html_report_test.cpp
+             LIBS wb_report wb_runner wb_runner_test_fakes)
+target_compile_definitions(html_report_test
+                           PRIVATE WB_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/artifacts")

@@ -130,6 +130,7 @@ class FakeScene final : public Scene {
     double squeeze_N = 2.0;
     bool truth = true;
     double fail_at_s = -1.0;
+    bool reference = false;
     void Visit(ParamVisitor& v) {
       v.Choice("scenario", &scenario, "agree: truth 0; squeeze: truth squeeze_N", "agree|squeeze");
       v.Real("duration_s", &duration_s, "duration", "s", 0.0, 1e4);
@@ -137,6 +138,7 @@ class FakeScene final : public Scene {
       v.Real("squeeze_N", &squeeze_N, "injected squeeze", "N", 0.0, 1e3);
       v.Flag("truth", &truth, "emit ground truth");
       v.Real("fail_at_s", &fail_at_s, "throw at this time (negative: never)", "s", -1.0, 1e4);
+      v.Flag("reference", &reference, "emit a reference F_I = squeeze + 1 N, T_I = 0");
     }
   };
   static SceneInfo StaticInfo() {
@@ -174,6 +176,13 @@ class FakeScene final : public Scene {
       s.problem.linear_velocity = Vector3d(s.time_s, 0.0, 0.0);
       s.F_I_truth = params_.truth ? squeeze : std::nan("");
       s.T_I_truth = params_.truth ? 0.0 : std::nan("");
+      if (params_.reference) {
+        s.F_I_reference = squeeze + 1.0;
+        s.T_I_reference = 0.0;
+      }
+      // The object moves along x with p_x = t²/2 (its velocity above) and turns at 0.1 rad/s.
+      s.object_position = Vector3d(0.5 * s.time_s * s.time_s, 0.0, 0.0);
+      s.object_heading_rad = 0.1 * s.time_s;
       if (!sink(s)) return k + 1;
     }
     return k;
