@@ -233,3 +233,60 @@ TEST_F(DatabaseTest, MergeAddsOnlyWhatIsMissing) {
 
 }  // namespace
 }  // namespace wb
+
+namespace wb {
+namespace {
+
+TEST_F(DatabaseTest, StoresTheObjectPoseAndTheAppliedWrenchOfARun) {
+  ResultsDb db(Db("pose.db"), ResultsDb::Mode::kReadWrite);
+  const std::int64_t stage = db.NewStage();
+  RunSeriesRow row;
+  row.time_s = 0.5;
+  row.object_position = {1.0, 2.0, 3.0};
+  row.object_heading = 0.25;
+  row.alpha_f = row.alpha_t = row.beta = row.beta_lin = row.beta_rot = {0.5, 0.5};
+  row.applied = {{1, 2, 3, 4, 5, 6}, {-1, -2, -3, -4, -5, -6}};
+  db.StageRunSeries(stage, {row});
+  db.CommitCell(Cell("cell-1", 1.0), -1, stage);
+  EXPECT_EQ(Rows(db, "SELECT object_x, object_y, object_z, object_heading FROM run_series"),
+            (std::vector<std::vector<std::string>>{{"1", "2", "3", "0.25"}}));
+  EXPECT_EQ(Rows(db, "SELECT effector, f_x, f_y, f_z, t_x, t_y, t_z FROM run_series_effectors "
+                     "ORDER BY effector"),
+            (std::vector<std::vector<std::string>>{{"0", "1", "2", "3", "4", "5", "6"},
+                                                   {"1", "-1", "-2", "-3", "-4", "-5", "-6"}}));
+}
+
+TEST_F(DatabaseTest, AVersion2FileWrittenBeforeThePoseColumnsGainsThem) {
+  {
+    ResultsDb db(Db("old.db"), ResultsDb::Mode::kReadWrite);
+    for (const char* column : {"object_x", "object_y", "object_z", "object_heading"}) {
+      db.Query(std::string("ALTER TABLE run_series DROP COLUMN ") + column,
+               [](const auto&, const auto&) {}, false);
+    }
+    db.Query("ALTER TABLE run_series_effectors DROP COLUMN t_z", [](const auto&, const auto&) {},
+             false);
+  }
+  {
+    ResultsDb old(Db("old.db"), ResultsDb::Mode::kReadOnly);  // read as it is
+    EXPECT_EQ(Rows(old, "SELECT COUNT(*) FROM pragma_table_info('run_series') WHERE name LIKE "
+                        "'object_%'"),
+              (std::vector<std::vector<std::string>>{{"0"}}));
+  }
+  ResultsDb db(Db("old.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM pragma_table_info('run_series') WHERE name LIKE "
+                     "'object_%'"),
+            (std::vector<std::vector<std::string>>{{"4"}}));
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM pragma_table_info('run_series_effectors') WHERE name = "
+                     "'t_z'"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+  const std::int64_t stage = db.NewStage();
+  RunSeriesRow row;
+  row.object_position = {1.0, 0.0, 0.0};
+  db.StageRunSeries(stage, {row});
+  db.CommitCell(Cell("cell-1", 1.0), -1, stage);
+  EXPECT_EQ(Rows(db, "SELECT object_x FROM run_series"),
+            (std::vector<std::vector<std::string>>{{"1"}}));
+}
+
+}  // namespace
+}  // namespace wb
