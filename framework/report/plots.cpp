@@ -157,18 +157,23 @@ constexpr std::array<const char*, 7> kPalette = {"#0072B2", "#E69F00", "#009E73"
 // earlier curves peek out under the later ones and their markers fall at different samples.
 constexpr std::array<const char*, 7> kDash = {"solid",       "(12,6)", "(4,4)",        "(12,4,2,4)",
                                               "(2,3)", "(18,6,4,6)", "(8,3,2,3,2,3)"};
-constexpr std::array<int, 7> kPoint = {6, 4, 8, 12, 10, 2, 1};
+constexpr std::array<int, 14> kPoint = {6, 4, 8, 12, 10, 2, 1, 7, 5, 9, 13, 11, 3, 14};
+/// Line types with a style of their own; beyond them the styles repeat. The colours repeat
+/// after seven, with another dash pattern and a filled marker.
+constexpr std::size_t kLineTypes = kPoint.size();
 
-/// Grid, key beside the plot, and line types 1–7 in the palette with dashes and markers.
+/// Grid, key beside the plot, and line types 1–14: colour, dash pattern, width and marker.
 std::string CommonStyle() {
   std::ostringstream style;
   style << "set grid\nset key outside right top noenhanced\nset style data lines\n";
-  for (std::size_t k = 0; k < kPalette.size(); ++k) {
-    style << "set linetype " << k + 1 << " lc rgb '" << kPalette[k] << "' dt " << kDash[k]
-          << " pt " << kPoint[k] << " lw " << Num(std::max(1.0, 2.6 - 0.3 * static_cast<double>(k)))
+  for (std::size_t k = 0; k < kLineTypes; ++k) {
+    const std::size_t round = k / kPalette.size();  // 0, then 1 for the second seven
+    const double width = std::max(1.0, 2.6 - 0.3 * static_cast<double>(k % kPalette.size()));
+    style << "set linetype " << k + 1 << " lc rgb '" << kPalette[k % kPalette.size()] << "' dt "
+          << kDash[(k + 3 * round) % kDash.size()] << " pt " << kPoint[k] << " lw " << Num(width)
           << " ps 1.1\n";
   }
-  style << "set linetype cycle " << kPalette.size() << "\n";
+  style << "set linetype cycle " << kLineTypes << "\n";
   return style.str();
 }
 
@@ -185,7 +190,7 @@ std::string SeriesCurve(std::size_t index, int column, const std::string& title,
                         std::size_t count, std::size_t samples) {
   const std::size_t step = std::max<std::size_t>(1, samples / 8);
   const std::size_t offset = count == 0 ? 0 : k * step / count;
-  const std::string lt = "lt " + std::to_string(k % kPalette.size() + 1);
+  const std::string lt = "lt " + std::to_string(k % kLineTypes + 1);
   std::ostringstream cmd;
   cmd << "NaN with linespoints " << lt << " title " << GnuplotString(title) << ", DATA index "
       << index << " using 1:" << column << " with lines " << lt << " notitle, DATA index " << index
@@ -352,15 +357,16 @@ double LargestMagnitude(const std::vector<Curve>& curves) {
 }
 
 /// Drops the curves whose values all lie within 1e-9 × the largest of the panel (a component
-/// the scene leaves at zero, such as f_z of a planar task), keeping at least one.
-void DropZeroCurves(std::vector<Curve>* curves) {
+/// the scene leaves at zero, such as f_z of a planar task), and all of them when every value
+/// is 0. Returns false when none is left.
+bool DropZeroCurves(std::vector<Curve>* curves) {
   const double floor = 1e-9 * LargestMagnitude(*curves);
   std::vector<Curve> kept;
   for (auto& c : *curves) {
     if (LargestMagnitude({c}) > floor) kept.push_back(std::move(c));
   }
-  if (kept.empty() && !curves->empty()) kept.push_back(std::move(curves->front()));
   *curves = std::move(kept);
+  return !curves->empty();
 }
 
 // Per-effector figures draw one curve per effector (and component): beyond this many
@@ -443,9 +449,10 @@ void PlotRun(const RunSeries& s, const std::string& name, const std::string& tit
       torques.push_back(Column("t_" + suffix, rows, 9 + k));
     }
   }
-  DropZeroCurves(&forces);
-  DropZeroCurves(&torques);
-  RenderTimePlot(name + "_applied", title + dash + "applied forces f_i(t) and torques t_i(t) in {o}",
+  std::string quantities = "applied forces f_i(t) and torques t_i(t) in {o}";
+  if (!DropZeroCurves(&forces)) quantities += ", forces all zero";
+  if (!DropZeroCurves(&torques)) quantities += ", torques all zero";
+  RenderTimePlot(name + "_applied", title + dash + quantities,
                  {Panel{"applied force [N]", std::move(forces)},
                   Panel{"applied torque [N m]", std::move(torques)}},
                  plotter);
@@ -646,7 +653,7 @@ void PlotSweepAxis(const std::vector<const CellRow*>& group, const RunParams& pa
          << " noenhanced\nplot ";
     for (std::size_t k = 0; k < curves.size(); ++k) {
       body << (k == 0 ? "" : ", ") << "DATA index " << k << " using 1:" << panel + 2 << " title "
-           << GnuplotString(curves[k].title) << " lt " << curves[k].method_index % kPalette.size() + 1
+           << GnuplotString(curves[k].title) << " lt " << curves[k].method_index % kLineTypes + 1
            << " pt " << kPoint[(curves[k].method_index + curves[k].held_index) % kPoint.size()];
     }
     body << "\n";

@@ -147,10 +147,10 @@ TEST_F(PlotsTest, CurvesThatCoincideKeepDistinctColourBlindSafeStyles) {
   const auto scripts = Files(dir, "_F_I.gp");
   ASSERT_FALSE(scripts.empty());
   const std::string text = ReadFile(scripts.front());
-  // Line types: colour, dash pattern and marker each distinct, no yellow (unreadable on white:
-  // red and green high, blue low).
+  // Line types: no two alike, no yellow (unreadable on white: red and green high, blue low).
   const std::regex linetype("set linetype ([0-9]+) lc rgb '#([0-9A-Fa-f]{6})' dt (\\S+) pt ([0-9]+)");
-  std::set<std::string> colours, dashes, points;
+  std::set<std::string> colours, points;
+  std::set<std::pair<std::string, std::string>> colour_dash;
   int count = 0;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), linetype);
        it != std::sregex_iterator(); ++it) {
@@ -161,12 +161,14 @@ TEST_F(PlotsTest, CurvesThatCoincideKeepDistinctColourBlindSafeStyles) {
                  b = (value & 0xFF) / 255.0;
     EXPECT_FALSE(r > 0.8 && g > 0.8 && b < 0.5) << "yellow #" << rgb;
     colours.insert(rgb);
-    dashes.insert((*it)[3]);
+    colour_dash.insert({rgb, (*it)[3]});
     points.insert((*it)[4]);
   }
-  EXPECT_GE(count, 6);
-  EXPECT_EQ(colours.size(), static_cast<std::size_t>(count));
-  EXPECT_EQ(dashes.size(), static_cast<std::size_t>(count));
+  // At least the seven colours of the palette; beyond them a colour comes back with another
+  // dash pattern, and every line type has a marker of its own.
+  EXPECT_GE(count, 7);
+  EXPECT_GE(colours.size(), 7U);
+  EXPECT_EQ(colour_dash.size(), static_cast<std::size_t>(count));
   EXPECT_EQ(points.size(), static_cast<std::size_t>(count));
   // The two methods (equal values) are drawn with different line types, and their markers at
   // different samples.
