@@ -152,9 +152,9 @@ class Plotter {
 // black, which is the truth's.
 constexpr std::array<const char*, 7> kPalette = {"#0072B2", "#E69F00", "#009E73", "#D55E00",
                                                  "#56B4E9", "#CC79A7", "#999999"};
-// A dash pattern and an open marker per line type, so that curves that coincide (methods that
-// agree, e.g. two formulas equal by theory on a scene) still show one another: the wider,
-// earlier curves peek out under the later ones and their markers fall at different samples.
+// A dash pattern and a marker per line type, so that curves that coincide (methods that agree,
+// e.g. two formulas equal by theory on a scene) still show one another: the wider, earlier
+// curves peek out under the later ones, and along time their markers fall at different samples.
 constexpr std::array<const char*, 7> kDash = {"solid",       "(12,6)", "(4,4)",        "(12,4,2,4)",
                                               "(2,3)", "(18,6,4,6)", "(8,3,2,3,2,3)"};
 constexpr std::array<int, 14> kPoint = {6, 4, 8, 12, 10, 2, 1, 7, 5, 9, 13, 11, 3, 14};
@@ -168,10 +168,13 @@ std::string CommonStyle() {
   style << "set grid\nset key outside right top noenhanced\nset style data lines\n";
   for (std::size_t k = 0; k < kLineTypes; ++k) {
     const std::size_t round = k / kPalette.size();  // 0, then 1 for the second seven
-    const double width = std::max(1.0, 2.6 - 0.3 * static_cast<double>(k % kPalette.size()));
+    // Each line type is drawn thinner and with smaller markers than the ones before it, so
+    // that a curve drawn over an equal one leaves that one's edges and markers visible.
+    const double width = 2.8 - 0.13 * static_cast<double>(k);
+    const double size = 1.6 - 0.06 * static_cast<double>(k);
     style << "set linetype " << k + 1 << " lc rgb '" << kPalette[k % kPalette.size()] << "' dt "
           << kDash[(k + 3 * round) % kDash.size()] << " pt " << kPoint[k] << " lw " << Num(width)
-          << " ps 1.1\n";
+          << " ps " << Num(size) << "\n";
   }
   style << "set linetype cycle " << kLineTypes << "\n";
   return style.str();
