@@ -256,6 +256,14 @@ TEST_F(RunCliTest, ReportFormatsAndPlots) {
       }
     }
   }
+  // The HTML page in a directory, its figures' sources beside it.
+  const Result page = Bench("report --db " + db + " --format html --out " + Path("html"));
+  ASSERT_EQ(page.exit_code, 0) << page.err;
+  std::ifstream in(dir_ / "html" / "report.html");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("<svg"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "html" / "plots" / "smoke_random_aligned_seed=1_F_I.gp"));
 }
 
 }  // namespace
