@@ -89,9 +89,9 @@ std::string InlineSvg(const std::string& svg, const std::string& prefix) {
     const bool id = out.size() >= 4 && (svg[k] == '\'' || svg[k] == '"') &&
                     out.compare(out.size() - 4, 3, "id=") == 0 &&
                     (out.size() == 4 || out[out.size() - 5] == ' ' || out[out.size() - 5] == '\n');
-    const bool ref = svg[k] == '#' && out.size() >= 2 &&
-                     (out[out.size() - 2] == '(' || out[out.size() - 2] == '\'' ||
-                      out[out.size() - 2] == '"');
+    const bool ref =
+        svg[k] == '#' && out.size() >= 2 &&
+        (out[out.size() - 2] == '(' || out[out.size() - 2] == '\'' || out[out.size() - 2] == '"');
     if (id || ref) out += prefix;
   }
   return out;
@@ -151,14 +151,13 @@ void PrintProvenance(ResultsDb& db, const std::string& experiment, std::ostream&
          "</th><th>host</th><th>commit</th><th>shard</th><th>jobs</th><th>cells computed</th>"
          "<th>cells skipped</th><th>cells failed</th></tr>\n";
   for (const auto& inv : runs) {
-    const std::string shard = std::to_string(std::atoi(inv.Get("shard_index").c_str()) + 1) +
-                              "/" + inv.Get("shard_count");
+    const std::string shard = std::to_string(std::atoi(inv.Get("shard_index").c_str()) + 1) + "/" +
+                              inv.Get("shard_count");
     out << "<tr><td>" << Escape(inv.Get("started_at")) << "</td><td>"
-        << Escape(inv.Get("finished_at")) << "</td><td>" << Escape(inv.Get("status"))
-        << "</td><td>" << Escape(inv.Get("host")) << "</td><td>"
-        << Escape(inv.Get("git_commit").substr(0, 12)) << "</td><td class=\"num\">"
-        << Escape(shard) << "</td><td class=\"num\">" << Escape(inv.Get("jobs"))
-        << "</td><td class=\"num\">" << Escape(inv.Get("cells_computed"))
+        << Escape(inv.Get("finished_at")) << "</td><td>" << Escape(inv.Get("status")) << "</td><td>"
+        << Escape(inv.Get("host")) << "</td><td>" << Escape(inv.Get("git_commit").substr(0, 12))
+        << "</td><td class=\"num\">" << Escape(shard) << "</td><td class=\"num\">"
+        << Escape(inv.Get("jobs")) << "</td><td class=\"num\">" << Escape(inv.Get("cells_computed"))
         << "</td><td class=\"num\">" << Escape(inv.Get("cells_skipped"))
         << "</td><td class=\"num\">" << Escape(inv.Get("cells_failed")) << "</td></tr>\n";
   }
@@ -194,7 +193,8 @@ struct SvgFigure {
 };
 
 /// Figures by block: (experiment, entry, scenario) → figures in the order rendered.
-using FigureIndex = std::map<std::tuple<std::string, std::string, std::string>, std::vector<SvgFigure>>;
+using FigureIndex =
+    std::map<std::tuple<std::string, std::string, std::string>, std::vector<SvgFigure>>;
 
 /// Renders the SVG figures into `directory` and reads them back.
 FigureIndex RenderSvgFigures(ResultsDb& db, const ReportOptions& options,
@@ -217,15 +217,15 @@ FigureIndex RenderSvgFigures(ResultsDb& db, const ReportOptions& options,
 }
 
 /// The figures of one block, inlined; `counter` numbers the figures of the page.
-void PrintFigures(const FigureIndex& index, const std::string& experiment,
-                  const std::string& entry, const std::string& scenario, int* counter,
-                  std::ostream& out) {
+void PrintFigures(const FigureIndex& index, const std::string& experiment, const std::string& entry,
+                  const std::string& scenario, int* counter, std::ostream& out) {
   const auto it = index.find({experiment, entry, scenario});
   if (it == index.end()) return;
   for (const auto& f : it->second) {
     const std::string svg = InlineSvg(f.svg, "f" + std::to_string(++*counter) + "-");
     if (svg.empty()) continue;
-    out << "<figure>\n" << svg << "\n<figcaption>" << Escape(f.name) << ".svg</figcaption>\n"
+    out << "<figure>\n"
+        << svg << "\n<figcaption>" << Escape(f.name) << ".svg</figcaption>\n"
         << "</figure>\n";
   }
 }
@@ -235,14 +235,15 @@ std::vector<std::string> MethodIds(ResultsDb& db, const std::set<std::string>& e
   std::vector<std::string> ids;
   std::set<std::string> seen;
   for (const auto& experiment : experiments) {
-    db.Query("SELECT mc.method FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
-             "JOIN method_configs mc ON mc.method_config_id = c.method_config_id WHERE "
-             "ec.experiment = " +
-                 SqlQuote(experiment) + " ORDER BY ec.position",
-             [&](const auto&, const std::vector<DbValue>& v) {
-               const std::string id = ToText(v[0]);
-               if (seen.insert(id).second) ids.push_back(id);
-             });
+    db.Query(
+        "SELECT mc.method FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
+        "JOIN method_configs mc ON mc.method_config_id = c.method_config_id WHERE "
+        "ec.experiment = " +
+            SqlQuote(experiment) + " ORDER BY ec.position",
+        [&](const auto&, const std::vector<DbValue>& v) {
+          const std::string id = ToText(v[0]);
+          if (seen.insert(id).second) ids.push_back(id);
+        });
   }
   return ids;
 }
@@ -260,8 +261,9 @@ void PrintMethods(const std::vector<std::string>& ids, const MethodCatalog& cata
     }
     const MethodInfo& m = entry->info;
     out << "<dt>" << Escape(m.id) << " \u2014 " << Escape(m.display_name) << "</dt>\n<dd>"
-        << Escape(m.summary) << "<br>source: " << Escape(m.citation) << "<br>invariances: "
-        << Escape(m.invariance_note.empty() ? "all hold" : m.invariance_note) << "</dd>\n";
+        << Escape(m.summary) << "<br>source: " << Escape(m.citation)
+        << "<br>invariances: " << Escape(m.invariance_note.empty() ? "all hold" : m.invariance_note)
+        << "</dd>\n";
   }
   out << "</dl>\n</section>\n";
 }

@@ -155,7 +155,7 @@ constexpr std::array<const char*, 7> kPalette = {"#0072B2", "#E69F00", "#009E73"
 // A dash pattern and a marker per line type, so that curves that coincide (methods that agree,
 // e.g. two formulas equal by theory on a scene) still show one another: the wider, earlier
 // curves peek out under the later ones, and along time their markers fall at different samples.
-constexpr std::array<const char*, 7> kDash = {"solid",       "(12,6)", "(4,4)",        "(12,4,2,4)",
+constexpr std::array<const char*, 7> kDash = {"solid", "(12,6)",     "(4,4)",        "(12,4,2,4)",
                                               "(2,3)", "(18,6,4,6)", "(8,3,2,3,2,3)"};
 constexpr std::array<int, 14> kPoint = {6, 4, 8, 12, 10, 2, 1, 7, 5, 9, 13, 11, 3, 14};
 /// Line types with a style of their own; beyond them the styles repeat. The colours repeat
@@ -241,9 +241,9 @@ bool RenderTimePlot(const std::string& name, const std::string& title, std::vect
                                       [](const Curve& c) { return !HasValues(c); }),
                        panel.curves.end());
   }
-  panels.erase(std::remove_if(panels.begin(), panels.end(),
-                              [](const Panel& p) { return p.curves.empty(); }),
-               panels.end());
+  panels.erase(
+      std::remove_if(panels.begin(), panels.end(), [](const Panel& p) { return p.curves.empty(); }),
+      panels.end());
   if (panels.empty()) return false;
   std::ostringstream data, body;
   body << CommonStyle() << "set multiplot layout " << panels.size() << ",1 title "
@@ -284,9 +284,9 @@ bool RenderTimePlot(const std::string& name, const std::string& title, std::vect
 /// are missing from files written before them).
 bool HasColumn(ResultsDb& db, const std::string& table, const std::string& column) {
   bool found = false;
-  db.Query("SELECT 1 FROM pragma_table_info(" + SqlQuote(table) + ") WHERE name = " +
-               SqlQuote(column),
-           [&](const auto&, const std::vector<DbValue>&) { found = true; });
+  db.Query(
+      "SELECT 1 FROM pragma_table_info(" + SqlQuote(table) + ") WHERE name = " + SqlQuote(column),
+      [&](const auto&, const std::vector<DbValue>&) { found = true; });
   return found;
 }
 
@@ -320,8 +320,7 @@ RunSeries LoadRunSeries(ResultsDb& db, long long run, const std::vector<const Ce
   const bool pose = HasColumn(db, "run_series", "object_x");
   const bool wrench = HasColumn(db, "run_series_effectors", "f_x");
   db.Query(std::string("SELECT time_s, F_I_truth, T_I_truth, F_I_reference, T_I_reference, ") +
-               (pose ? "object_x, object_y, object_z, object_heading"
-                     : "NULL, NULL, NULL, NULL") +
+               (pose ? "object_x, object_y, object_z, object_heading" : "NULL, NULL, NULL, NULL") +
                " FROM run_series WHERE scene_run_id = " + std::to_string(run) +
                " ORDER BY sample_index",
            [&](const auto&, const std::vector<DbValue>& v) { s.run_rows.push_back(Reals<9>(v)); });
@@ -419,7 +418,8 @@ void PlotRun(const RunSeries& s, const std::string& name, const std::string& tit
       if (hi - lo > 1e-9) moving.push_back(std::move(c));
     }
     if (moving.empty() && !position.empty()) moving.push_back(std::move(position.front()));
-    RenderTimePlot(name + "_trajectory", title + dash + "object trajectory p_o(t), heading \u03c8(t)",
+    RenderTimePlot(name + "_trajectory",
+                   title + dash + "object trajectory p_o(t), heading \u03c8(t)",
                    {Panel{"position of the CoM [m]", std::move(moving)},
                     Panel{"heading \u03c8 [deg]", {Column("\u03c8", s.run_rows, 8, kDegree)}}},
                    plotter);
@@ -433,7 +433,8 @@ void PlotRun(const RunSeries& s, const std::string& name, const std::string& tit
     return curves;
   };
   const std::string unit_range = "set yrange [-0.05:1.05]\n";
-  RenderTimePlot(name + "_shares", title + dash + "load shares \u03b1_f,i, \u03b1_t,i and energy share \u03b2_i",
+  RenderTimePlot(name + "_shares",
+                 title + dash + "load shares \u03b1_f,i, \u03b1_t,i and energy share \u03b2_i",
                  {Panel{"force load share \u03b1_f,i", per_effector(1, "\u03b1_f,"), unit_range},
                   Panel{"torque load share \u03b1_t,i", per_effector(2, "\u03b1_t,"), unit_range},
                   Panel{"energy share \u03b2_i", per_effector(3, "\u03b2_"), unit_range}},

@@ -52,11 +52,11 @@ std::vector<std::vector<const CellRow*>> GroupCells(const std::vector<CellRow>& 
 /// One comparison table as the human formats show it.
 struct TableText {
   std::string experiment, entry, scene, scenario;
-  std::string title;                            ///< "beam / sweep (scene beam) / squeeze"
-  std::string caption;                          ///< the noise floor, or ""
-  std::vector<std::string> header;              ///< column names
-  std::vector<std::vector<std::string>> rows;   ///< formatted cells, one vector per row
-  std::vector<std::string> notes;               ///< lines below the table
+  std::string title;                           ///< "beam / sweep (scene beam) / squeeze"
+  std::string caption;                         ///< the noise floor, or ""
+  std::vector<std::string> header;             ///< column names
+  std::vector<std::vector<std::string>> rows;  ///< formatted cells, one vector per row
+  std::vector<std::string> notes;              ///< lines below the table
 };
 
 /// The images of one plot and the table block (experiment, entry, scenario) it belongs to;

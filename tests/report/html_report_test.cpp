@@ -110,8 +110,8 @@ TEST_F(HtmlReportTest, OnePageHoldsTablesFiguresProvenanceAndMethods) {
   EXPECT_EQ(Count(page, "<svg"), svgs);
   EXPECT_EQ(Count(page, "<?xml"), 0U);
   // Self-contained: no script, style sheet, image or link to another file.
-  for (const char* outside : {"<script", "<link", "src=", "<img", "href=\"http", "href='http",
-                              "url(http", "@import"}) {
+  for (const char* outside :
+       {"<script", "<link", "src=", "<img", "href=\"http", "href='http", "url(http", "@import"}) {
     EXPECT_EQ(Count(page, outside), 0U) << outside;
   }
   // Element ids are unique across the inlined figures (each SVG's own are prefixed), and every
@@ -125,8 +125,8 @@ TEST_F(HtmlReportTest, OnePageHoldsTablesFiguresProvenanceAndMethods) {
   EXPECT_GT(ids.size(), svgs);
   for (const auto& [id, n] : ids) EXPECT_EQ(n, 1) << "id '" << id << "' appears " << n << " times";
   const std::regex ref("(?:href=['\"]|url\\()#([^'\")]+)");
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), ref);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), ref); it != std::sregex_iterator();
+       ++it) {
     EXPECT_EQ(ids.count((*it)[1]), 1U) << "dangling reference #" << (*it)[1];
   }
   // Provenance from the `experiments` table: commit, compiler, host, times, effective TOML.
@@ -172,9 +172,10 @@ TEST_F(HtmlReportTest, LoadsInHeadlessChromiumAndRendersEveryTableAndFigure) {
   }
   if (!testing::OnPath("gnuplot")) GTEST_SKIP() << "gnuplot not installed: no figures";
   const std::string page = WritePage();
-  const std::string flags = " --headless --disable-gpu --no-sandbox --hide-scrollbars "
-                            "--enable-logging=stderr --v=0 --user-data-dir='" +
-                            (dir_ / "profile").string() + "'";
+  const std::string flags =
+      " --headless --disable-gpu --no-sandbox --hide-scrollbars "
+      "--enable-logging=stderr --v=0 --user-data-dir='" +
+      (dir_ / "profile").string() + "'";
   const std::string url = "'file://" + (dir_ / "report.html").string() + "'";
 
   // The DOM after loading: every table and figure of the file is an element of the page, and
@@ -210,11 +211,11 @@ TEST_F(HtmlReportTest, LoadsInHeadlessChromiumAndRendersEveryTableAndFigure) {
       << err;
   std::ofstream(dir_ / "blank.html") << "<!DOCTYPE html><html><body></body></html>\n";
   const std::filesystem::path blank = dir_ / "blank.png";
-  ASSERT_EQ(RunCapturing(chromium + flags + " --window-size=1280,2400 --screenshot='" +
-                             blank.string() + "' 'file://" + (dir_ / "blank.html").string() +
-                             "' >/dev/null",
-                         dir_ / "blank.err", &err),
-            0)
+  ASSERT_EQ(
+      RunCapturing(chromium + flags + " --window-size=1280,2400 --screenshot='" + blank.string() +
+                       "' 'file://" + (dir_ / "blank.html").string() + "' >/dev/null",
+                   dir_ / "blank.err", &err),
+      0)
       << err;
   ASSERT_TRUE(std::filesystem::exists(shot));
   ASSERT_TRUE(std::filesystem::exists(blank));

@@ -148,7 +148,8 @@ TEST_F(PlotsTest, CurvesThatCoincideKeepDistinctColourBlindSafeStyles) {
   ASSERT_FALSE(scripts.empty());
   const std::string text = ReadFile(scripts.front());
   // Line types: no two alike, no yellow (unreadable on white: red and green high, blue low).
-  const std::regex linetype("set linetype ([0-9]+) lc rgb '#([0-9A-Fa-f]{6})' dt (\\S+) pt ([0-9]+)");
+  const std::regex linetype(
+      "set linetype ([0-9]+) lc rgb '#([0-9A-Fa-f]{6})' dt (\\S+) pt ([0-9]+)");
   std::set<std::string> colours, points;
   std::set<std::pair<std::string, std::string>> colour_dash;
   int count = 0;
