@@ -28,6 +28,8 @@ Status Method::Decompose(const Problem& p, Decomposition* out) {
   out->iterations = 0;
   out->primal_residual = out->dual_residual = out->duality_gap = 0.0;
   out->has_own_disagreement = false;
+  out->backend = "";
+  out->fallback = false;
 
   const Capabilities& caps = info_.capabilities;
   if (n < 1 || p.h.cols() != n) {

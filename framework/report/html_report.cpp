@@ -346,9 +346,9 @@ void WriteHtmlPage(ResultsDb& db, const ReportOptions& options,
     out << "</section>\n";
   }
   if (options.experiment.empty()) PrintFigures(figures, "", "", "", &counter, out);
-  if (options.methods != nullptr) {
+  if (options.method_catalog != nullptr) {
     std::set<std::string> names(experiments.begin(), experiments.end());
-    PrintMethods(MethodIds(db, names), *options.methods, out);
+    PrintMethods(MethodIds(db, names), *options.method_catalog, out);
   }
   out << "</body>\n</html>\n";
 }

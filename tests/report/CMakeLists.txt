@@ -2,6 +2,7 @@
 # and methods.
 wb_add_gtest(report_test SOURCES report_test.cpp
              LIBS wb_report wb_runner wb_runner_test_fakes)
+wb_add_gtest(table_format_test SOURCES table_format_test.cpp LIBS wb_report)
 wb_add_gtest(plots_test SOURCES plots_test.cpp
              LIBS wb_report wb_runner wb_runner_test_fakes)
 # The HTML page test keeps its headless-Chromium screenshot here (a CI artefact).

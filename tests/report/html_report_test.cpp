@@ -72,7 +72,7 @@ class HtmlReportTest : public testing::ReportDbTest {
     ReportOptions options;
     options.format = "html";
     options.scenes = &testing::FakeScenes();
-    options.methods = &testing::FakeMethods();
+    options.method_catalog = &testing::FakeMethods();
     options.plot_directory = (dir_ / "plots").string();
     std::ostringstream page;
     {

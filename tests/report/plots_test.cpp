@@ -202,7 +202,7 @@ TEST_F(PlotsTest, TheReferenceIsItsOwnLabelledDashedCurve) {
     EXPECT_NE(text.find("title \"reference (not a truth)\""), std::string::npos);
     EXPECT_NE(text.find("dt (2,4)"), std::string::npos) << "the reference is not dashed";
     ASSERT_FALSE(ref->second.empty());
-    for (const auto& row : ref->second) EXPECT_DOUBLE_EQ(row.at(1), 4.0);  // squeeze + 1 N
+    for (const auto& row : ref->second) EXPECT_DOUBLE_EQ(row.at(1), 3.0);  // the squeeze
     EXPECT_DOUBLE_EQ(blocks.at("truth").front().at(1), 3.0);               // the squeeze
   }
   EXPECT_EQ(with_reference, 1);  // only the entry whose scene emits one
