@@ -464,21 +464,6 @@ void PlotRun(const RunSeries& s, const std::string& name, const std::string& tit
 
 // ---- sweep plots ------------------------------------------------------------------------------
 
-/// Scene parameters of runs: run id → name → value text.
-using RunParams = std::map<long long, std::map<std::string, std::string>>;
-
-RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs) {
-  std::string run_list;
-  for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
-  RunParams params;
-  db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
-               run_list + ")",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             params[std::get<long long>(v[0])][ToText(v[1])] = ToText(v[2]);
-           });
-  return params;
-}
-
 std::string ParamOf(const RunParams& params, long long run, const std::string& key) {
   const auto r = params.find(run);
   if (r == params.end()) return "";

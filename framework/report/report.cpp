@@ -121,6 +121,19 @@ double MeanFinite(const std::vector<double>& values) {
   return count > 0 ? sum / count : kNaN;
 }
 
+RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs) {
+  std::string run_list;
+  for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
+  RunParams params;
+  db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
+               run_list + ")",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             params[std::get<long long>(v[0])][ToText(v[1])] = ToText(v[2]);
+           });
+  return params;
+}
+
+
 }  // namespace report_detail
 
 namespace {

@@ -49,6 +49,12 @@ std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment);
 /// Cells grouped by (experiment, scene entry, scenario), groups in order of first appearance.
 std::vector<std::vector<const CellRow*>> GroupCells(const std::vector<CellRow>& cells);
 
+/// Scene parameters of runs: run id → name → value text.
+using RunParams = std::map<long long, std::map<std::string, std::string>>;
+
+/// The stored scene parameters (`scene_run_params`) of `runs`.
+RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs);
+
 /// One comparison table as the human formats show it.
 struct TableText {
   std::string experiment, entry, scene, scenario;
