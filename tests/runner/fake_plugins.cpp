@@ -178,6 +178,9 @@ class FakeScene final : public Scene {
       s.T_I_truth = params_.truth ? 0.0 : std::nan("");
       s.F_I_reference = params_.reference ? squeeze : std::nan("");
       s.T_I_reference = params_.reference ? 0.0 : std::nan("");
+      // The object moves along x with p_x = t²/2 (its velocity above) and turns at 0.1 rad/s.
+      s.object_position = Vector3d(0.5 * s.time_s * s.time_s, 0.0, 0.0);
+      s.object_heading_rad = 0.1 * s.time_s;
       if (!sink(s)) return k + 1;
     }
     return k;
