@@ -7,9 +7,10 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <tuple>
 
 #include "framework/experiment/hash.hpp"
@@ -590,13 +591,33 @@ ExperimentSpec LoadExperiment(const std::string& path, const std::vector<std::st
 
 namespace {
 
+/// `s` after the leading blanks and tabs, from position `from`.
+std::string_view SkipBlanks(std::string_view s, std::size_t from = 0) {
+  while (from < s.size() && (s[from] == ' ' || s[from] == '\t')) ++from;
+  return s.substr(std::min(from, s.size()));
+}
+
+/// True when `line` is `name = …` (blanks allowed around the name).
+bool AssignsKey(std::string_view line, const std::string& name) {
+  const std::string_view rest = SkipBlanks(line);
+  if (rest.substr(0, name.size()) != name) return false;
+  const std::string_view after = SkipBlanks(rest, name.size());
+  return !after.empty() && after.front() == '=';
+}
+
+/// True when `line` is the table-array header `[[name]]` (blanks allowed inside).
+bool OpensTableArray(std::string_view line, const std::string& name) {
+  std::string_view rest = SkipBlanks(line);
+  if (rest.substr(0, 2) != "[[") return false;
+  rest = SkipBlanks(rest, 2);
+  if (rest.substr(0, name.size()) != name) return false;
+  return SkipBlanks(rest, name.size()).substr(0, 2) == "]]";
+}
+
 /// A top-level `methods = […]` (or `scenes = […]`) together with `[[methods]]` tables, which TOML
 /// forbids: the issue in our words, or nullopt when the text does not mix the two forms.
 std::optional<InputIssue> MixedArrayForms(const std::string& text, const std::string& file) {
   for (const std::string name : {"methods", "scenes"}) {
-    const std::regex assigned("^[ \\t]*" + name + "[ \\t]*=");
-    const std::regex tables("^[ \\t]*\\[\\[[ \\t]*" + name + "[ \\t]*\\]\\]");
-    const std::regex any_table("^[ \\t]*\\[");
     int line_no = 0;
     int assigned_line = 0;
     int table_line = 0;
@@ -604,11 +625,9 @@ std::optional<InputIssue> MixedArrayForms(const std::string& text, const std::st
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) {
       ++line_no;
-      if (std::regex_search(line, tables) && table_line == 0) table_line = line_no;
-      if (top_level && std::regex_search(line, assigned) && assigned_line == 0) {
-        assigned_line = line_no;
-      }
-      if (std::regex_search(line, any_table)) top_level = false;
+      if (OpensTableArray(line, name) && table_line == 0) table_line = line_no;
+      if (top_level && AssignsKey(line, name) && assigned_line == 0) assigned_line = line_no;
+      if (SkipBlanks(line).substr(0, 1) == "[") top_level = false;
     }
     if (assigned_line > 0 && table_line > 0) {
       return InputIssue{file,
