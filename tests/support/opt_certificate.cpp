@@ -65,7 +65,10 @@ Eigen::VectorXd MixedNnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
   for (size_t k = 0; k < nn_cols.size(); ++k) a_nn.col(k) = a.col(nn_cols[k]);
   const auto cod = a_free.completeOrthogonalDecomposition();
   const auto project = [&](const Eigen::MatrixXd& m) -> Eigen::MatrixXd {
-    return free_cols.empty() ? m : Eigen::MatrixXd(m - a_free * cod.solve(m));
+    // Rank 0 or nothing to project: the projection is the identity (and Eigen's solve would
+    // bind references into empty blocks).
+    if (free_cols.empty() || m.cols() == 0 || cod.rank() == 0) return m;
+    return Eigen::MatrixXd(m - a_free * cod.solve(m));
   };
   const Eigen::MatrixXd e = project(a_nn);
   const Eigen::VectorXd f = project(b);
