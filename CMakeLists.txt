@@ -21,7 +21,7 @@ endif()
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 
-# Code version recorded in every experiment (SPEC §6 reproducibility record).
+# Code version recorded in every experiment (the reproducibility record of the `experiments` table).
 find_package(Git QUIET)
 set(WB_GIT_COMMIT "unknown")
 if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")

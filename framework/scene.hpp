@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The scene plug-in interface (SPEC §5, ARCHITECTURE.md "Plug-ins"). A scene simulates (in
+/// The scene plug-in interface. A scene simulates (in
 /// Bullet, double precision, fixed step) or constructs a series of samples, each a Problem as a
 /// sensor would measure it plus the ground truth known by construction. The framework records
 /// the samples first and runs methods on them afterwards, so timings never include the physics.

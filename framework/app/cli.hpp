@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The `bench` command line (SPEC §6). Each subcommand lives in its own `*_command.cpp` and adds
+/// The `bench` command line. Each subcommand lives in its own `*_command.cpp` and adds
 /// itself to the CLI11 app through the function declared here.
 
 #include <CLI/CLI.hpp>

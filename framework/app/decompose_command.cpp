@@ -1,5 +1,5 @@
 /// \file
-/// `bench decompose`: JSON Lines in, one JSON line out per problem (SPEC §6).
+/// `bench decompose`: JSON Lines in, one JSON line out per problem.
 
 #include <chrono>
 #include <fstream>

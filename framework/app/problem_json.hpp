@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// JSON form of problems and results used by `bench decompose` (SPEC §6). JSON stays inside
+/// JSON form of problems and results used by `bench decompose`. JSON stays inside
 /// framework/app.
 
 #include <string>
@@ -27,7 +27,7 @@ struct ProblemLine {
 /// so error lines can echo it.
 void ParseProblemLine(const std::string& text, ProblemLine* line);
 
-/// Writes the result line of SPEC §6 (no trailing newline).
+/// Writes the `bench decompose` result line (no trailing newline).
 std::string FormatResultLine(const std::string& id_json, const std::string& method_id,
                              const Problem& p, const Decomposition& d, const SampleMeasures& m,
                              long long solve_ns);

@@ -8,7 +8,7 @@
 
 namespace wb {
 
-/// Outcome of a decomposition (SPEC §2). Numerical trouble is a status, never an exception.
+/// Outcome of a decomposition. Numerical trouble is a status, never an exception.
 enum class Status {
   kOk,             ///< h_M, h_I valid
   kNotApplicable,  ///< the method does not apply to this problem (message says why)

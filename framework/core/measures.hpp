@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Per-sample measures of Donner2018 Sec. IV (SPEC §3): disagreement F_I, T_I (eq. 28), cost J
+/// Per-sample measures of Donner2018 Sec. IV: disagreement F_I, T_I (eq. 28), cost J
 /// (eq. 17), relative cost γ (eq. 29), load shares α (eq. 25 with θ of eq. 23), energy shares β
 /// (eq. 26–27) with the inter-effector energy flow Ė_I, and the plausibility violation of
 /// h_M against (19)–(21).
@@ -69,7 +69,7 @@ void ProjectionShares(const Eigen::Ref<const Eigen::VectorXd>& p, const MeasureS
 /// outside it [N or N m], for (x, x_M) ∈ {(f_i, f_M,i), (S(r_i) f_i, S(r_i) f_M,i), (t_i, t_M,i)}.
 double PlausibilityViolation(const Positions& r, const Wrenches& h, const Wrenches& h_M);
 
-/// Everything SPEC §3 measures for one sample and one method.
+/// Everything the measures of Donner2018 Sec. IV give for one sample and one method.
 struct SampleMeasures {
   double F_I = 0.0;                     ///< [Donner2018 eq. 28], see MethodDisagreement
   double T_I = 0.0;                     ///< [Donner2018 eq. 28], see MethodDisagreement

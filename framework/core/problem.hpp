@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// One decomposition problem: effector positions and applied wrenches in {o}, plus the optional
-/// dynamic inputs some methods need (SPEC §2, §5).
+/// dynamic inputs some methods need.
 
 #include "framework/core/types.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Fixed-size and stacked Eigen types used everywhere. Conventions: SPEC §1 — every vector in the
+/// Fixed-size and stacked Eigen types used everywhere. Conventions: every vector in the
 /// object frame {o} at the centre of mass, SI units, wrench h_i = [f_i; t_i] applied by effector i.
 
 #include <Eigen/Core>

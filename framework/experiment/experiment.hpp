@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Experiment files (SPEC §6, experiments/README.md): a TOML document naming scenes, methods,
+/// Experiment files (experiments/README.md): a TOML document naming scenes, methods,
 /// sweeps, seeds, measure settings, the results database and report options, read strictly into
 /// an `ExperimentSpec`, then expanded and validated against the catalogues into an
 /// `ExperimentPlan` of scene runs × method configurations (the cells the runner computes).

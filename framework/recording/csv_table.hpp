@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// A strict, fast numeric CSV reader for recordings (SPEC §6 `bench analyze`): a header row
+/// A strict, fast numeric CSV reader for recordings (`bench analyze`): a header row
 /// naming the columns, then one row per time stamp. Cells are numbers or empty ("not sampled at
 /// this time stamp", e.g. motion capture at a lower rate than the force sensors). Any other
 /// text, NaN or Inf, or a wrong number of cells is an error naming the row (1-based, the header

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Recorded sensor data for `bench analyze` (SPEC §6, Donner2018 Sec. VI): force/torque sensors
+/// Recorded sensor data for `bench analyze` (Donner2018 Sec. VI): force/torque sensors
 /// between handles and object plus motion capture of the object, turned into samples in the
 /// object frame {o} that every method and measure runs on.
 ///

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The SQLite results database (SPEC §6, results/README.md): a versioned schema, the writer the
+/// The SQLite results database (results/README.md): a versioned schema, the writer the
 /// runner uses (one transaction per (scene run, method) cell, WAL mode, busy timeout), read-only
 /// queries, and merging of shard databases. sqlite3 stays inside database.cpp.
 ///

@@ -184,7 +184,7 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   }
   reference_.AddMethod(sample.F_I_reference, sample.T_I_reference, m.F_I, m.T_I);
   if (has_F_truth || has_T_truth) {
-    // False disagreement [SPEC §3]: the truth is zero, the method reports disagreement.
+    // False disagreement: the truth is zero, the method reports disagreement.
     const auto [tol_F, tol_T] = DisagreementTolerances(sample.problem, spec_);
     const bool zero_F = has_F_truth && sample.F_I_truth <= tol_F;
     const bool zero_T = has_T_truth && sample.T_I_truth <= tol_T;

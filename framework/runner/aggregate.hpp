@@ -1,10 +1,10 @@
 #pragma once
 /// \file
-/// Per-cell aggregation of the per-sample measures (SPEC §3): means and maxima of F_I, T_I, γ,
+/// Per-cell aggregation of the per-sample measures: means and maxima of F_I, T_I, γ,
 /// errors against the ground truth (RMSE, max), false disagreement, inflation, plausibility,
 /// solve times (median, p95, max), iterations and failure counts, and the samples a fallback
 /// solver answered (counted, and timed apart from the others). The metric names are the
-/// `metric` column of the `summary` view (SPEC §6) and are listed in results/README.md.
+/// `metric` column of the `summary` view and are listed in results/README.md.
 
 #include <cstdint>
 #include <string>

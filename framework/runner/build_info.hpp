@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// What the binary was built from, for the reproducibility record (SPEC §6).
+/// What the binary was built from, for the reproducibility record.
 
 #include <string>
 

@@ -15,7 +15,7 @@
 namespace wb {
 namespace {
 
-/// A random grasp with everything every method may need (SPEC §2): positions in a 1 m cube,
+/// A random grasp with everything every method may need: positions in a 1 m cube,
 /// forces ~ N(0, 10 N), torques ~ N(0, 1 N m), masses 1–5 kg, diagonal rotational inertias,
 /// commanded accelerations and an object twist.
 Problem RandomTimingProblem(std::mt19937_64& rng, int n) {

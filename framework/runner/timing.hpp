@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The timing pass (`bench timing`, SPEC §6): Google Benchmark runs of every method over the
+/// The timing pass (`bench timing`): Google Benchmark runs of every method over the
 /// number of effectors n, registered at run time from the catalogue, with Google Benchmark's
 /// own `--benchmark_*` flags and output formats; the results are returned for the `timings`
 /// table. Google Benchmark stays inside timing.cpp.

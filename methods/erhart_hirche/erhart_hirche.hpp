@@ -23,7 +23,7 @@
 /// (A' annihilates exactly the rigid motions range(Gᵀ)), G h_int = 0 and G h_M = G h hold.
 ///
 /// Sign: Erhart2016 writes wrenches acting *on* the end-effectors and notes h̄_i = −h_i for the
-/// wrench on the object (eq. 22). WrenchBench's h is applied *to* the object (SPEC §1), so the
+/// wrench on the object (eq. 22). WrenchBench's h is applied *to* the object, so the
 /// internal wrench on the object is h_I,i = −h_c,i = M_i (ẍ_i^x − ẍ_i). This reproduces
 /// Donner2018 footnote 2 (f_I,2 = −f_I,1 = −2/3 N).
 ///
@@ -31,8 +31,8 @@
 /// h_I. At rest (ω_o = 0) with ẍ^x = M'^{-1} h, a = (G M' Gᵀ)⁻¹ G h and h_I = h − M' Gᵀ (G M' Gᵀ)⁻¹
 /// G h, i.e. h_M equals `inertia_weighted` [Verginis Remark 1].
 ///
-/// Inputs: every vector (accelerations included) is an inertial quantity expressed in {o}
-/// (SPEC §1); Problem::commanded_acceleration holds ẍ_i^x = M_i^{-1} h_i^x [Erhart2016 eq. 6, 53].
+/// Inputs: every vector (accelerations included) is an inertial quantity expressed in {o};
+/// Problem::commanded_acceleration holds ẍ_i^x = M_i^{-1} h_i^x [Erhart2016 eq. 6, 53].
 ///
 /// References: S. Erhart, S. Hirche, "Model and analysis of the interaction dynamics in cooperative
 /// manipulation tasks", IEEE T-RO 32(3):672–683, 2016 (Erhart2016); S. Erhart, S. Hirche,

@@ -52,7 +52,7 @@ class SchmidtsNlp final : public Ipopt::TNLP {
       x_u[k] = kInfinity;
     }
     for (Index i = 0; i < n_; ++i) {
-      // A point ball (zero applied component) fixes the variables [SPEC §4].
+      // A point ball (zero applied component) fixes the variables.
       if (p_.h.col(i).head<3>().squaredNorm() == 0.0) {
         for (int k = 0; k < 3; ++k) x_l[6 * i + k] = x_u[6 * i + k] = 0.0;
       }

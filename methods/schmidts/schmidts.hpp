@@ -15,7 +15,7 @@
 ///        ‖S(r_i) f_M,i‖² − (S(r_i) f_i)ᵀ S(r_i) f_M,i ≤ 0  [eq. 20]
 ///        t_M,iᵀ t_M,i − t_iᵀ t_M,i ≤ 0                   [eq. 21]
 /// A zero applied component (f_i = 0 or t_i = 0) makes its ball a point: the variables are fixed
-/// at 0 by bounds instead of a degenerate constraint (SPEC §4); (20) is dropped when r_i = 0.
+/// at 0 by bounds instead of a degenerate constraint; (20) is dropped when r_i = 0.
 ///
 /// Scaling: the problem is solved for h / σ, σ = max |h| entry, and h_M scaled back by σ; (18)–(21)
 /// are homogeneous and the objective scales with σ², so this changes nothing but makes Ipopt's

@@ -154,7 +154,7 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
     h_o << R.transpose() * f_w, 0, 0, t_z;
 
     // G_M^+ [Donner2018 eq. 30–33; Erhart2015 eq. 11 with the force–torque block
-    // m_i* S(r_i)ᵀ (J_o*)⁻¹, SPEC's corrected order].
+    // m_i* S(r_i)ᵀ (J_o*)⁻¹, the corrected order].
     const double m_star = p.m_star_min_kg + (SmoothStep(t, 0.1 * T, 0.1 * T, 1.0).value) *
                                                 (p.m_star_max_kg - p.m_star_min_kg);
     const double m_o_star = 2.0 * m_star;            // eq. 31

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `grasp`: a rigid object held by n ≥ 3 frictional point-contact fingers, lifted and turned
-/// under gravity; the commanded grip is the truth (SPEC §5).
+/// under gravity; the commanded grip is the truth.
 ///
 /// Physics (Bullet, double precision, fixed step dt_s, gravity −9.81 m/s² along world z): a
 /// cylinder (`object_radius_m` R 0.04 m, `object_half_height_m` 0.05 m, `object_mass_kg` m_o

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `random`: seeded random rigid grasps with smooth random wrench series, for conformance and
-/// scaling runs (SPEC §5). No physics: each sample is constructed directly, so recording is
+/// scaling runs. No physics: each sample is constructed directly, so recording is
 /// cheap even for n = 100.
 ///
 /// Grasp: n effectors, n drawn uniformly from [`effectors_min`, `effectors_max`] (set both

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// `snapshots`: the papers' static examples as independent samples with known answers
-/// (SPEC §5; time_series = false, sample k has time_s = k). Every sample carries unit
+/// (time_series = false, sample k has time_s = k). Every sample carries unit
 /// apparent inertias (m_i = 1 kg, J_i = I kg m²), a zero twist, and commanded accelerations
 /// ẍ_i^x = M_i⁻¹ h_i: each agent commands the wrench it applies [Erhart2016 eq. 6, 53; the pattern
 /// of Donner2018 footnote 2], so every method applies and erhart_hirche reports its own view

@@ -1,6 +1,6 @@
 /// \file
 /// Integration test: the built `bench decompose` on a small JSON Lines file with good and bad
-/// lines (SPEC §6).
+/// lines.
 
 #include <gtest/gtest.h>
 

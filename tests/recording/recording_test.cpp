@@ -1,6 +1,6 @@
 /// \file
 /// Recorded-data input: strict CSV and grasp-description parsing, frame transforms, motion
-/// derivatives and resampling (SPEC §6 `bench analyze`).
+/// derivatives and resampling (`bench analyze`).
 
 #include "framework/recording/recording.hpp"
 
