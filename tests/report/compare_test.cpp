@@ -17,6 +17,7 @@
 #include "framework/core/error.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/runner/runner.hpp"
+#include "tests/report/report_test_support.hpp"
 #include "tests/runner/fake_plugins.hpp"
 
 namespace wb {
@@ -73,31 +74,12 @@ id = "iterative"
 every = 1
 )toml";
 
-class CompareTest : public ::testing::Test {
+class CompareTest : public testing::ReportDbTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("wb_compare_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
   std::string Run(const std::string& toml, const std::string& code_version,
                   const std::string& name = "r.db") const {
-    const ExperimentPlan plan =
-        PlanExperiment(ParseExperiment(toml, "cmp.toml", {}), testing::FakeMethods(),
-                       testing::FakeScenes(), code_version);
-    RunOptions options;
-    options.jobs = 1;
-    options.progress = ProgressStyle::kNone;
-    const std::string db = (dir_ / name).string();
-    RunExperiment(plan, testing::FakeMethods(), testing::FakeScenes(), db, options);
-    return db;
+    return RunInto(toml, name, code_version);
   }
-
-  std::filesystem::path dir_;
 };
 
 const CompareRow* Find(const Comparison& c, const std::string& method, const std::string& metric) {

@@ -27,6 +27,7 @@
 #include "framework/experiment/experiment.hpp"
 #include "framework/results/database.hpp"
 #include "framework/runner/runner.hpp"
+#include "tests/report/report_test_support.hpp"
 #include "tests/runner/fake_plugins.hpp"
 
 namespace wb {
@@ -63,38 +64,14 @@ id = "split"
 every = 1
 )toml";
 
-class ReportTest : public ::testing::Test {
+class ReportTest : public testing::ReportDbTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("wb_report_test_" + std::to_string(getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  /// Runs `toml` with the fake catalogues into a fresh database; returns its path.
-  std::string RunInto(const std::string& toml, const std::string& name = "r.db") const {
-    const ExperimentPlan plan =
-        PlanExperiment(ParseExperiment(toml, "report.toml", {}), testing::FakeMethods(),
-                       testing::FakeScenes(), "test-code-1");
-    RunOptions options;
-    options.jobs = 1;
-    options.progress = ProgressStyle::kNone;
-    const std::string db = (dir_ / name).string();
-    RunExperiment(plan, testing::FakeMethods(), testing::FakeScenes(), db, options);
-    return db;
-  }
-
   static std::string Report(const std::string& db, ReportOptions options) {
     ResultsDb r(db, ResultsDb::Mode::kReadOnly);
     std::ostringstream out;
     WriteReport(r, options, out);
     return out.str();
   }
-
-  std::filesystem::path dir_;
 };
 
 /// CSV text (RFC 4180 quoting) as rows of fields.

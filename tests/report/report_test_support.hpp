@@ -29,10 +29,12 @@ class ReportDbTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  /// Runs `toml` with the fake catalogues into a fresh database; returns its path.
-  std::string RunInto(const std::string& toml) const {
+  /// Runs `toml` with the fake catalogues into database `name` of dir_ as code version
+  /// `code_version`; returns its path.
+  std::string RunInto(const std::string& toml, const std::string& name = "r.db",
+                      const std::string& code_version = "test-code-1") const {
     const ExperimentPlan plan = PlanExperiment(ParseExperiment(toml, "report.toml", {}),
-                                               FakeMethods(), FakeScenes(), "test-code-1");
+                                               FakeMethods(), FakeScenes(), code_version);
     RunOptions options;
     options.jobs = 1;
     options.progress = ProgressStyle::kNone;
@@ -41,7 +43,7 @@ class ReportDbTest : public ::testing::Test {
     options.build.compiler = "TestCC 1.2.3";
     options.build.build_type = "Release";
     options.build.host = "test-host";
-    const std::string db = (dir_ / "r.db").string();
+    const std::string db = (dir_ / name).string();
     RunExperiment(plan, FakeMethods(), FakeScenes(), db, options);
     return db;
   }
