@@ -9,6 +9,7 @@ PACKAGES=(
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
   chromium  # html_report_test opens the HTML report in headless Chromium
+  slurmctld slurmd slurm-client munge  # slurm_array_test runs scripts/slurm on a private cluster
 )
 
 missing=()

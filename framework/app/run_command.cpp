@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -112,11 +113,7 @@ int RunRun(const RunCommandOptions& opt) {
   }
   ShardSpec shard;
   try {
-    if (!opt.shard.empty()) {
-      shard = ParseShard(opt.shard);
-    } else if (auto env = ShardFromEnvironment()) {
-      shard = *env;
-    }
+    if (!opt.shard.empty()) shard = ParseShard(opt.shard);
   } catch (const InputError& e) {
     issues.Add(e);
   }
@@ -128,6 +125,13 @@ int RunRun(const RunCommandOptions& opt) {
             << spec.database;
   if (shard.count > 1) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
   std::cerr << '\n';
+  // The shard is never taken from the Slurm array variables: a task resubmitted alone
+  // (sbatch --array=3) sees SLURM_ARRAY_TASK_MIN = 3 and SLURM_ARRAY_TASK_COUNT = 1.
+  if (const char* task = std::getenv("SLURM_ARRAY_TASK_ID"); task != nullptr && opt.shard.empty()) {
+    std::cerr << "note: in Slurm array task " << task
+              << " without --shard: running every cell (scripts/slurm/array.sbatch passes "
+                 "--shard i/N)\n";
+  }
   if (opt.dry_run) {
     const DryRunState stored = ReadDryRunState(plan, spec.database);
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
@@ -260,7 +264,7 @@ void AddRunCommand(CLI::App& app, CliState& state) {
       ->check(CLI::Range(0, 1024));
   run->add_flag("--force", opt->force, "recompute cells that are already stored");
   run->add_option("--shard", opt->shard,
-                  "run shard i/N, every N-th cell (default: SLURM_ARRAY_TASK_ID/COUNT if set)");
+                  "run shard i/N, every N-th cell (default: every cell)");
   run->add_option("--progress", opt->progress, "progress display")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   run->add_option("--format", opt->format, "final table format (default: report.format)")

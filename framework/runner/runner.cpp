@@ -341,17 +341,6 @@ ShardSpec ParseShard(const std::string& text, const std::string& option) {
   return s;
 }
 
-std::optional<ShardSpec> ShardFromEnvironment() {
-  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  if (id == nullptr || count == nullptr) return std::nullopt;
-  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-  const long base = min != nullptr ? std::strtol(min, nullptr, 10) : 0;
-  const long index = std::strtol(id, nullptr, 10) - base;
-  return ParseShard(std::to_string(index) + "/" + count,
-                    "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT");
-}
-
 RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods,
                         const SceneCatalog& scenes, const std::string& database_path,
                         const RunOptions& options) {

@@ -10,7 +10,6 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -33,10 +32,6 @@ struct ShardSpec {
 
 /// Parses "i/N"; throws InputError naming `option` when malformed or out of range.
 ShardSpec ParseShard(const std::string& text, const std::string& option = "--shard");
-
-/// The Slurm job-array shard: i = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN (MIN defaults to
-/// 0), N = SLURM_ARRAY_TASK_COUNT; nullopt when those are not set.
-std::optional<ShardSpec> ShardFromEnvironment();
 
 /// How to run.
 struct RunOptions {

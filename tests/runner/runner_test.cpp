@@ -248,23 +248,12 @@ TEST_F(RunnerTest, ShardsMergeIntoTheUnshardedRun) {
   EXPECT_EQ(Count(Db("merged.db"), "SELECT COUNT(*) FROM experiments"), 3);
 }
 
-TEST_F(RunnerTest, ParseShardAndSlurmEnvironment) {
+TEST_F(RunnerTest, ParseShard) {
   EXPECT_EQ(ParseShard("2/5").index, 2);
   EXPECT_EQ(ParseShard("2/5").count, 5);
   EXPECT_THROW(ParseShard("5/5"), InputError);
   EXPECT_THROW(ParseShard("1"), InputError);
   EXPECT_THROW(ParseShard("a/b"), InputError);
-  setenv("SLURM_ARRAY_TASK_ID", "4", 1);
-  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
-  setenv("SLURM_ARRAY_TASK_MIN", "1", 1);
-  const auto shard = ShardFromEnvironment();
-  ASSERT_TRUE(shard.has_value());
-  EXPECT_EQ(shard->index, 3);
-  EXPECT_EQ(shard->count, 4);
-  unsetenv("SLURM_ARRAY_TASK_ID");
-  unsetenv("SLURM_ARRAY_TASK_COUNT");
-  unsetenv("SLURM_ARRAY_TASK_MIN");
-  EXPECT_FALSE(ShardFromEnvironment().has_value());
 }
 
 TEST_F(RunnerTest, ExceptionsBecomeErrorCellsAndAreRetried) {

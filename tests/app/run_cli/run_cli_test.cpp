@@ -194,15 +194,23 @@ TEST_F(RunCliTest, MergedShardsEqualTheUnshardedRun) {
   ASSERT_EQ(
       Bench("run " + Smoke() + " --shard 0/2 --db " + Path("s0.db") + " --format none").exit_code,
       0);
-  // The Slurm variables select the shard when --shard is not given.
-  ASSERT_EQ(Bench("run " + Smoke() + " --db " + Path("s1.db") + " --format none").exit_code == 0,
-            true);
-  ASSERT_EQ(Count(Path("s1.db"), "SELECT COUNT(*) FROM cells"), 6);  // unsharded run
-  std::filesystem::remove(Path("s1.db"));
-  const std::string slurm = "SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 ";
-  const std::string cmd = "cd " + dir_.string() + " && " + slurm + WB_BENCH_PATH + " run " +
-                          Smoke() + " --db " + Path("s1.db") + " --format none 2>/dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // The Slurm array variables never select a shard: a task resubmitted alone sees MIN = its
+  // own id and COUNT = 1, so they cannot say which shard of how many it is.
+  setenv("SLURM_ARRAY_TASK_ID", "1", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "0", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "2", 1);
+  const Result in_array = Bench("run " + Smoke() + " --db " + Path("env.db") + " --format none");
+  ASSERT_EQ(
+      Bench("run " + Smoke() + " --shard 1/2 --db " + Path("s1.db") + " --format none").exit_code,
+      0);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  unsetenv("SLURM_ARRAY_TASK_MIN");
+  unsetenv("SLURM_ARRAY_TASK_COUNT");
+  ASSERT_EQ(in_array.exit_code, 0) << in_array.err;
+  EXPECT_EQ(Count(Path("env.db"), "SELECT COUNT(*) FROM cells"), 6);  // every cell
+  EXPECT_NE(in_array.err.find("note: in Slurm array task 1 without --shard: running every cell"),
+            std::string::npos)
+      << in_array.err;
   EXPECT_EQ(Count(Path("s0.db"), "SELECT COUNT(*) FROM cells"), 3);
   EXPECT_EQ(Count(Path("s1.db"), "SELECT COUNT(*) FROM cells"), 3);
   const Result merge = Bench("merge " + Path("merged.db") + " " + Path("s0.db") + " " +
