@@ -263,8 +263,7 @@ void AddRunCommand(CLI::App& app, CliState& state) {
   run->add_option("--jobs,-j", opt->jobs, "worker threads (default: number of cores)")
       ->check(CLI::Range(0, 1024));
   run->add_flag("--force", opt->force, "recompute cells that are already stored");
-  run->add_option("--shard", opt->shard,
-                  "run shard i/N, every N-th cell (default: every cell)");
+  run->add_option("--shard", opt->shard, "run shard i/N, every N-th cell (default: every cell)");
   run->add_option("--progress", opt->progress, "progress display")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   run->add_option("--format", opt->format, "final table format (default: report.format)")

@@ -71,8 +71,11 @@ cleanup() {
   fi
   stop_daemons "$tmp/slurmd.pid" "$tmp/slurmctld.pid"
   # slurmstepd of a job that did not end (only after a failure)
-  for p in $(pgrep -f "slurmstepd.*" 2> /dev/null); do
-    if grep -qs "$tmp" "/proc/$p/environ" "/proc/$p/cmdline" 2> /dev/null; then kill -9 "$p" 2> /dev/null; fi
+  local d
+  for d in /proc/[0-9]*; do
+    if grep -qs slurmstepd "$d/cmdline" && grep -qs "$tmp" "$d/environ"; then
+      kill -9 "${d#/proc/}" 2> /dev/null
+    fi
   done
   [ -n "$munged_pid_file" ] && stop_daemons "$munged_pid_file"
   if [ "$rc" -ne 0 ] && [ "$rc" -ne 77 ]; then
@@ -225,16 +228,26 @@ export TMPDIR="$tmp/node-tmp"
 "$bench" run tiny_beam.toml --set 'scenes[1].params.squeeze_N=7.0' --db "$tmp/stale.db" \
     --format none --progress none 2> /dev/null
 for ((i = 0; i < shards; i++)); do cp "$tmp/stale.db" "$TMPDIR/beam-$i.db"; done
+node_files() { (cd "$TMPDIR" && find . -type f -exec sha256sum {} + | sort); }
+stale_files="$(node_files)"
 log "unsharded run: $(sqlite3 "$tmp/unsharded.db" 'SELECT COUNT(*) FROM cells') cells"
 
-wait_for_jobs() {  # wait_for_jobs ID...: until squeue lists none of them (60 s at most)
+wait_for_jobs() {  # wait_for_jobs ID...: until squeue lists none of them (120 s at most)
   local ids
   ids="$(IFS=,; echo "$*")"
-  for _ in $(seq 300); do
-    if [ -z "$(squeue -h -j "$ids" -o %i 2> /dev/null)" ]; then take_snapshot; return 0; fi
+  local deadline=$((SECONDS + 120))
+  while [ "$SECONDS" -lt "$deadline" ]; do
+    local queued
+    queued="$(squeue -h -j "$ids" -o '%i %r' 2> /dev/null)"
+    if [ -z "$queued" ]; then take_snapshot; return 0; fi
+    if grep -q DependencyNeverSatisfied <<< "$queued"; then
+      echo "  waiting for a dependency that can no longer be satisfied: $queued"
+      take_snapshot
+      return 1
+    fi
     sleep 0.2
   done
-  echo "jobs $ids still queued after 60 s:"
+  echo "jobs $ids still queued after 120 s:"
   squeue -j "$ids"
   return 1
 }
@@ -281,8 +294,9 @@ shard_of() {  # the shards recorded in database $1
   sqlite3 "$1" "SELECT group_concat(s, ' ') FROM (SELECT DISTINCT shard_index || '/' || shard_count AS s FROM experiments)"
 }
 
-# --- submit.sh: the array and the merge job after it
-export BENCH="$bench"
+# --- submit.sh: the array and the merge job after it, with the default BENCH as in a checkout
+mkdir -p build/release
+ln -s "$bench" build/release/bench
 # --hold (passed to both sbatch calls) keeps the jobs queued until the dependency is checked.
 log "submit: $src/scripts/slurm/submit.sh tiny_beam.toml $shards --cpus-per-task=1 --hold"
 if ! out="$("$src/scripts/slurm/submit.sh" tiny_beam.toml "$shards" --cpus-per-task=1 --hold 2>&1)"; then
@@ -298,12 +312,14 @@ take_snapshot
 check "merge job $merge_id depends on afterok of the array $array_id" \
   grep -q "^afterok:${array_id}_\*" <<< "$(job_field "$merge_id" Dependency)"
 scontrol release "$array_id" "$merge_id"
-wait_for_jobs "$array_id" "$merge_id" || { echo "FAIL: jobs did not finish"; exit 1; }
-log "array and merge jobs done"
+wait_for_jobs "$array_id" || { echo "FAIL: the array did not finish"; exit 1; }
+log "array job done"
 
 # 6: the log directory exists when Slurm opens the logs, in a tree that had no results/
 check "every task of array $array_id COMPLETED with exit code 0:0" \
   all_tasks_completed "$array_id" $(seq 0 $((shards - 1)))
+wait_for_jobs "$merge_id" || { echo "FAIL: the merge job did not run"; exit 1; }
+log "merge job done"
 logs_ok() {
   local t
   for ((t = 0; t < shards; t++)); do
@@ -347,8 +363,8 @@ shards_ok() {
   done
 }
 check "shard-i-of-$shards.db records shard i/$shards" shards_ok
-leftovers="$(find "$TMPDIR" -name 'wrenchbench-*')"
-check "no local database is left in TMPDIR (found: ${leftovers:-none})" test -z "$leftovers"
+check "TMPDIR holds only the files there before, unchanged (no local database left)" \
+  test "$(node_files)" = "$stale_files"
 
 # --- resubmission as documented: task 3 failed (its database is gone), task 2 is rerun
 shard3="results/shards/tiny_beam/shard-3-of-$shards.db"
@@ -367,9 +383,8 @@ check "resubmitted task 3 computed the cells of shard 3/$shards, no more" \
   test "$(sqlite3 "$shard3" 'SELECT cell_key FROM cells ORDER BY 1')" = "$(cat "$tmp/shard3.keys")"
 check "resubmitted task 2 resumed from its shard file and computed nothing" \
   grep -q "computed 0 cells, [1-9][0-9]* already stored" "results/wrenchbench-${resubmit_id}_2.log"
-leftovers="$(find "$TMPDIR" -name 'wrenchbench-*')"
-check "no local database is left in TMPDIR after the resubmission (found: ${leftovers:-none})" \
-  test -z "$leftovers"
+check "TMPDIR holds only the files there before, unchanged, after the resubmission" \
+  test "$(node_files)" = "$stale_files"
 remerge_id="$(EXPERIMENT=tiny_beam.toml SHARDS=$shards sbatch --parsable \
   "$src/scripts/slurm/merge.sbatch")"
 remerge_id="${remerge_id%%;*}"
