@@ -30,7 +30,7 @@
 #SBATCH --output=results/%x-%A_%a.log
 set -euo pipefail
 
-: "${EXPERIMENT:?set EXPERIMENT, e.g. EXPERIMENT=experiments/beam.toml SHARDS=8 sbatch --array=0-7 ...}"
+: "${EXPERIMENT:?set EXPERIMENT, e.g. EXPERIMENT=experiments/beam.toml SHARDS=8 sbatch ...}"
 : "${SHARDS:?set SHARDS to the number of shards N (the array runs 0..N-1)}"
 : "${SLURM_ARRAY_TASK_ID:?not a job array task: submit with sbatch --array=0-$((SHARDS - 1))}"
 BENCH="${BENCH:-build/release/bench}"

@@ -32,8 +32,10 @@ name="$(basename "$experiment" .toml)"
 array_id="$(sbatch --parsable --array="0-$((shards - 1))" --job-name="wrenchbench-$name" \
     --export=ALL "$@" "$here/array.sbatch")"
 array_id="${array_id%%;*}"  # --parsable prints "id" or "id;cluster"
-merge_id="$(sbatch --parsable --dependency="afterok:$array_id" --job-name="wrenchbench-$name-merge" \
-    --export=ALL "$@" "$here/merge.sbatch")"
+echo "array job $array_id: shards 0-$((shards - 1)) of $shards," \
+     "logs results/wrenchbench-$name-${array_id}_*.log"
+merge_id="$(sbatch --parsable --dependency="afterok:$array_id" \
+    --job-name="wrenchbench-$name-merge" --export=ALL "$@" "$here/merge.sbatch")"
 merge_id="${merge_id%%;*}"
-echo "array job $array_id (shards 0-$((shards - 1)) of $shards), merge job $merge_id after it"
-echo "logs: results/wrenchbench-$name-${array_id}_*.log, results/wrenchbench-$name-merge-$merge_id.log"
+echo "merge job $merge_id: after every task succeeded," \
+     "log results/wrenchbench-$name-merge-$merge_id.log"

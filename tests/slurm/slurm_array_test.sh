@@ -19,6 +19,7 @@ bench="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 src="$(cd "$2" && pwd)"
 shards=4
 
+PATH="$PATH:/usr/sbin:/sbin"  # the daemons, outside a user's PATH on Debian
 missing=()
 for tool in slurmctld slurmd sbatch squeue scontrol sinfo munged munge unmunge sqlite3; do
   command -v "$tool" > /dev/null 2>&1 || missing+=("$tool")
@@ -92,7 +93,7 @@ trap cleanup EXIT
 trap 'exit 1' INT TERM
 
 # --- munge: the system daemon when it answers, otherwise our own with the system's key
-mkdir -p "$tmp/munge" "$tmp/munge-key" "$tmp/log" "$tmp/state" "$tmp/spool" "$tmp/node-tmp" "$tmp/work"
+mkdir -p "$tmp"/{munge,munge-key,log,state,spool,node-tmp,work}
 chmod 755 "$tmp/munge"
 chmod 700 "$tmp/munge-key"
 auth_info=""
@@ -181,7 +182,10 @@ for _ in $(seq 100); do
   [ "$state" = "idle" ] && break
   sleep 0.2
 done
-if [ "$state" != "idle" ]; then echo "FAIL: node wbnode is '$state', not idle, after 20 s"; exit 1; fi
+if [ "$state" != "idle" ]; then
+  echo "FAIL: node wbnode is '$state', not idle, after 20 s"
+  exit 1
+fi
 log "slurm: slurmctld :${ports[0]}, slurmd :${ports[1]}, node wbnode ($cpus CPUs, $memory MB) idle"
 
 # --- the experiment (15 cells, well under a second), its unsharded run
@@ -217,7 +221,8 @@ opposing_torque_Nm = 0.5
 [series]
 every = 1
 EOF
-if ! "$bench" run tiny_beam.toml --db "$tmp/unsharded.db" --format none --progress none 2> "$tmp/unsharded.log"; then
+if ! "$bench" run tiny_beam.toml --db "$tmp/unsharded.db" --format none --progress none \
+    2> "$tmp/unsharded.log"; then
   cat "$tmp/unsharded.log"
   echo "FAIL: the unsharded run failed"
   exit 1
@@ -291,7 +296,8 @@ same_aggregates() {  # the aggregates of $1 and $2 by cell key, bit for bit, tim
   [ "$diff" = 0 ] && [ "${rows% *}" = "${rows#* }" ] && [ "${rows% *}" -gt 0 ]
 }
 shard_of() {  # the shards recorded in database $1
-  sqlite3 "$1" "SELECT group_concat(s, ' ') FROM (SELECT DISTINCT shard_index || '/' || shard_count AS s FROM experiments)"
+  sqlite3 "$1" "SELECT group_concat(s, ' ') FROM
+                  (SELECT DISTINCT shard_index || '/' || shard_count AS s FROM experiments)"
 }
 
 # --- submit.sh: the array and the merge job after it, with the default BENCH as in a checkout
@@ -299,15 +305,19 @@ mkdir -p build/release
 ln -s "$bench" build/release/bench
 # --hold (passed to both sbatch calls) keeps the jobs queued until the dependency is checked.
 log "submit: $src/scripts/slurm/submit.sh tiny_beam.toml $shards --cpus-per-task=1 --hold"
-if ! out="$("$src/scripts/slurm/submit.sh" tiny_beam.toml "$shards" --cpus-per-task=1 --hold 2>&1)"; then
+if ! out="$("$src/scripts/slurm/submit.sh" tiny_beam.toml "$shards" --cpus-per-task=1 --hold \
+    2>&1)"; then
   echo "$out"
   echo "FAIL: submit.sh failed"
   exit 1
 fi
 echo "$out" | sed 's/^/  /'
-array_id="$(sed -n 's/^array job \([0-9]*\) .*/\1/p' <<< "$out")"
-merge_id="$(sed -n 's/.*, merge job \([0-9]*\) after it$/\1/p' <<< "$out")"
-if [ -z "$array_id" ] || [ -z "$merge_id" ]; then echo "FAIL: no job ids in submit.sh's output"; exit 1; fi
+array_id="$(sed -n 's/^array job \([0-9]*\): .*/\1/p' <<< "$out")"
+merge_id="$(sed -n 's/^merge job \([0-9]*\): .*/\1/p' <<< "$out")"
+if [ -z "$array_id" ] || [ -z "$merge_id" ]; then
+  echo "FAIL: no job ids in submit.sh's output"
+  exit 1
+fi
 take_snapshot
 check "merge job $merge_id depends on afterok of the array $array_id" \
   grep -q "^afterok:${array_id}_\*" <<< "$(job_field "$merge_id" Dependency)"
