@@ -33,6 +33,7 @@ add_subdirectory(framework)
 add_subdirectory(methods)
 add_subdirectory(scenes)
 add_subdirectory(framework/app)
+include(cmake/Install.cmake)
 
 if(WB_BUILD_TESTS)
   enable_testing()

@@ -4,7 +4,9 @@ add_library(wb_core STATIC
   core/error.cpp
   core/grasp.cpp
   core/measures.cpp)
-target_link_libraries(wb_core PUBLIC Eigen3::Eigen wb_options)
+# wb_options (warnings, the source root as include directory) applies inside this build only;
+# the installed targets carry their own include directory (cmake/Install.cmake).
+target_link_libraries(wb_core PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:wb_options>)
 
 # Plug-in interfaces: methods, parameters, catalogues.
 add_library(wb_framework STATIC
