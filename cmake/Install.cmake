@@ -46,6 +46,7 @@ endforeach()
 # What the build tree gets from wb_options (the source root as include directory, compile
 # definitions that change header code) the installed targets state themselves; the warning
 # flags and -Werror stay in this build.
+target_compile_features(wb_core PUBLIC cxx_std_20)
 target_compile_definitions(wb_core INTERFACE $<INSTALL_INTERFACE:EIGEN_RUNTIME_NO_MALLOC>)
 set(WB_PC_CFLAGS "-DEIGEN_RUNTIME_NO_MALLOC")
 if(NOT WB_LANES_MULTIVERSION)
