@@ -28,7 +28,8 @@ extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(con
 namespace {
 void MallocHook(const volatile void*, std::size_t) { Count(); }
 void FreeHook(const volatile void*) {}
-[[maybe_unused]] const int g_hooks = __sanitizer_install_malloc_and_free_hooks(MallocHook, FreeHook);
+[[maybe_unused]] const int g_hooks =
+    __sanitizer_install_malloc_and_free_hooks(MallocHook, FreeHook);
 }  // namespace
 
 #else  // glibc: count, then forward to glibc's own entry points; free stays glibc's.
@@ -39,26 +40,32 @@ void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 
+/// Counting malloc.
 void* malloc(std::size_t size) noexcept {
   Count();
   return __libc_malloc(size);
 }
+/// Counting calloc.
 void* calloc(std::size_t count, std::size_t size) noexcept {
   Count();
   return __libc_calloc(count, size);
 }
+/// Counting realloc (a reallocation may move the block: it counts as an acquisition).
 void* realloc(void* p, std::size_t size) noexcept {
   Count();
   return __libc_realloc(p, size);
 }
+/// Counting memalign.
 void* memalign(std::size_t alignment, std::size_t size) noexcept {
   Count();
   return __libc_memalign(alignment, size);
 }
+/// Counting aligned_alloc.
 void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
   Count();
   return __libc_memalign(alignment, size);
 }
+/// Counting posix_memalign.
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
   if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return 22;  // EINVAL
   Count();

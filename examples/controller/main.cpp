@@ -46,15 +46,17 @@ struct Command {
   double ax, az, squeeze, twist_1, twist_2;
 };
 
+/// The simulated command at time t [s]: smooth sinusoids, the squeeze and twists kept positive.
 Command CommandAt(double t) {
   const double two_pi = 2.0 * std::numbers::pi;
-  return Command{3.0 * std::sin(two_pi * 0.3 * t),           // sway [N]
-                 24.5 + 5.0 * std::sin(two_pi * 0.7 * t),    // lift, per arm [N]
-                 20.0 + 8.0 * std::sin(two_pi * 0.5 * t),    // squeeze s [N]
-                 0.8 + 0.5 * std::sin(two_pi * 0.4 * t),     // twist τ_1 about y [N m]
-                 0.5 + 0.3 * std::sin(two_pi * 0.9 * t)};    // twist τ_2 about y [N m]
+  return Command{3.0 * std::sin(two_pi * 0.3 * t),         // sway [N]
+                 24.5 + 5.0 * std::sin(two_pi * 0.7 * t),  // lift, per arm [N]
+                 20.0 + 8.0 * std::sin(two_pi * 0.5 * t),  // squeeze s [N]
+                 0.8 + 0.5 * std::sin(two_pi * 0.4 * t),   // twist τ_1 about y [N m]
+                 0.5 + 0.3 * std::sin(two_pi * 0.9 * t)};  // twist τ_2 about y [N m]
 }
 
+/// The q-quantile (0 ≤ q ≤ 1, nearest rank below) of `values`.
 double Percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
@@ -62,6 +64,7 @@ double Percentile(std::vector<double> values, double q) {
   return values[k];
 }
 
+/// Advances the absolute time `t` by one control period.
 void AddPeriod(timespec* t) {
   t->tv_nsec += static_cast<long>(kPeriodS * 1e9);
   if (t->tv_nsec >= 1000000000L) {
@@ -70,6 +73,7 @@ void AddPeriod(timespec* t) {
   }
 }
 
+/// True when `a` is later than `b`.
 bool Later(const timespec& a, const timespec& b) {
   return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec > b.tv_nsec);
 }
@@ -166,8 +170,8 @@ int main(int argc, char** argv) {
   std::printf("controller: opt (warm start, fallback none), 2 arms, %ld samples at 1 kHz%s\n",
               samples, paced ? "" : " (unpaced)");
   std::printf("samples: %ld ok, %ld failed\n", ok, failed);
-  std::printf("F_I range: [%.6f, %.6f] N (commanded squeeze [%.6f, %.6f] N)\n", f_min, f_max,
-              s_min, s_max);
+  std::printf("F_I range: [%.6f, %.6f] N (commanded squeeze [%.6f, %.6f] N)\n", f_min, f_max, s_min,
+              s_max);
   std::printf("F_I error max: %.3g N = %.3g of the squeeze (|F_I - squeeze|; the known answer)\n",
               err, err / s_max);
   std::printf("T_I max: %.3g N m = %.3g of the twist (the known answer is 0)\n", t_i_max,

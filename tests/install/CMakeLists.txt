@@ -13,7 +13,7 @@ if(WB_SANITIZE)
 else()
   set(wb_example_flags "")
 endif()
-add_test(NAME install.controller_example
+add_test(NAME install.consumers
          COMMAND ${CMAKE_COMMAND}
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -25,4 +25,4 @@ add_test(NAME install.controller_example
                  "-DCXX_FLAGS_CONFIG=${CMAKE_CXX_FLAGS_${wb_build_type_upper}}"
                  -DPKG_CONFIG=${WB_PKG_CONFIG_FOR_TEST}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_example.cmake)
-set_tests_properties(install.controller_example PROPERTIES TIMEOUT 600 LABELS install)
+set_tests_properties(install.consumers PROPERTIES TIMEOUT 600 LABELS install)

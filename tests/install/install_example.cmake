@@ -52,24 +52,45 @@ foreach(h ${headers})
   endforeach()
 endforeach()
 
-# 3. find_package(WrenchBench) from the prefix: configure, build and run examples/controller.
+# 3. find_package(WrenchBench) from the prefix: configure, build and run examples/controller
+#    (COMPONENTS methods) and tests/install/scenes_consumer (every component, Bullet linked).
+function(configure_consumer source build)
+  set(args -S "${source}" -B "${build}" -G "${GENERATOR}" "-DCMAKE_PREFIX_PATH=${prefix}"
+      "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}"
+      "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+  if(BUILD_TYPE)
+    string(TOUPPER "${BUILD_TYPE}" config)
+    list(APPEND args "-DCMAKE_CXX_FLAGS_${config}=${CXX_FLAGS_CONFIG}")
+  endif()
+  if(CXX_LAUNCHER)
+    list(APPEND args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER}")
+  endif()
+  run("configuring ${source}" ${CMAKE_COMMAND} ${args})
+  file(STRINGS "${build}/CMakeCache.txt" found_dir REGEX "^WrenchBench_DIR:")
+  if(NOT found_dir MATCHES "=${prefix}/")
+    message(FATAL_ERROR "${source} found WrenchBench elsewhere: ${found_dir}")
+  endif()
+endfunction()
+
+set(scenes_source "${work}/scenes-consumer")
+file(MAKE_DIRECTORY "${scenes_source}")
+file(COPY_FILE "${CMAKE_CURRENT_LIST_DIR}/scenes_consumer/CMakeLists.txt.in"
+     "${scenes_source}/CMakeLists.txt")
+file(COPY_FILE "${CMAKE_CURRENT_LIST_DIR}/scenes_consumer/main.cpp" "${scenes_source}/main.cpp")
+set(scenes_build "${work}/scenes-consumer-build")
+configure_consumer("${scenes_source}" "${scenes_build}")
+run("building tests/install/scenes_consumer" ${CMAKE_COMMAND} --build "${scenes_build}")
+run("tests/install/scenes_consumer" "${scenes_build}/scenes_consumer")
+message("${run_output}")
+if(NOT run_output MATCHES "walker: ([1-9][0-9]*) samples, ([0-9]+) ok")
+  message(FATAL_ERROR "scenes_consumer printed:\n${run_output}")
+endif()
+if(NOT CMAKE_MATCH_1 EQUAL CMAKE_MATCH_2)
+  message(FATAL_ERROR "pinv failed on walker samples from the installed scenes")
+endif()
+
 set(example_build "${work}/controller-build")
-set(configure_args -S "${SOURCE_DIR}/examples/controller" -B "${example_build}" -G "${GENERATOR}"
-    "-DCMAKE_PREFIX_PATH=${prefix}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
-    "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}" "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
-    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
-if(BUILD_TYPE)
-  string(TOUPPER "${BUILD_TYPE}" config)
-  list(APPEND configure_args "-DCMAKE_CXX_FLAGS_${config}=${CXX_FLAGS_CONFIG}")
-endif()
-if(CXX_LAUNCHER)
-  list(APPEND configure_args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER}")
-endif()
-run("configuring examples/controller" ${CMAKE_COMMAND} ${configure_args})
-file(STRINGS "${example_build}/CMakeCache.txt" found_dir REGEX "^WrenchBench_DIR:")
-if(NOT found_dir MATCHES "=${prefix}/")
-  message(FATAL_ERROR "examples/controller found WrenchBench elsewhere: ${found_dir}")
-endif()
+configure_consumer("${SOURCE_DIR}/examples/controller" "${example_build}")
 run("building examples/controller" ${CMAKE_COMMAND} --build "${example_build}")
 
 # 1000 samples at 1 kHz: one second.
@@ -80,9 +101,9 @@ message("${printed}")
 # What the controller must print for this grasp (its header derives the answer: F_I = squeeze,
 # T_I = 0). F_I: at this optimum the force balls are active with zero multipliers (not strictly
 # complementary), so the ipm's distance to the optimum is O(√gap): √1e-8 (its acceptable gap
-# when progress stalls) = 1e-4 of the squeeze; measured 1.2e-5. T_I: the twists' balls are
+# when progress stalls) = 1e-4 of the squeeze; measured 7.6e-6 to 1.2e-5. T_I: the twists' balls are
 # active with nonzero multipliers, so the error is O(gap): 1e-6 leaves 100× over 1e-8 (measured
-# 2e-13); the pseudoinverse's equal split would give 0.15.
+# 3e-14 to 3e-13); the pseudoinverse's equal split gives 0.40.
 if(NOT printed MATCHES "samples: 1000 ok, 0 failed")
   message(FATAL_ERROR "expected 1000 ok samples")
 endif()
