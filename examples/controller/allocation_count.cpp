@@ -35,10 +35,13 @@ void FreeHook(const volatile void*) {}
 #else  // glibc: count, then forward to glibc's own entry points; free stays glibc's.
 
 extern "C" {
+// glibc's own allocator entry points, under their reserved names.
+// NOLINTBEGIN(bugprone-reserved-identifier)
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
+// NOLINTEND(bugprone-reserved-identifier)
 
 /// Counting malloc.
 void* malloc(std::size_t size) noexcept {

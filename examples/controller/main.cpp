@@ -78,22 +78,108 @@ bool Later(const timespec& a, const timespec& b) {
   return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec > b.tv_nsec);
 }
 
+/// Command-line options.
+struct Options {
+  long samples = 2000;  ///< loop iterations
+  bool paced = true;    ///< wait for each 1 ms tick
+};
+
+/// What the loop records, sized before it starts.
+struct Record {
+  std::vector<double> solve_us, f_i, squeeze;  ///< per sample: solve time [µs], F_I, s [N]
+  double t_i_max = 0.0;                        ///< largest T_I [N m]
+  long failed = 0, overruns = 0, iterations = 0;
+  int iterations_max = 0;
+  std::size_t preparation_allocations = 0, loop_allocations = 0;
+};
+
+/// The control loop: writes each sample's wrenches into `problem` in place, decomposes, and
+/// records. Allocates nothing (the vectors in `record` are sized by the caller).
+void RunLoop(wb::Method& method, wb::Problem& problem, wb::Decomposition& result, bool paced,
+             Record* record) {
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  for (std::size_t k = 0; k < record->squeeze.size(); ++k) {
+    const Command c = CommandAt(static_cast<double>(k) * kPeriodS);
+    problem.h.col(0) << c.ax, c.squeeze, c.az, 0.0, c.twist_1, 0.0;
+    problem.h.col(1) << c.ax, -c.squeeze, c.az, 0.0, c.twist_2, 0.0;
+
+    const auto start = std::chrono::steady_clock::now();
+    const wb::Status status = method.Decompose(problem, &result);
+    const auto stop = std::chrono::steady_clock::now();
+
+    record->solve_us[k] = std::chrono::duration<double, std::micro>(stop - start).count();
+    record->squeeze[k] = c.squeeze;
+    if (status == wb::Status::kOk) {
+      const wb::Disagreement d = wb::ComputeDisagreement(problem.r, result.h_I);  // eq. 28
+      record->f_i[k] = d.F_I;
+      record->t_i_max = std::max(record->t_i_max, d.T_I);
+      record->iterations += result.iterations;
+      record->iterations_max = std::max(record->iterations_max, result.iterations);
+    } else {
+      record->f_i[k] = std::nan("");
+      ++record->failed;
+    }
+
+    if (paced) {
+      AddPeriod(&next);
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      if (Later(now, next)) ++record->overruns;  // this tick's work ran past its deadline
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    }
+  }
+}
+
+/// Prints the summary of a finished loop.
+void PrintSummary(const Options& options, const Record& record) {
+  double f_min = INFINITY, f_max = -INFINITY, s_min = INFINITY, s_max = -INFINITY, err = 0.0;
+  for (std::size_t k = 0; k < record.squeeze.size(); ++k) {
+    s_min = std::min(s_min, record.squeeze[k]);
+    s_max = std::max(s_max, record.squeeze[k]);
+    if (std::isnan(record.f_i[k])) continue;
+    f_min = std::min(f_min, record.f_i[k]);
+    f_max = std::max(f_max, record.f_i[k]);
+    err = std::max(err, std::abs(record.f_i[k] - record.squeeze[k]));
+  }
+  const long ok = options.samples - record.failed;
+  std::printf("controller: opt (warm start, fallback none), 2 arms, %ld samples at 1 kHz%s\n",
+              options.samples, options.paced ? "" : " (unpaced)");
+  std::printf("samples: %ld ok, %ld failed\n", ok, record.failed);
+  std::printf("F_I range: [%.6f, %.6f] N (commanded squeeze [%.6f, %.6f] N)\n", f_min, f_max, s_min,
+              s_max);
+  std::printf("F_I error max: %.3g N = %.3g of the squeeze (|F_I - squeeze|; the known answer)\n",
+              err, err / s_max);
+  std::printf("T_I max: %.3g N m = %.3g of the twist (the known answer is 0)\n", record.t_i_max,
+              record.t_i_max / kTwistMaxNm);
+  std::printf("iterations: mean %.2f, max %d\n",
+              ok > 0 ? static_cast<double>(record.iterations) / static_cast<double>(ok) : 0.0,
+              record.iterations_max);
+  std::printf("solve time per sample: median %.2f us, p99 %.2f us, max %.2f us\n",
+              Percentile(record.solve_us, 0.5), Percentile(record.solve_us, 0.99),
+              *std::max_element(record.solve_us.begin(), record.solve_us.end()));
+  std::printf("heap allocations: %zu while preparing, %zu in the loop\n",
+              record.preparation_allocations, record.loop_allocations);
+  if (options.paced) {
+    std::printf("deadline overruns: %ld of %ld ticks\n", record.overruns, options.samples);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  long samples = 2000;
-  bool paced = true;
+  Options options;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--samples") == 0 && i + 1 < argc) {
-      samples = std::strtol(argv[++i], nullptr, 10);
+      options.samples = std::strtol(argv[++i], nullptr, 10);
     } else if (std::strcmp(argv[i], "--unpaced") == 0) {
-      paced = false;
+      options.paced = false;
     } else {
       std::fprintf(stderr, "usage: controller [--samples N] [--unpaced]\n");
       return 2;
     }
   }
-  if (samples < 1) {
+  if (options.samples < 1) {
     std::fprintf(stderr, "controller: --samples must be at least 1\n");
     return 2;
   }
@@ -113,77 +199,18 @@ int main(int argc, char** argv) {
   problem.r.col(1) = wb::Vector3d(0.0, kHalfDistanceM, 0.0);
   wb::Decomposition result;
   result.Resize(2);
-  const auto n = static_cast<std::size_t>(samples);
-  std::vector<double> solve_us(n), f_i(n), squeeze(n);
-  double t_i_max = 0.0;
-  long failed = 0, overruns = 0, iterations = 0;
-  int iterations_max = 0;
-  timespec next{};
-  clock_gettime(CLOCK_MONOTONIC, &next);
+  Record record;
+  const auto n = static_cast<std::size_t>(options.samples);
+  record.solve_us.resize(n);
+  record.f_i.resize(n);
+  record.squeeze.resize(n);
 
   // --- The loop: no allocation, no output. --------------------------------------------------
   const std::size_t allocations_before = HeapAllocations();
-  const std::size_t preparation_allocations = allocations_before - allocations_at_start;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Command c = CommandAt(static_cast<double>(k) * kPeriodS);
-    problem.h.col(0) << c.ax, c.squeeze, c.az, 0.0, c.twist_1, 0.0;
-    problem.h.col(1) << c.ax, -c.squeeze, c.az, 0.0, c.twist_2, 0.0;
+  record.preparation_allocations = allocations_before - allocations_at_start;
+  RunLoop(*opt, problem, result, options.paced, &record);
+  record.loop_allocations = HeapAllocations() - allocations_before;
 
-    const auto start = std::chrono::steady_clock::now();
-    const wb::Status status = opt->Decompose(problem, &result);
-    const auto stop = std::chrono::steady_clock::now();
-
-    solve_us[k] = std::chrono::duration<double, std::micro>(stop - start).count();
-    squeeze[k] = c.squeeze;
-    if (status == wb::Status::kOk) {
-      const wb::Disagreement d = wb::ComputeDisagreement(problem.r, result.h_I);  // eq. 28
-      f_i[k] = d.F_I;
-      t_i_max = std::max(t_i_max, d.T_I);
-      iterations += result.iterations;
-      iterations_max = std::max(iterations_max, result.iterations);
-    } else {
-      f_i[k] = std::nan("");
-      ++failed;
-    }
-
-    if (paced) {
-      AddPeriod(&next);
-      timespec now{};
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      if (Later(now, next)) ++overruns;  // this tick's work ran past its deadline
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-    }
-  }
-  const std::size_t loop_allocations = HeapAllocations() - allocations_before;
-
-  // --- Summary. ------------------------------------------------------------------------------
-  double f_min = INFINITY, f_max = -INFINITY, s_min = INFINITY, s_max = -INFINITY, err = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    s_min = std::min(s_min, squeeze[k]);
-    s_max = std::max(s_max, squeeze[k]);
-    if (std::isnan(f_i[k])) continue;
-    f_min = std::min(f_min, f_i[k]);
-    f_max = std::max(f_max, f_i[k]);
-    err = std::max(err, std::abs(f_i[k] - squeeze[k]));
-  }
-  const long ok = samples - failed;
-  std::printf("controller: opt (warm start, fallback none), 2 arms, %ld samples at 1 kHz%s\n",
-              samples, paced ? "" : " (unpaced)");
-  std::printf("samples: %ld ok, %ld failed\n", ok, failed);
-  std::printf("F_I range: [%.6f, %.6f] N (commanded squeeze [%.6f, %.6f] N)\n", f_min, f_max, s_min,
-              s_max);
-  std::printf("F_I error max: %.3g N = %.3g of the squeeze (|F_I - squeeze|; the known answer)\n",
-              err, err / s_max);
-  std::printf("T_I max: %.3g N m = %.3g of the twist (the known answer is 0)\n", t_i_max,
-              t_i_max / kTwistMaxNm);
-  std::printf("iterations: mean %.2f, max %d\n",
-              ok > 0 ? static_cast<double>(iterations) / static_cast<double>(ok) : 0.0,
-              iterations_max);
-  std::printf("solve time per sample: median %.2f us, p99 %.2f us, max %.2f us\n",
-              Percentile(solve_us, 0.5), Percentile(solve_us, 0.99),
-              *std::max_element(solve_us.begin(), solve_us.end()));
-  std::printf("heap allocations: %zu while preparing, %zu in the loop\n", preparation_allocations,
-              loop_allocations);
-  if (paced) std::printf("deadline overruns: %ld of %ld ticks\n", overruns, samples);
-  return failed == 0 ? 0 : 1;
+  PrintSummary(options, record);
+  return record.failed == 0 ? 0 : 1;
 }
