@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(WrenchBench VERSION 0.1.0 LANGUAGES CXX)
+# Static libraries are linked into shared objects too (the Python module, the installed package).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -12,6 +14,7 @@ endif()
 option(WB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WB_WERROR "Treat warnings as errors" OFF)
 option(WB_BUILD_TESTS "Build the test suite and benchmarks" ON)
+option(WB_BUILD_PYTHON "Build the Python module wrenchbench (pybind11, numpy)" ON)
 option(WB_LANES_MULTIVERSION
        "Build the ipm's packed kernels for x86-64-v3 too, selected at load time by CPU features" ON)
 if(NOT WB_LANES_MULTIVERSION)
@@ -33,6 +36,9 @@ add_subdirectory(framework)
 add_subdirectory(methods)
 add_subdirectory(scenes)
 add_subdirectory(framework/app)
+if(WB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(WB_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev libbullet-dev coinor-libipopt-dev
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest  # the Python module and its tests
   chromium  # html_report_test opens the HTML report in headless Chromium
 )
 
