@@ -21,11 +21,15 @@ add_test(NAME python_module
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 if(WB_SANITIZE)
   # The interpreter is not built with ASan, so the runtime must be loaded before anything else
-  # (LD_PRELOAD) for the instrumented module to load. Leak checking is off for this test only:
-  # CPython deliberately keeps its objects at exit, which LeakSanitizer would report.
+  # (LD_PRELOAD) for the instrumented module to load, and libstdc++ with it: ASan resolves its
+  # __cxa_throw interceptor at start-up, before the module would bring libstdc++ in (else the
+  # first C++ exception aborts with "real___cxa_throw != 0"). Leak checking is off for this test
+  # only: CPython deliberately keeps its objects at exit, which LeakSanitizer would report.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE wb_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND wb_python_env "LD_PRELOAD=${wb_libasan}"
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE wb_libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND wb_python_env "LD_PRELOAD=${wb_libasan}:${wb_libstdcxx}"
        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 endif()
 set_tests_properties(python_module PROPERTIES ENVIRONMENT "${wb_python_env}"
