@@ -66,9 +66,8 @@ ParamValues ToParamValues(const py::dict& kwargs) {
       try {
         v.value = py::cast<std::vector<double>>(item);
       } catch (const py::cast_error&) {
-        throw InputError("expected a list of real numbers, got " +
-                             py::cast<std::string>(py::repr(item)),
-                         name);
+        throw InputError(
+            "expected a list of real numbers, got " + py::cast<std::string>(py::repr(item)), name);
       }
     } else if (py::hasattr(item, "__float__")) {  // numpy scalars
       if (py::hasattr(item, "dtype") &&
@@ -193,8 +192,8 @@ py::list Methods() {
     caps["permutation_invariant"] = c.permutation_invariant;
     caps["time_series"] = c.time_series;
     caps["min_effectors"] = c.min_effectors;
-    caps["max_effectors"] = c.max_effectors == INT_MAX ? py::object(py::none())
-                                                       : py::object(py::int_(c.max_effectors));
+    caps["max_effectors"] =
+        c.max_effectors == INT_MAX ? py::object(py::none()) : py::object(py::int_(c.max_effectors));
     d["capabilities"] = caps;
     d["params"] = e.available ? DescribeEntry(e, [&e] { return e.create({}, {}); })
                               : DescribeEntry(e, []() -> std::unique_ptr<Method> {
@@ -229,10 +228,10 @@ py::list Scenes() {
 
 /// A read-only numpy view of `rows` × `cols` doubles at `data` (C order), kept alive by `owner`.
 py::array View(const double* data, py::ssize_t rows, py::ssize_t cols, const py::object& owner) {
-  py::array a(py::dtype::of<double>(), {rows, cols},
-              {static_cast<py::ssize_t>(cols * sizeof(double)),
-               static_cast<py::ssize_t>(sizeof(double))},
-              data, owner);
+  py::array a(
+      py::dtype::of<double>(), {rows, cols},
+      {static_cast<py::ssize_t>(cols * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+      data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
@@ -264,7 +263,8 @@ std::vector<py::ssize_t> CheckShape(const RealArray& a, const char* what,
   for (py::ssize_t t : trailing) expect += (t < 0 ? std::string("n") : std::to_string(t)) + " x ";
   if (!expect.empty()) expect.resize(expect.size() - 3);
   if (ok) {
-    const auto lead = static_cast<py::ssize_t>(a.ndim()) - static_cast<py::ssize_t>(trailing.size());
+    const auto lead =
+        static_cast<py::ssize_t>(a.ndim()) - static_cast<py::ssize_t>(trailing.size());
     py::ssize_t k = lead;
     for (py::ssize_t t : trailing) {
       if (t >= 0 && a.shape(k) != t) ok = false;
@@ -276,8 +276,7 @@ std::vector<py::ssize_t> CheckShape(const RealArray& a, const char* what,
   for (py::ssize_t k = 0; k < a.ndim(); ++k) got += std::to_string(a.shape(k)) + " x ";
   if (!got.empty()) got.resize(got.size() - 3);
   throw InputError("expected an array of shape (" + expect + ")" +
-                       (ndims.size() > 1 ? " or one such per sample" : "") + ", got (" + got +
-                       ")",
+                       (ndims.size() > 1 ? " or one such per sample" : "") + ", got (" + got + ")",
                    what);
 }
 
@@ -302,7 +301,8 @@ Extras ReadExtras(const py::object& mass, const py::object& rotational_inertia,
     e.rotational_inertia = real_array(rotational_inertia, "rotational_inertia");
   if (!commanded_acceleration.is_none())
     e.commanded_acceleration = real_array(commanded_acceleration, "commanded_acceleration");
-  if (!linear_velocity.is_none()) e.linear_velocity = real_array(linear_velocity, "linear_velocity");
+  if (!linear_velocity.is_none())
+    e.linear_velocity = real_array(linear_velocity, "linear_velocity");
   if (!angular_velocity.is_none())
     e.angular_velocity = real_array(angular_velocity, "angular_velocity");
   return e;
@@ -335,11 +335,13 @@ struct SeriesInputs {
     p->h = Eigen::Map<const Wrenches>(h + t * h_stride, 6, ne);
     if (mass != nullptr) p->mass = Eigen::Map<const Eigen::VectorXd>(mass + t * mass_stride, ne);
     if (inertia != nullptr) {
-      // numpy (n, 3, 3) row-major: J_i(a, b) at 9 i + 3 a + b; Eigen 3 x 3n: J_i(a, b) at (a, 3i + b).
+      // numpy (n, 3, 3) row-major: J_i(a, b) at 9 i + 3 a + b; Eigen 3 x 3n: J_i(a, b) at (a, 3i +
+      // b).
       const double* j = inertia + t * inertia_stride;
       for (Eigen::Index i = 0; i < ne; ++i)
         for (Eigen::Index a = 0; a < 3; ++a)
-          for (Eigen::Index b = 0; b < 3; ++b) p->rotational_inertia(a, 3 * i + b) = j[9 * i + 3 * a + b];
+          for (Eigen::Index b = 0; b < 3; ++b)
+            p->rotational_inertia(a, 3 * i + b) = j[9 * i + 3 * a + b];
     }
     if (acceleration != nullptr)
       p->commanded_acceleration =
@@ -377,13 +379,12 @@ SeriesInputs ReadInputs(const RealArray& r, const RealArray& h, const Extras& e,
   auto bind = [&](const RealArray& a, const char* what, std::initializer_list<py::ssize_t> tail,
                   py::ssize_t per_sample, const double** data, py::ssize_t* stride) {
     const int base = static_cast<int>(tail.size());
-    const auto s = series ? CheckShape(a, what, tail, {base, base + 1})
-                          : CheckShape(a, what, tail, {base});
+    const auto s =
+        series ? CheckShape(a, what, tail, {base, base + 1}) : CheckShape(a, what, tail, {base});
     const bool has_lead = static_cast<int>(s.size()) == base + 1;
     if (has_lead && s[0] != in.samples) {
-      throw InputError("has " + std::to_string(s[0]) + " samples, h has " +
-                           std::to_string(in.samples),
-                       what);
+      throw InputError(
+          "has " + std::to_string(s[0]) + " samples, h has " + std::to_string(in.samples), what);
     }
     py::ssize_t size = 1;
     for (std::size_t k = has_lead ? 1 : 0; k < s.size(); ++k) size *= s[k];
@@ -399,8 +400,8 @@ SeriesInputs ReadInputs(const RealArray& r, const RealArray& h, const Extras& e,
     bind(*e.rotational_inertia, "rotational_inertia", {-1, 3, 3}, 9 * in.n, &in.inertia,
          &in.inertia_stride);
   if (e.commanded_acceleration)
-    bind(*e.commanded_acceleration, "commanded_acceleration", {-1, 6}, 6 * in.n,
-         &in.acceleration, &in.acceleration_stride);
+    bind(*e.commanded_acceleration, "commanded_acceleration", {-1, 6}, 6 * in.n, &in.acceleration,
+         &in.acceleration_stride);
   if (e.linear_velocity)
     bind(*e.linear_velocity, "linear_velocity", {3}, 3, &in.linear_velocity,
          &in.linear_velocity_stride);
@@ -476,8 +477,7 @@ class PyMethod {
       const auto start = std::chrono::steady_clock::now();
       method_->Decompose(problem_, &result->d);
       const auto stop = std::chrono::steady_clock::now();
-      result->solve_ns =
-          std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
+      result->solve_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
       if (result->d.status == Status::kOk) {
         ComputeMeasures(problem_, result->d, settings, &result->measures->m);
         result->measures->valid = true;
@@ -487,8 +487,8 @@ class PyMethod {
   }
 
   /// Decomposes a series sample by sample (warm-started when enabled) into per-sample arrays.
-  py::dict DecomposeSeries(const RealArray& r, const RealArray& h, const Extras& extras,
-                           int cost_s, double cost_w) {
+  py::dict DecomposeSeries(const RealArray& r, const RealArray& h, const Extras& extras, int cost_s,
+                           double cost_w) {
     const MeasureSettings settings = Settings(cost_s, cost_w);
     const SeriesInputs in = ReadInputs(r, h, extras, true);
     const auto count = static_cast<std::size_t>(in.samples);
@@ -625,7 +625,8 @@ py::dict RunScene(const std::string& id, std::uint64_t seed, const py::dict& par
         append(&mass, p.mass.data(), n);
         for (Eigen::Index i = 0; i < n; ++i)  // back to numpy's (n, 3, 3) row-major order
           for (Eigen::Index a = 0; a < 3; ++a)
-            for (Eigen::Index b = 0; b < 3; ++b) inertia.push_back(p.rotational_inertia(a, 3 * i + b));
+            for (Eigen::Index b = 0; b < 3; ++b)
+              inertia.push_back(p.rotational_inertia(a, 3 * i + b));
       }
       if (has_acceleration) append(&acceleration, p.commanded_acceleration.data(), 6 * n);
       if (has_twist) {
@@ -733,11 +734,14 @@ void Define(py::module_& m) {
   m.def("scenes", &Scenes, "Every scene of the catalogue with its parameters and reference.");
 
   py::class_<PyMeasures, std::shared_ptr<PyMeasures>>(
-      m, "Measures", "Per-sample measures of Donner2018 Sec. IV (NaN when the decomposition failed)")
-      .def_property_readonly("F_I", [](const PyMeasures& s) { return Measured(s, s.m.F_I); },
-                             "F_I = 1/2 sum ||f_I,i|| [N] (Donner2018 eq. 28)")
-      .def_property_readonly("T_I", [](const PyMeasures& s) { return Measured(s, s.m.T_I); },
-                             "T_I = 1/2 sum ||t_o,I,i|| [N m] (Donner2018 eq. 28)")
+      m, "Measures",
+      "Per-sample measures of Donner2018 Sec. IV (NaN when the decomposition failed)")
+      .def_property_readonly(
+          "F_I", [](const PyMeasures& s) { return Measured(s, s.m.F_I); },
+          "F_I = 1/2 sum ||f_I,i|| [N] (Donner2018 eq. 28)")
+      .def_property_readonly(
+          "T_I", [](const PyMeasures& s) { return Measured(s, s.m.T_I); },
+          "T_I = 1/2 sum ||t_o,I,i|| [N m] (Donner2018 eq. 28)")
       .def_property_readonly(
           "F_I_nullspace", [](const PyMeasures& s) { return Measured(s, s.m.F_I_nullspace); },
           "eq. 28 of h - h_M (= F_I unless the method reports its own) [N]")
@@ -750,8 +754,9 @@ void Define(py::module_& m) {
       .def_property_readonly(
           "cost_applied", [](const PyMeasures& s) { return Measured(s, s.m.cost_applied); },
           "J(h) (Donner2018 eq. 17)")
-      .def_property_readonly("gamma", [](const PyMeasures& s) { return Measured(s, s.m.gamma); },
-                             "gamma = 1 - J(h_M)/J(h) (Donner2018 eq. 29)")
+      .def_property_readonly(
+          "gamma", [](const PyMeasures& s) { return Measured(s, s.m.gamma); },
+          "gamma = 1 - J(h_M)/J(h) (Donner2018 eq. 29)")
       .def_property_readonly(
           "plausibility_violation",
           [](const PyMeasures& s) { return Measured(s, s.m.plausibility_violation); },
@@ -796,15 +801,16 @@ void Define(py::module_& m) {
           },
           "rotational energy shares (Donner2018 eq. 27), a view");
 
-  py::class_<PyResult, std::shared_ptr<PyResult>>(m, "Result",
-                                                  "One decomposition h = h_M + h_I (Donner2018 eq. 5)")
+  py::class_<PyResult, std::shared_ptr<PyResult>>(
+      m, "Result", "One decomposition h = h_M + h_I (Donner2018 eq. 5)")
       .def_readonly("method", &PyResult::method, "method id")
       .def_property_readonly(
           "status", [](const PyResult& r) { return std::string(StatusName(r.d.status)); },
           "'ok', 'not_applicable' or 'failed'")
       .def_property_readonly("ok", [](const PyResult& r) { return r.d.status == Status::kOk; })
-      .def_property_readonly("message", [](const PyResult& r) { return r.d.message; },
-                             "why, when the status is not ok (or a note)")
+      .def_property_readonly(
+          "message", [](const PyResult& r) { return r.d.message; },
+          "why, when the status is not ok (or a note)")
       .def_property_readonly(
           "h_M",
           [](py::object self) {
@@ -820,15 +826,18 @@ void Define(py::module_& m) {
           },
           "internal wrench h - h_M, n x 6: a read-only view (no copy)")
       .def_property_readonly("measures", [](const PyResult& r) { return r.measures; })
-      .def_property_readonly("F_I", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.F_I); },
-                             "[N], Donner2018 eq. 28 (the method's own where it defines one)")
-      .def_property_readonly("T_I", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.T_I); },
-                             "[N m], Donner2018 eq. 28 (the method's own where it defines one)")
-      .def_property_readonly("gamma",
-                             [](const PyResult& r) { return Measured(*r.measures, r.measures->m.gamma); },
-                             "Donner2018 eq. 29")
       .def_property_readonly(
-          "cost", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.cost_manipulation); },
+          "F_I", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.F_I); },
+          "[N], Donner2018 eq. 28 (the method's own where it defines one)")
+      .def_property_readonly(
+          "T_I", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.T_I); },
+          "[N m], Donner2018 eq. 28 (the method's own where it defines one)")
+      .def_property_readonly(
+          "gamma", [](const PyResult& r) { return Measured(*r.measures, r.measures->m.gamma); },
+          "Donner2018 eq. 29")
+      .def_property_readonly(
+          "cost",
+          [](const PyResult& r) { return Measured(*r.measures, r.measures->m.cost_manipulation); },
           "J(h_M), Donner2018 eq. 17")
       .def_property_readonly("iterations", [](const PyResult& r) { return r.d.iterations; })
       .def_property_readonly(
@@ -888,9 +897,8 @@ void Define(py::module_& m) {
           },
           py::arg("r"), py::arg("h"), py::kw_only(), py::arg("mass") = py::none(),
           py::arg("rotational_inertia") = py::none(),
-          py::arg("commanded_acceleration") = py::none(),
-          py::arg("linear_velocity") = py::none(), py::arg("angular_velocity") = py::none(),
-          py::arg("cost_s") = 0, py::arg("cost_w") = 0.5)
+          py::arg("commanded_acceleration") = py::none(), py::arg("linear_velocity") = py::none(),
+          py::arg("angular_velocity") = py::none(), py::arg("cost_s") = 0, py::arg("cost_w") = 0.5)
       .def(
           "decompose_series",
           [](PyMethod& self, const RealArray& r, const RealArray& h, const py::object& mass,
@@ -898,21 +906,20 @@ void Define(py::module_& m) {
              const py::object& linear_velocity, const py::object& angular_velocity, int cost_s,
              double cost_w) {
             return self.DecomposeSeries(r, h,
-                                        ReadExtras(mass, rotational_inertia,
-                                                   commanded_acceleration, linear_velocity,
-                                                   angular_velocity),
+                                        ReadExtras(mass, rotational_inertia, commanded_acceleration,
+                                                   linear_velocity, angular_velocity),
                                         cost_s, cost_w);
           },
           py::arg("r"), py::arg("h"), py::kw_only(), py::arg("mass") = py::none(),
           py::arg("rotational_inertia") = py::none(),
-          py::arg("commanded_acceleration") = py::none(),
-          py::arg("linear_velocity") = py::none(), py::arg("angular_velocity") = py::none(),
-          py::arg("cost_s") = 0, py::arg("cost_w") = 0.5);
+          py::arg("commanded_acceleration") = py::none(), py::arg("linear_velocity") = py::none(),
+          py::arg("angular_velocity") = py::none(), py::arg("cost_s") = 0, py::arg("cost_w") = 0.5);
 
   m.def(
       "measures",
-      [](const RealArray& r, const RealArray& h, const RealArray& h_M, const py::object& linear_velocity,
-         const py::object& angular_velocity, int cost_s, double cost_w) {
+      [](const RealArray& r, const RealArray& h, const RealArray& h_M,
+         const py::object& linear_velocity, const py::object& angular_velocity, int cost_s,
+         double cost_w) {
         return ComputeMeasuresOf(
             r, h, h_M,
             ReadExtras(py::none(), py::none(), py::none(), linear_velocity, angular_velocity),
