@@ -13,6 +13,9 @@ add_library(wb_framework STATIC
   params.cpp)
 target_link_libraries(wb_framework PUBLIC wb_core)
 
+# The JSON Lines contract of `bench decompose`, also spoken to external methods.
+add_subdirectory(jsonl)
+
 # Experiments, results database, runner and reports (issue 6): core ← methods, scenes ← runner ← app.
 add_subdirectory(experiment)
 add_subdirectory(results)

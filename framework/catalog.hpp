@@ -17,6 +17,9 @@ struct MethodEntry {
   MethodInfo info;                 ///< static info
   bool available = true;           ///< false when not built
   std::string unavailable_reason;  ///< how to enable it
+  /// True when the method cannot be created from its defaults alone (`external` needs its
+  /// `command`); the suites that run every method with its defaults skip such a method.
+  bool needs_params = false;
   /// Parameters with their defaults and docs.
   std::function<std::vector<ParamDoc>()> describe;
   /// Creates the method with `values` bound onto its defaults; throws InputError (keys prefixed

@@ -70,6 +70,12 @@ class Method {
   /// solution. Closed-form methods ignore it.
   virtual void SetWarmStart(bool enabled) { (void)enabled; }
 
+  /// Called once after the last sample of a cell (and at the end of a `bench decompose` input).
+  /// A method holding a resource across samples (the external method's process) checks and
+  /// releases it here, and throws std::runtime_error when that reveals a failure; the runner
+  /// records it as the cell's error. Most methods hold nothing.
+  virtual void Finish() {}
+
  protected:
   /// Method-specific preparation for n effectors.
   virtual void DoPrepare(Eigen::Index n) { (void)n; }

@@ -29,6 +29,58 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
+std::vector<std::string> SplitAtSpaces(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream words(s);
+  for (std::string w; words >> w;) out.push_back(w);
+  return out;
+}
+
+/// Reads `["a", "b c"]` (double-quoted items, `\"` and `\\` escaped, separated by commas);
+/// false when `text` is not such a list.
+bool ParseStringList(const std::string& text, std::vector<std::string>* out) {
+  std::size_t k = 0;
+  const auto skip = [&] {
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
+  };
+  skip();
+  if (k >= text.size() || text[k] != '[') return false;
+  ++k;
+  std::vector<std::string> items;
+  skip();
+  if (k < text.size() && text[k] == ']') {
+    ++k;
+  } else {
+    while (true) {
+      skip();
+      if (k >= text.size() || text[k] != '"') return false;
+      ++k;
+      std::string item;
+      while (k < text.size() && text[k] != '"') {
+        if (text[k] == '\\' && k + 1 < text.size()) ++k;
+        item += text[k++];
+      }
+      if (k >= text.size()) return false;
+      ++k;
+      items.push_back(std::move(item));
+      skip();
+      if (k < text.size() && text[k] == ',') {
+        ++k;
+        continue;
+      }
+      if (k < text.size() && text[k] == ']') {
+        ++k;
+        break;
+      }
+      return false;
+    }
+  }
+  skip();
+  if (k != text.size()) return false;
+  *out = std::move(items);
+  return true;
+}
+
 bool ParseReal(const std::string& text, double* out) {
   const std::string t = Trim(text);
   if (t.empty()) return false;
@@ -49,8 +101,10 @@ const char* TypeName(const ParamValue& v) {
       return "real";
     case 3:
       return "string";
-    default:
+    case 4:
       return "list";
+    default:
+      return "string list";
   }
 }
 
@@ -141,6 +195,21 @@ class Binder final : public ParamVisitor {
     }
   }
 
+  void StringList(const char* name, std::vector<std::string>* value, const char*) override {
+    const SourcedValue* v = Find(name);
+    if (v == nullptr) return;
+    if (const auto* list = std::get_if<std::vector<std::string>>(&v->value)) {
+      *value = *list;
+    } else if (const auto* s = std::get_if<std::string>(&v->value)) {
+      *value = SplitAtSpaces(*s);
+    } else if (const auto* empty = std::get_if<std::vector<double>>(&v->value);
+               empty != nullptr && empty->empty()) {
+      value->clear();  // `[]` reads as an empty list of numbers
+    } else {
+      Wrong(*v, name, "a list of strings");
+    }
+  }
+
   const std::set<std::string>& seen() const { return seen_; }
 
  private:
@@ -185,6 +254,9 @@ class Describer final : public ParamVisitor {
                 const char* unit) override {
     docs.push_back({name, "real list", FormatParamValue(*value), doc, unit, ""});
   }
+  void StringList(const char* name, std::vector<std::string>* value, const char* doc) override {
+    docs.push_back({name, "string list", FormatParamValue(*value), doc, "", ""});
+  }
   std::vector<ParamDoc> docs;
 };
 
@@ -215,6 +287,11 @@ SourcedValue ParseCommandLineValue(const std::string& raw) {
   double d = 0.0;
   if (ParseReal(text, &d)) {
     out.value = d;
+    return out;
+  }
+  if (std::vector<std::string> strings;
+      text.find('"') != std::string::npos && ParseStringList(text, &strings)) {
+    out.value = std::move(strings);
     return out;
   }
   std::string body = text;
@@ -253,6 +330,19 @@ std::string FormatParamValue(const ParamValue& value) {
       for (size_t k = 0; k < list.size(); ++k) {
         if (k > 0) s += ", ";
         s += FormatReal(list[k]);
+      }
+      return s + "]";
+    }
+    std::string operator()(const std::vector<std::string>& list) const {
+      std::string s = "[";
+      for (size_t k = 0; k < list.size(); ++k) {
+        if (k > 0) s += ", ";
+        s += '"';
+        for (char c : list[k]) {
+          if (c == '"' || c == '\\') s += '\\';
+          s += c;
+        }
+        s += '"';
       }
       return s + "]";
     }

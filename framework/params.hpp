@@ -15,7 +15,8 @@
 namespace wb {
 
 /// A parameter value as read from the user, before it is bound to a field.
-using ParamValue = std::variant<bool, long long, double, std::string, std::vector<double>>;
+using ParamValue = std::variant<bool, long long, double, std::string, std::vector<double>,
+                                std::vector<std::string>>;
 
 /// A value with where it came from, for error messages.
 struct SourcedValue {
@@ -45,25 +46,30 @@ class ParamVisitor {
   /// A list of reals (e.g. per-effector values); empty means "default".
   virtual void RealList(const char* name, std::vector<double>* value, const char* doc,
                         const char* unit) = 0;
+  /// A list of strings (e.g. a command and its arguments). A single string given for it is split
+  /// at spaces.
+  virtual void StringList(const char* name, std::vector<std::string>* value, const char* doc) = 0;
 };
 
 /// Documentation of one parameter, as `bench list methods --verbose` prints it.
 struct ParamDoc {
   std::string name;
-  std::string type;           ///< "real", "integer", "bool", "choice", "real list"
+  std::string type;           ///< "real", "integer", "bool", "choice", "real list", "string list"
   std::string default_value;  ///< formatted default
   std::string doc;
   std::string unit;
   std::string range;  ///< "[0, 1)", "ipm|ipopt", …
 };
 
-/// Parses a command-line `key=value` into a value (number, bool, list "[1,2]" or "1,2", string).
+/// Parses a command-line `key=value` into a value (number, bool, list "[1,2]" or "1,2", list of
+/// double-quoted strings `["a", "b c"]`, string).
 SourcedValue ParseCommandLineValue(const std::string& text);
 
 /// Splits "key=value"; throws InputError when there is no '='.
 std::pair<std::string, std::string> SplitAssignment(const std::string& text);
 
-/// Formats a value for messages and the database ("0.5", "true", "[1, 2]", "ipm").
+/// Formats a value for messages and the database ("0.5", "true", "[1, 2]", "ipm", a string list
+/// as `["python3", "a b.py"]` with `"` and `\` escaped).
 std::string FormatParamValue(const ParamValue& value);
 
 /// Binds `values` onto the fields of `params` (anything with `Visit(ParamVisitor&)`).

@@ -6,6 +6,7 @@
 
 #include "methods/beam2d/beam2d.hpp"
 #include "methods/erhart_hirche/erhart_hirche.hpp"
+#include "methods/external/external_method.hpp"
 #include "methods/one_dimensional/groten_1d.hpp"
 #include "methods/optimization/opt_method.hpp"
 #include "methods/point_mass/point_mass.hpp"
@@ -32,6 +33,7 @@ const MethodCatalog& BuiltinMethods() {
     c.push_back(MakeMethodEntry<Beam2dMethod>());
     c.push_back(MakeMethodEntry<SchmidtsMethod>());
     c.push_back(MakeMethodEntry<Groten1dMethod>());
+    c.push_back(ExternalMethodEntry());
     return c;
   }();
   return catalog;

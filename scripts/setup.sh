@@ -9,6 +9,7 @@ PACKAGES=(
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
   chromium  # html_report_test opens the HTML report in headless Chromium
+  python3-numpy  # the external-method example (experiments/examples/external_method.py) and its tests
 )
 
 missing=()

@@ -2,7 +2,7 @@
 file(GLOB WB_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM WB_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(wb_app STATIC ${WB_APP_SOURCES})
-target_link_libraries(wb_app PUBLIC wb_methods wb_scenes wb_runner wb_report wb_recording CLI11::CLI11
+target_link_libraries(wb_app PUBLIC wb_methods wb_scenes wb_runner wb_report wb_recording wb_jsonl CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wb_app PRIVATE WB_VERSION="${PROJECT_VERSION}"
                            WB_GIT_COMMIT="${WB_GIT_COMMIT}")

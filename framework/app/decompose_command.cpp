@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "framework/app/cli.hpp"
-#include "framework/app/problem_json.hpp"
 #include "framework/catalog.hpp"
 #include "framework/core/error.hpp"
+#include "framework/jsonl/problem_json.hpp"
 
 namespace wb {
 namespace {
@@ -72,7 +72,13 @@ int RunDecompose(const DecomposeOptions& opt) {
     d.Resize(p.n());
     m.Resize(p.n());
     const auto start = std::chrono::steady_clock::now();
-    method->Decompose(p, &d);
+    try {
+      method->Decompose(p, &d);
+    } catch (const std::runtime_error& e) {  // e.g. the external method's process failed
+      *out << FormatErrorLine(parsed.id_json, line_number, e.what()) << '\n';
+      ++failures;
+      continue;
+    }
     const auto stop = std::chrono::steady_clock::now();
     if (d.status == Status::kOk) {
       ComputeMeasures(p, d, settings, &m);
@@ -81,6 +87,12 @@ int RunDecompose(const DecomposeOptions& opt) {
     }
     const long long ns = std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
     *out << FormatResultLine(parsed.id_json, method->info().id, p, d, m, ns) << '\n';
+  }
+  try {
+    method->Finish();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "bench decompose: " << e.what() << '\n';
+    ++failures;
   }
   out->flush();
   if (failures > 0) {

@@ -92,6 +92,12 @@ bool ToParamValue(const toml::node& node, ParamValue* out, std::string* why) {
     *out = d->get();
   } else if (const auto* s = node.as_string()) {
     *out = s->get();
+  } else if (const auto* strings = node.as_array();
+             strings != nullptr && !strings->empty() &&
+             strings->is_homogeneous(toml::node_type::string)) {
+    std::vector<std::string> list;
+    for (const auto& element : *strings) list.push_back(element.as_string()->get());
+    *out = std::move(list);
   } else if (const auto* a = node.as_array()) {
     std::vector<double> list;
     for (const auto& element : *a) {
@@ -100,14 +106,15 @@ bool ToParamValue(const toml::node& node, ParamValue* out, std::string* why) {
       } else if (const auto* ed = element.as_floating_point()) {
         list.push_back(ed->get());
       } else {
-        *why = std::string("a parameter list holds numbers only, found a ") + TomlTypeName(element);
+        *why = std::string("a parameter list holds numbers or strings only, found a ") +
+               TomlTypeName(element);
         return false;
       }
     }
     *out = std::move(list);
   } else {
     *why = std::string(
-               "a parameter value is a number, boolean, string or list of numbers, "
+               "a parameter value is a number, boolean, string or list of numbers or strings, "
                "found a ") +
            TomlTypeName(node);
     return false;

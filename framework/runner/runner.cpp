@@ -265,6 +265,17 @@ class Worker {
         st->error = true;
         st->error_message = scene_error;
       }
+      if (!st->error) {
+        const auto start = Clock::now();
+        try {  // the per-(scene, method) guard, for what the method checks at the end
+          st->method->Finish();
+        } catch (const std::exception& e) {
+          st->error = true;
+          st->error_message = std::string("method failed at the end of the cell: ") + e.what();
+        }
+        st->wall_ns +=
+            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+      }
       if (st->stage >= 0 && !st->pending.empty()) db_.StageSeries(st->stage, st->pending);
       st->pending.clear();
       CellRecord cell;

@@ -109,7 +109,7 @@ std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
   std::vector<const MethodEntry*> entries;
   if (options.methods.empty()) {
     for (const auto& e : catalog) {
-      if (e.available) entries.push_back(&e);
+      if (e.available && !e.needs_params) entries.push_back(&e);
     }
   } else {
     for (const auto& id : options.methods) {
@@ -120,6 +120,10 @@ std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
         issues.Add("--methods", "unknown method '" + id + "'", "known: " + known);
       } else if (!e->available) {
         issues.Add("--methods", "method '" + id + "' is not available", e->unavailable_reason);
+      } else if (e->needs_params) {
+        issues.Add("--methods",
+                   "method '" + id + "' needs parameters, which bench timing cannot give",
+                   "time it with bench run: its solve_ns_* are round trips");
       } else {
         entries.push_back(e);
       }

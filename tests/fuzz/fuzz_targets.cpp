@@ -5,11 +5,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "framework/app/problem_json.hpp"
 #include "framework/catalog.hpp"
 #include "framework/core/error.hpp"
 #include "framework/core/grasp.hpp"
 #include "framework/experiment/experiment.hpp"
+#include "framework/jsonl/problem_json.hpp"
 #include "framework/recording/csv_table.hpp"
 #include "framework/recording/recording.hpp"
 #include "framework/scene.hpp"
@@ -60,7 +60,7 @@ int DecomposeJson(const std::uint8_t* data, std::size_t size) {
   }
   if (line.problem.n() > 64) return 0;  // keep each input fast
   for (const auto& entry : BuiltinMethods()) {
-    if (!entry.available || !entry.info.capabilities.time_series) continue;
+    if (!entry.available || entry.needs_params || !entry.info.capabilities.time_series) continue;
     auto method = entry.create({}, {});
     Decomposition d;
     if (method->Decompose(line.problem, &d) == Status::kOk) {

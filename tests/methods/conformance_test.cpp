@@ -26,7 +26,8 @@ constexpr std::uint64_t kSeed = 2018;
 std::vector<std::string> AvailableMethodIds() {
   std::vector<std::string> ids;
   for (const auto& entry : BuiltinMethods()) {
-    if (entry.available) ids.push_back(entry.info.id);
+    // A method that needs parameters (external: a command) is tested by its own suite.
+    if (entry.available && !entry.needs_params) ids.push_back(entry.info.id);
   }
   return ids;
 }

@@ -47,10 +47,13 @@ constexpr double kWrenchScales[] = {1e-12, 1e-9, 1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9}
 /// Position magnitudes μ of the sweep [m] (r scaled by μ).
 constexpr double kPositionScales[] = {1e-6, 1e-3, 1.0, 1e3};
 
-/// Every catalogue id, available or not (an unavailable one is skipped with its hint).
+/// Every catalogue id, available or not (an unavailable one is skipped with its hint), except a
+/// method that needs parameters (external: a command), which tests/methods/external covers.
 std::vector<std::string> CatalogueIds() {
   std::vector<std::string> ids;
-  for (const auto& entry : BuiltinMethods()) ids.push_back(entry.info.id);
+  for (const auto& entry : BuiltinMethods()) {
+    if (!entry.needs_params) ids.push_back(entry.info.id);
+  }
   return ids;
 }
 

@@ -1,0 +1,4 @@
+# The JSON Lines contract of `bench decompose` (problem lines in, result lines out), shared by the
+# CLI and the external-method runner. nlohmann_json stays inside the .cpp.
+add_library(wb_jsonl STATIC problem_json.cpp)
+target_link_libraries(wb_jsonl PUBLIC wb_core PRIVATE nlohmann_json::nlohmann_json)
