@@ -84,29 +84,27 @@ TEST(ParamsTest, StringLists) {
   IssueCollector issues;
   EXPECT_EQ(bind("command=python3  my_method.py -v", &issues),
             (std::vector<std::string>{"python3", "my_method.py", "-v"}));
-  EXPECT_EQ(bind(R"(command=["python3", "my method.py", "a"b"])", &issues),
-            (std::vector<std::string>{
-    "python3", "my method.py",
-        "a" b "}));
-        EXPECT_EQ(bind("command=[]", &issues), std::vector<std::string>{});
-    EXPECT_TRUE(issues.empty());
-    bind("command=3", &issues);
-    ASSERT_EQ(issues.issues().size(), 1u);
-    EXPECT_NE(issues.issues()[0].ToString().find("--param command: expected a list of strings"),
-              std::string::npos)
-        << issues.issues()[0].ToString();
-    EXPECT_EQ(FormatParamValue(std::vector<std::string>{"python3", "my method.py", "a\"b"}),
-              R"(["python3", "my method.py", "a\"b"])");
-    WithCommand c;
-    c.command = {"sh", "x.sh"};
-    const auto docs = DescribeParams([&](ParamVisitor& v) { c.Visit(v); });
-    ASSERT_EQ(docs.size(), 1u);
-    EXPECT_EQ(docs[0].type, "string list");
-    EXPECT_EQ(docs[0].default_value, R"(["sh", "x.sh"])");
+  EXPECT_EQ(bind(R"(command=["python3", "my method.py", "a\"b"])", &issues),
+            (std::vector<std::string>{"python3", "my method.py", "a\"b"}));
+  EXPECT_EQ(bind("command=[]", &issues), std::vector<std::string>{});
+  EXPECT_TRUE(issues.empty());
+  bind("command=3", &issues);
+  ASSERT_EQ(issues.issues().size(), 1u);
+  EXPECT_NE(issues.issues()[0].ToString().find("--param command: expected a list of strings"),
+            std::string::npos)
+      << issues.issues()[0].ToString();
+  EXPECT_EQ(FormatParamValue(std::vector<std::string>{"python3", "my method.py", "a\"b"}),
+            R"(["python3", "my method.py", "a\"b"])");
+  WithCommand c;
+  c.command = {"sh", "x.sh"};
+  const auto docs = DescribeParams([&](ParamVisitor& v) { c.Visit(v); });
+  ASSERT_EQ(docs.size(), 1u);
+  EXPECT_EQ(docs[0].type, "string list");
+  EXPECT_EQ(docs[0].default_value, R"(["sh", "x.sh"])");
 }
 
 TEST(ParamsTest, RejectsAssignmentWithoutEquals) {
-    EXPECT_THROW(SplitAssignment("w0.5"), InputError);
+  EXPECT_THROW(SplitAssignment("w0.5"), InputError);
 }
 
 }  // namespace
