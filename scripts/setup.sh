@@ -9,6 +9,8 @@ PACKAGES=(
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
   chromium  # html_report_test opens the HTML report in headless Chromium
+  slurmctld slurmd slurm-client munge  # slurm_array_test runs scripts/slurm on a private cluster
+  nettle-dev  # SHA-256 of the files an external method's command names (its cell key)
   python3-numpy  # the external-method example (experiments/examples/external_method.py) and its tests
 )
 
