@@ -32,7 +32,7 @@ endfunction()
 
 wb_collect_library_targets(${PROJECT_SOURCE_DIR}/methods WB_INSTALL_METHOD_TARGETS)
 wb_collect_library_targets(${PROJECT_SOURCE_DIR}/scenes WB_INSTALL_SCENE_TARGETS)
-set(WB_INSTALL_TARGETS wb_core wb_framework ${WB_INSTALL_METHOD_TARGETS}
+set(WB_INSTALL_TARGETS wb_core wb_framework wb_jsonl ${WB_INSTALL_METHOD_TARGETS}
     ${WB_INSTALL_SCENE_TARGETS})
 
 # Exported as WrenchBench::<name without wb_>; the same names as aliases in this build, for

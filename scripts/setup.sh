@@ -11,6 +11,8 @@ PACKAGES=(
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest  # the Python module and its tests
   chromium  # html_report_test opens the HTML report in headless Chromium
   slurmctld slurmd slurm-client munge  # slurm_array_test runs scripts/slurm on a private cluster
+  nettle-dev  # SHA-256 of the files an external method's command names (its cell key)
+  python3-numpy  # the external-method example (experiments/examples/external_method.py) and its tests
 )
 
 missing=()
