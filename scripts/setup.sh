@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev libbullet-dev coinor-libipopt-dev
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
+  liborocos-kdl-dev  # the ur5_plate scene's arm model (kinematics and dynamics)
   chromium  # html_report_test opens the HTML report in headless Chromium
 )
 
