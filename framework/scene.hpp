@@ -39,6 +39,16 @@ struct Sample {
   /// The object's heading [rad]: its rotation about the world z axis, atan2(R_yx, R_xx) of
   /// {o} → world; NaN where the scene has no pose.
   double object_heading_rad = std::numeric_limits<double>::quiet_NaN();
+  /// The scene's own per-sample signals (e.g. controller errors, input norms), in the order
+  /// and units of SceneInfo::signals; empty where the scene has none. Never seen by methods.
+  std::vector<double> signals{};
+};
+
+/// One named per-sample signal of a scene (Sample::signals).
+struct SignalInfo {
+  std::string name;         ///< identifier, e.g. "tau_norm"
+  std::string unit;         ///< e.g. "N m"
+  std::string description;  ///< one phrase, e.g. "joint torque norm ||tau||"
 };
 
 /// Sets `sample`'s object pose (Sample::object_position, object_heading_rad) from the CoM
@@ -88,6 +98,8 @@ struct SceneInfo {
   std::string reference;
   /// Method–scenario pairs whose rows are not independent contests (see RowRelation).
   std::vector<RowRelation> relations;
+  /// The scene's per-sample signals (Sample::signals), empty when it has none.
+  std::vector<SignalInfo> signals{};
 };
 
 /// The relation of `method` to `scenario` of a scene, or nullptr when the row is a fair contest.

@@ -7,6 +7,7 @@
 #include "scenes/grasp/grasp_scene.hpp"
 #include "scenes/random/random_scene.hpp"
 #include "scenes/snapshots/snapshots_scene.hpp"
+#include "scenes/ur5_plate/ur5_plate_scene.hpp"
 #include "scenes/walker/walker_scene.hpp"
 
 namespace wb {
@@ -20,6 +21,7 @@ const SceneCatalog& BuiltinScenes() {
     c.push_back(MakeSceneEntry<SnapshotsScene>());
     c.push_back(MakeSceneEntry<CooperativeArmsScene>());
     c.push_back(MakeSceneEntry<GraspScene>());
+    c.push_back(MakeSceneEntry<Ur5PlateScene>());
     return c;
   }();
   return catalog;

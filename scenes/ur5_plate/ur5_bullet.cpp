@@ -30,16 +30,16 @@ ArmWorld::ArmWorld(double dt_s, const Vector3d& gravity, int solver_iterations) 
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
-                                                      solver_.get(),
-                                                      collision_configuration_.get());
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(
+      dispatcher_.get(), broadphase_.get(), solver_.get(), collision_configuration_.get());
   world_->setGravity(ToBt(gravity));
   btContactSolverInfo& info = world_->getSolverInfo();
   info.m_numIterations = solver_iterations;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
   info.m_leastSquaresResidualThreshold = 0.0;
-  // One batch for every constraint: the arms have no colliders, so no island bookkeeping.
-  world_->getSimulationIslandManager()->setSplitIslands(false);
+  // Islands stay split (Bullet's default): with splitting off, btMultiBodyDynamicsWorld passes
+  // the rigid-constraint count as the multibody-constraint count and solves no weld. The arms
+  // have no colliders, so each weld joins the plate's island.
 }
 
 ArmWorld::~ArmWorld() {
@@ -85,8 +85,8 @@ int ArmWorld::AddArm(const Matrix3d& R_base, const Vector3d& p_base, const Joint
   return static_cast<int>(arms_.size()) - 1;
 }
 
-btRigidBody* ArmWorld::AddBody(double mass_kg, const Vector3d& principal_inertia,
-                               const Matrix3d& R, const Vector3d& p) {
+btRigidBody* ArmWorld::AddBody(double mass_kg, const Vector3d& principal_inertia, const Matrix3d& R,
+                               const Vector3d& p) {
   auto shape = std::make_unique<btSphereShape>(0.01);
   auto motion = std::make_unique<btDefaultMotionState>(btTransform(ToBtBasis(R), ToBt(p)));
   btRigidBody::btRigidBodyConstructionInfo ci(mass_kg, motion.get(), shape.get(),
@@ -116,8 +116,8 @@ int ArmWorld::Weld(int arm, btRigidBody* body, const Vector3d& r_body) {
   // current relative orientation.
   WeldInfo w;
   w.constraint = std::make_unique<btMultiBodyFixedConstraint>(
-      &mb, last, body, ToBt(flange_in_link), ToBt(r_body),
-      ToBtBasis(R_link.transpose() * R_body), btMatrix3x3::getIdentity());
+      &mb, last, body, ToBt(flange_in_link), ToBt(r_body), ToBtBasis(R_link.transpose() * R_body),
+      btMatrix3x3::getIdentity());
   w.constraint->setMaxAppliedImpulse(1e30);
   w.arm = arm;
   w.body = body;
@@ -147,7 +147,8 @@ void ArmWorld::SetTorques(int arm, const JointVector& tau) {
 void ArmWorld::LinkFrame(int arm, int i, Matrix3d* R, Vector3d* p) const {
   const btMultiBody& mb = *arms_[static_cast<std::size_t>(arm)];
   *R = ToEigen(mb.localFrameToWorld(i - 1, btMatrix3x3::getIdentity()));
-  *p = ToEigen(mb.localPosToWorld(i - 1, ToBt(Vector3d(-Links()[static_cast<std::size_t>(i - 1)].com_m))));
+  *p = ToEigen(
+      mb.localPosToWorld(i - 1, ToBt(Vector3d(-Links()[static_cast<std::size_t>(i - 1)].com_m))));
 }
 
 Matrix6d ArmWorld::InverseMassMatrix(int arm) {
@@ -174,16 +175,10 @@ Matrix6d ArmWorld::InverseMassMatrix(int arm) {
 Vector6d ArmWorld::WeldWrenchOnBody(int w) const {
   const WeldInfo& info = welds_[static_cast<std::size_t>(w)];
   btMultiBodyFixedConstraint& c = *info.constraint;
-  const btMultiBody& mb = *arms_[static_cast<std::size_t>(info.arm)];
-  // Row directions as createConstraintRows builds them: world x, y, z for the linear rows, the
-  // columns of frameAworld = R_link · frameInA for the angular ones (the state of the step just
-  // solved is the pre-step state; the drift between the two is O(dt), read at the new pose).
-  const Matrix3d frame_a =
-      ToEigen(mb.localFrameToWorld(kJoints - 1, c.getFrameInA()));
   Vector6d h;
   for (int j = 0; j < 3; ++j) h(j) = -c.getAppliedImpulse(j) / dt_;
   Vector3d t = Vector3d::Zero();
-  for (int j = 0; j < 3; ++j) t -= c.getAppliedImpulse(3 + j) / dt_ * frame_a.col(j);
+  for (int j = 0; j < 3; ++j) t -= c.getAppliedImpulse(3 + j) / dt_ * info.frame_a_world.col(j);
   h.tail<3>() = t;
   return h;
 }
@@ -196,6 +191,12 @@ double ArmWorld::WeldPositionError(int w) const {
   return (a - b).norm();
 }
 
-void ArmWorld::Step() { world_->stepSimulation(dt_, 0, dt_); }
+void ArmWorld::Step() {
+  for (WeldInfo& w : welds_) {
+    const btMultiBody& mb = *arms_[static_cast<std::size_t>(w.arm)];
+    w.frame_a_world = ToEigen(mb.localFrameToWorld(kJoints - 1, w.constraint->getFrameInA()));
+  }
+  world_->stepSimulation(dt_, 0, dt_);
+}
 
 }  // namespace wb::ur5

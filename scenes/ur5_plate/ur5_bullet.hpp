@@ -61,7 +61,8 @@ class ArmWorld {
 
   /// The wrench [f; t] (world axes; t the pure torque about the weld point) that weld `w`
   /// applied to the body during the last step: −Σ λ_j n_j / dt over the constraint's rows
-  /// (Bullet applies +λ n to the arm's link and −λ n to the body).
+  /// (Bullet applies +λ n to the arm's link and −λ n to the body), with the row directions of
+  /// the step's start (world x, y, z; the columns of R_link · frameInA).
   Vector6d WeldWrenchOnBody(int w) const;
   /// The worst position error of any weld [m] (the solver's drift).
   double WeldPositionError(int w) const;
@@ -89,6 +90,7 @@ class ArmWorld {
     int arm = 0;
     btRigidBody* body = nullptr;
     Vector3d r_body = Vector3d::Zero();
+    Matrix3d frame_a_world = Matrix3d::Identity();  // angular row directions of the last step
   };
   std::vector<WeldInfo> welds_;
   btAlignedObjectArray<btScalar> scratch_r_;

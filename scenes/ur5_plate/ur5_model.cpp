@@ -58,7 +58,8 @@ KDL::Chain BuildChain() {
     const Vector3d I = l.PrincipalInertia();
     // KDL's segment inertia is expressed in the segment's tip frame (DH frame i) with the
     // rotational part about the CoM.
-    const KDL::RigidBodyInertia inertia(l.mass_kg, KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
+    const KDL::RigidBodyInertia inertia(l.mass_kg,
+                                        KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
                                         KDL::RotationalInertia(I.x(), I.y(), I.z(), 0, 0, 0));
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
                                   KDL::Frame::DH(l.a_m, l.alpha_rad, l.d_m, 0.0), inertia));
@@ -125,7 +126,9 @@ void Model::Compute(const JointVector& q, const JointVector& qd, Kinematics* out
   out->gravity = g.data;
 }
 
-void Model::Flange(const JointVector& q, Matrix3d* R, Vector3d* p) const { Frame(q, kJoints, R, p); }
+void Model::Flange(const JointVector& q, Matrix3d* R, Vector3d* p) const {
+  Frame(q, kJoints, R, p);
+}
 
 void Model::Frame(const JointVector& q, int i, Matrix3d* R, Vector3d* p) const {
   KDL::Frame f;
@@ -143,11 +146,20 @@ bool Model::InverseKinematics(const JointVector& seed, const Matrix3d& R, const 
   KDL::JntArray out(kJoints);
   impl_->ik.CartToJnt(ToKdl(seed), goal, out);
   *q = out.data;
-  Matrix3d R_q;
-  Vector3d p_q;
-  Flange(*q, &R_q, &p_q);
-  const Eigen::AngleAxisd err(R_q.transpose() * R);
-  return (p_q - p).norm() < 1e-10 && std::abs(err.angle()) < 1e-10;
+  // Newton polish with the geometric Jacobian: the LMA stops at ~1e-8 rad.
+  Kinematics k;
+  double p_err = 0.0, R_err = 0.0;
+  for (int it = 0; it < 8; ++it) {
+    Compute(*q, JointVector::Zero(), &k);
+    const Eigen::AngleAxisd err(R * k.R.transpose());
+    Vector6d e;
+    e << p - k.p, err.angle() * err.axis();
+    p_err = e.head<3>().norm();
+    R_err = e.tail<3>().norm();
+    if (p_err < 1e-13 && R_err < 1e-13) break;
+    *q += k.J.fullPivLu().solve(e);
+  }
+  return p_err < 1e-10 && R_err < 1e-10;
 }
 
 Matrix6d TaskSpaceInertia(const Kinematics& k) {
@@ -157,6 +169,8 @@ Matrix6d TaskSpaceInertia(const Kinematics& k) {
   return 0.5 * (out + out.transpose());
 }
 
-double Manipulability(const Matrix6d& J) { return std::sqrt(std::abs((J * J.transpose()).determinant())); }
+double Manipulability(const Matrix6d& J) {
+  return std::sqrt(std::abs((J * J.transpose()).determinant()));
+}
 
 }  // namespace wb::ur5

@@ -33,14 +33,14 @@ using JointVector = Eigen::Matrix<double, kJoints, 1>;
 
 /// One link: DH parameters of its joint and its inertia (in DH frame i about the CoM).
 struct LinkParams {
-  double a_m = 0.0;                  ///< DH a_i [m]
-  double d_m = 0.0;                  ///< DH d_i [m]
-  double alpha_rad = 0.0;            ///< DH α_i [rad]
-  double mass_kg = 0.0;              ///< link mass [kg]
+  double a_m = 0.0;                   ///< DH a_i [m]
+  double d_m = 0.0;                   ///< DH d_i [m]
+  double alpha_rad = 0.0;             ///< DH α_i [rad]
+  double mass_kg = 0.0;               ///< link mass [kg]
   Vector3d com_m = Vector3d::Zero();  ///< centre of mass in DH frame i [m]
-  int cylinder_axis = 0;             ///< axis (0 x, 1 y, 2 z of frame i) of the inertia cylinder
-  double radius_m = 0.0;             ///< cylinder radius [m]
-  double length_m = 0.0;             ///< cylinder length [m]
+  int cylinder_axis = 0;              ///< axis (0 x, 1 y, 2 z of frame i) of the inertia cylinder
+  double radius_m = 0.0;              ///< cylinder radius [m]
+  double length_m = 0.0;              ///< cylinder length [m]
   /// Principal moments of the solid cylinder about the CoM, in frame i [kg m²].
   Vector3d PrincipalInertia() const;
 };
@@ -53,11 +53,11 @@ const JointVector& TorqueLimits();
 
 /// The model quantities at one state, in the arm's base frame (DH frame 0).
 struct Kinematics {
-  Matrix3d R = Matrix3d::Identity();   ///< flange rotation (frame 6 → base)
-  Vector3d p = Vector3d::Zero();       ///< flange position [m]
-  Matrix6d J = Matrix6d::Zero();       ///< geometric Jacobian [ṗ; ω] = J q̇ at the flange
+  Matrix3d R = Matrix3d::Identity();      ///< flange rotation (frame 6 → base)
+  Vector3d p = Vector3d::Zero();          ///< flange position [m]
+  Matrix6d J = Matrix6d::Zero();          ///< geometric Jacobian [ṗ; ω] = J q̇ at the flange
   Vector6d jdot_qdot = Vector6d::Zero();  ///< J̇ q̇ [m/s²; rad/s²]
-  Matrix6d M_q = Matrix6d::Zero();     ///< joint-space mass matrix [kg m²]
+  Matrix6d M_q = Matrix6d::Zero();        ///< joint-space mass matrix [kg m²]
   JointVector coriolis = JointVector::Zero();  ///< C(q, q̇) q̇ [N m]
   JointVector gravity = JointVector::Zero();   ///< gravity torques g(q) [N m]
 };

@@ -3,16 +3,16 @@
 /// from the same parameter table (forward kinematics, mass matrix, gravity and Coriolis through
 /// the forward dynamics) and against finite differences (Jacobian, J̇ q̇).
 
+#include "scenes/ur5_plate/ur5_model.hpp"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
-#include <Eigen/SVD>
-
 #include "scenes/ur5_plate/ur5_bullet.hpp"
-#include "scenes/ur5_plate/ur5_model.hpp"
 
 namespace wb::testing {
 namespace {
