@@ -24,6 +24,14 @@ enum { kTau = 0, kEp, kEo, kEv, kHint, kEint, kDrift };
 
 using Params = std::vector<std::pair<std::string, std::string>>;
 
+// Several simulated seconds of four arms take ~1 s each in Release and 10–20× that under
+// ASan+UBSan; the studies skip there (the model, sensor and Fig. 9 tests run the same code).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 std::vector<Sample> RunScene(const std::string& scenario, const std::string& kv, double duration,
                         Params extra = {}) {
   Params p = {{"scenario", scenario},
@@ -143,6 +151,7 @@ TEST(Ur5PlateScene, FlangeSensorsCarryThePlate) {
 // not depend on G*, so the errors of the three runs coincide: the e_v oscillations the paper
 // sees for G*_2, G*_3 do not appear (see the README's ur5_plate notes).
 TEST(Ur5PlateScene, Fig3And4AllTrackOnlyG1IsInternalForceFree) {
+  if (kSanitized) GTEST_SKIP() << "6 simulated s: minutes under the sanitizers";
   const double T = 2.0;
   const auto g1 = RunScene("g1", "7", T), g2 = RunScene("g2", "7", T), g3 = RunScene("g3", "7", T);
   ASSERT_EQ(g1.size(), 200u);
@@ -193,6 +202,39 @@ TEST(Ur5PlateScene, Fig9InternalWrenchTrackingNeedsG1) {
   EXPECT_GT(h1, 1.0);   // the demand is there (5 N amplitudes, projected onto null(G))
   EXPECT_LT(e1, 1e-9);  // Corollary 2: exact up to round-off
   EXPECT_GT(e2, 0.1);   // G*_2's (I − G*_2 G) h_int,d is not h_int,d in the M metric
+}
+
+/// max ‖e_v‖ over [t1 − 1, t1] divided by max over [t0 − 1, t0]: > 1 for a growing envelope.
+double EnvelopeGrowth(const std::vector<Sample>& v, double t0, double t1) {
+  return MaxOver(v, kEv, t1 - 1, t1) / MaxOver(v, kEv, t0 - 1, t0);
+}
+
+// Figs. 5–8 (K_v2 = 7.25 diag(1,1,1,5,5,5)). "Unstable" = a growing envelope of ‖e_v‖: its
+// maximum over [3, 4] s more than 1.5 × that over [1, 2] s.
+// With the paper's numbers and a controller updated every 1 ms step, all three distributions
+// stay stable in Bullet (the closed loop eq. 17 does not depend on G* when the arm model is
+// exact). Deviation, the smallest change that shows the paper's K_v1-stable / K_v2-unstable
+// split: the controller as a sampled-data loop, torques held for 56 ms (V-REP's default
+// simulation step is 50 ms). Then e_v(k+1) ≈ (1 − K_v T) e_v(k) on the rotational axes, stable
+// iff K_v T < 2: 35 × 0.056 = 1.96 (K_v1) stable, 36.25 × 0.056 = 2.03 (K_v2) unstable, for
+// every G*, G*_1 included: the distribution does not decide stability here.
+TEST(Ur5PlateScene, Fig5To8InstabilityIsTheSampledVelocityLoop) {
+  if (kSanitized) GTEST_SKIP() << "16 simulated s: minutes under the sanitizers";
+  const double T = 4.0;
+  const auto paper_g2 = RunScene("g2", "7.25", T);
+  const Params held = {{"control_period_s", "0.056"}};
+  const auto kv1_g1 = RunScene("g1", "7", T, held), kv2_g1 = RunScene("g1", "7.25", T, held),
+             kv2_g2 = RunScene("g2", "7.25", T, held);
+  const double paper = EnvelopeGrowth(paper_g2, 2, T), s1 = EnvelopeGrowth(kv1_g1, 2, T),
+               u1 = EnvelopeGrowth(kv2_g1, 2, T), u2 = EnvelopeGrowth(kv2_g2, 2, T);
+  std::printf("|e_v| envelope growth [3,4] s / [1,2] s: K_v2 g2 at 1 ms %.3f; held 56 ms: K_v1 "
+              "g1 %.3f, K_v2 g1 %.3f, K_v2 g2 %.3f (max |e_v| in [3,4] s %.3g, %.3g, %.3g)\n",
+              paper, s1, u1, u2, MaxOver(kv1_g1, kEv, 3, T), MaxOver(kv2_g1, kEv, 3, T),
+              MaxOver(kv2_g2, kEv, 3, T));
+  EXPECT_LT(paper, 1.0);  // the paper's setting: stable here (decaying envelope)
+  EXPECT_LT(s1, 1.0);     // K_v1 held: stable
+  EXPECT_GT(u1, 1.5);     // K_v2 held: growing, G*_1 too
+  EXPECT_GT(u2, 1.5);
 }
 
 }  // namespace
