@@ -13,7 +13,7 @@
 /// point, along the outward edge normal, `base_height_m` above the centre of the trajectory,
 /// turned about z to face the plate; its initial joint angles solve the inverse kinematics of
 /// the flange at x_o(0) (flange z axis into the plate, x axis up; elbow up). The default
-/// placement keeps the smallest singular value of every arm's Jacobian above 0.19 along the
+/// placement keeps the smallest singular value of every arm's Jacobian above 0.18 along the
 /// whole trajectory (tests/scenes/ur5_plate).
 ///
 /// Arm model (orocos KDL, checked against Bullet's articulated-body algorithm and finite
@@ -40,7 +40,12 @@
 /// · diag(1, 1, 1, 5, 5, 5) (K_v1: 7, K_v2: 7.25). Desired internal wrench [Verginis eq. 18]:
 /// with `internal_demand_N` > 0, u_int,d = (I − G* G) h_int,d, h_int,d(t) = P_null(G) z(t), z
 /// a seeded sum of three sinusoids per component (forces up to `internal_demand_N`, torques
-/// 0.1 m × that) and P_null(G) = I − G†G; the seed draws z.
+/// 0.1 m × that) and P_null(G) = I − G†G; the seed draws z. `control_period_s` > 0 runs the
+/// controller as a sampled-data loop (torques held between updates). Deviation: the paper's
+/// K_v2 instability of G*_2, G*_3 (Figs. 7–8) does not appear with an exact arm model, since
+/// the object's closed loop (Verginis eq. 17) is then the same for every G*; held for 56 ms
+/// the rotational velocity loop is stable iff K_v T < 2 (K_v1: 1.96, K_v2: 2.03), which shows
+/// the K_v1-stable / K_v2-unstable split, for every G*.
 ///
 /// Reference [Verginis eq. 11]: h_int = −M^½ (A M^−½)† (Ȧ v + A α). Under the law above each
 /// arm's unconstrained acceleration (its joint dynamics under τ_i with the weld removed) is

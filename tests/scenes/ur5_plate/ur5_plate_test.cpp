@@ -33,7 +33,7 @@ constexpr bool kSanitized = false;
 #endif
 
 std::vector<Sample> RunScene(const std::string& scenario, const std::string& kv, double duration,
-                        Params extra = {}) {
+                             Params extra = {}) {
   Params p = {{"scenario", scenario},
               {"kv_scale_per_s", kv},
               {"duration_s", std::to_string(duration)},
@@ -98,9 +98,10 @@ TEST(Ur5PlateScene, TrajectoryIsReachableAwayFromSingularities) {
       manip_min = std::min(manip_min, ur5::Manipulability(k.J));
     }
   }
-  std::printf("along 4 pi s: min sigma_min(J) %.3f, min manipulability %.4f, max joint step "
-              "%.3f rad per 0.02 s\n",
-              sigma_min, manip_min, max_step);
+  std::printf(
+      "along 4 pi s: min sigma_min(J) %.3f, min manipulability %.4f, max joint step "
+      "%.3f rad per 0.02 s\n",
+      sigma_min, manip_min, max_step);
   // Continuation stays on one branch (steps ≪ 1 rad) and σ_min ≥ 0.15 (the UR5's σ_min in
   // its usual working poses is 0.2–0.4; at a wrist or elbow singularity it is 0).
   EXPECT_LT(max_step, 0.1);
@@ -164,11 +165,12 @@ TEST(Ur5PlateScene, Fig3And4AllTrackOnlyG1IsInternalForceFree) {
     ev_diff = std::max({ev_diff, std::abs(g1[k].signals[kEv] - g2[k].signals[kEv]),
                         std::abs(g1[k].signals[kEv] - g3[k].signals[kEv])});
   }
-  std::printf("K_v1, %.0f s: max |h_int| g1 %.2e g2 %.3f g3 %.3f; mean |tau| g1 %.3f g2 %.3f "
-              "g3 %.3f N m; |e_p| in [1.5, 2] s g1 %.2e m, e_o %.2e; max |e_v| difference "
-              "between distributions %.2e\n",
-              T, hint1, hint2, hint3, tau1, tau2, tau3, MaxOver(g1, kEp, 1.5, T),
-              MaxOver(g1, kEo, 1.5, T), ev_diff);
+  std::printf(
+      "K_v1, %.0f s: max |h_int| g1 %.2e g2 %.3f g3 %.3f; mean |tau| g1 %.3f g2 %.3f "
+      "g3 %.3f N m; |e_p| in [1.5, 2] s g1 %.2e m, e_o %.2e; max |e_v| difference "
+      "between distributions %.2e\n",
+      T, hint1, hint2, hint3, tau1, tau2, tau3, MaxOver(g1, kEp, 1.5, T), MaxOver(g1, kEo, 1.5, T),
+      ev_diff);
   for (const auto* run : {&g1, &g2, &g3}) {
     // Tracking: the plate starts at rest while v_d(0) ≠ 0; ‖e_p‖ < 1e-3 m after 1.5 s (the
     // modes of s² + 7 s + 60 decay as e^{−3.5 t}). e_o < 1e-4 (0.8°): with k_R = 0.06 the
@@ -227,10 +229,11 @@ TEST(Ur5PlateScene, Fig5To8InstabilityIsTheSampledVelocityLoop) {
              kv2_g2 = RunScene("g2", "7.25", T, held);
   const double paper = EnvelopeGrowth(paper_g2, 2, T), s1 = EnvelopeGrowth(kv1_g1, 2, T),
                u1 = EnvelopeGrowth(kv2_g1, 2, T), u2 = EnvelopeGrowth(kv2_g2, 2, T);
-  std::printf("|e_v| envelope growth [3,4] s / [1,2] s: K_v2 g2 at 1 ms %.3f; held 56 ms: K_v1 "
-              "g1 %.3f, K_v2 g1 %.3f, K_v2 g2 %.3f (max |e_v| in [3,4] s %.3g, %.3g, %.3g)\n",
-              paper, s1, u1, u2, MaxOver(kv1_g1, kEv, 3, T), MaxOver(kv2_g1, kEv, 3, T),
-              MaxOver(kv2_g2, kEv, 3, T));
+  std::printf(
+      "|e_v| envelope growth [3,4] s / [1,2] s: K_v2 g2 at 1 ms %.3f; held 56 ms: K_v1 "
+      "g1 %.3f, K_v2 g1 %.3f, K_v2 g2 %.3f (max |e_v| in [3,4] s %.3g, %.3g, %.3g)\n",
+      paper, s1, u1, u2, MaxOver(kv1_g1, kEv, 3, T), MaxOver(kv2_g1, kEv, 3, T),
+      MaxOver(kv2_g2, kEv, 3, T));
   EXPECT_LT(paper, 1.0);  // the paper's setting: stable here (decaying envelope)
   EXPECT_LT(s1, 1.0);     // K_v1 held: stable
   EXPECT_GT(u1, 1.5);     // K_v2 held: growing, G*_1 too
