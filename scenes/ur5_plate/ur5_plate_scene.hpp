@@ -45,7 +45,8 @@
 /// K_v2 instability of G*_2, G*_3 (Figs. 7–8) does not appear with an exact arm model, since
 /// the object's closed loop (Verginis eq. 17) is then the same for every G*; held for 56 ms
 /// the rotational velocity loop is stable iff K_v T < 2 (K_v1: 1.96, K_v2: 2.03), which shows
-/// the K_v1-stable / K_v2-unstable split, for every G*.
+/// the K_v1-stable / K_v2-unstable split, for every G*. While torques are held, the stored
+/// reference, commanded accelerations and inertias are those of the last controller update.
 ///
 /// Reference [Verginis eq. 11]: h_int = −M^½ (A M^−½)† (Ȧ v + A α). Under the law above each
 /// arm's unconstrained acceleration (its joint dynamics under τ_i with the weld removed) is
