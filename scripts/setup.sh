@@ -8,12 +8,11 @@ PACKAGES=(
   libeigen3-dev libbullet-dev coinor-libipopt-dev
   libbenchmark-dev libgtest-dev libcli11-dev libsqlite3-dev libtomlplusplus-dev
   nlohmann-json3-dev gnuplot-nox sqlite3
-  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest  # the Python module and its tests
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest  # the Python module, the external-method example and their tests
   liborocos-kdl-dev  # the ur5_plate scene's arm model (kinematics and dynamics)
   chromium  # html_report_test opens the HTML report in headless Chromium
   slurmctld slurmd slurm-client munge  # slurm_array_test runs scripts/slurm on a private cluster
   nettle-dev  # SHA-256 of the files an external method's command names (its cell key)
-  python3-numpy  # the external-method example (experiments/examples/external_method.py) and its tests
 )
 
 missing=()
