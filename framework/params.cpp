@@ -29,7 +29,7 @@ std::string Trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-bool ParseReal(const std::string& text, double* out) {
+[[nodiscard]] bool ParseReal(const std::string& text, double* out) {
   const std::string t = Trim(text);
   if (t.empty()) return false;
   char* end = nullptr;

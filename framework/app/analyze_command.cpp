@@ -20,6 +20,7 @@
 #include "framework/recording/csv_table.hpp"
 #include "framework/recording/recording.hpp"
 #include "framework/report/report.hpp"
+#include "framework/results/reader.hpp"
 #include "framework/runner/runner.hpp"
 
 namespace wb {
@@ -44,12 +45,6 @@ std::string ReadFile(const std::string& path, const std::string& what) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string SqlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out;
 }
 
 std::string TomlString(const std::string& s) {
@@ -191,22 +186,13 @@ int RunAnalyze(const AnalyzeOptions& opt) {
   }
   // A method for which no sample was applicable produced nothing to analyse: say so and why.
   int inapplicable = 0;
-  db.Query(
-      "SELECT ec.method_label, c.samples, (SELECT GROUP_CONCAT(DISTINCT f.message) FROM failures f "
-      "WHERE f.cell_id = c.cell_id AND f.status = 'not_applicable') "
-      "FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
-      "JOIN aggregates a ON a.cell_id = c.cell_id AND a.metric = 'not_applicable' "
-      "WHERE ec.experiment = '" +
-          SqlEscape(spec.name) +
-          "' AND c.samples > 0 AND a.value = c.samples "
-          "ORDER BY ec.position",
-      [&](const auto&, const std::vector<DbValue>& v) {
-        ++inapplicable;
-        std::cerr << "error: " << FormatDbValue(v[0]) << ": every one of the "
-                  << FormatDbValue(v[1]) << " samples is not_applicable";
-        if (const auto* why = std::get_if<std::string>(&v[2])) std::cerr << " (" << *why << ")";
-        std::cerr << '\n';
-      });
+  for (const InapplicableCellRow& cell : ReadInapplicableCells(db, spec.name)) {
+    ++inapplicable;
+    std::cerr << "error: " << cell.method_label << ": every one of the " << cell.samples
+              << " samples is not_applicable";
+    if (cell.has_reasons) std::cerr << " (" << cell.reasons << ")";
+    std::cerr << '\n';
+  }
   return result.outcome.cells_failed > 0 || inapplicable > 0 ? 1 : 0;
 }
 

@@ -1,6 +1,8 @@
 #include "framework/app/cli.hpp"
 
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,13 +61,22 @@ int RunCli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? kExitOk : kExitInput;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    return kExitInput;
+  } catch (const EnvironmentError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const std::bad_alloc& e) {
+    std::cerr << "error: out of memory (" << e.what() << ")\n";
+    return kExitEnvironment;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    return kExitInput;
   }
   return state.exit_code;
 }

@@ -10,7 +10,7 @@ namespace wb {
 /// Parses `argv`, runs the chosen subcommand, and returns the process exit code: 0 on success,
 /// 1 when some input item failed, 2 on bad usage or input (message on stderr). Exceptions stop
 /// here and in the runner's per-cell guard only.
-int RunCli(int argc, char** argv);
+[[nodiscard]] int RunCli(int argc, char** argv);
 
 /// Exit code a subcommand sets for the process (written by the subcommand's callback).
 struct CliState {

@@ -19,7 +19,7 @@ struct CompareCommandOptions {
   bool fail_on_regression = false;
 };
 
-int RunCompare(CompareCommandOptions& opt) {
+[[nodiscard]] int RunCompare(CompareCommandOptions& opt) {
   std::stringstream in(opt.metrics);
   for (std::string m; std::getline(in, m, ',');) {
     if (!m.empty()) opt.compare.metrics.push_back(m);

@@ -37,7 +37,7 @@ struct ExportOptions {
   std::uint64_t seed = 1;
 };
 
-int RunExport(const ExportOptions& opt) {
+[[nodiscard]] int RunExport(const ExportOptions& opt) {
   const SceneEntry* entry = FindScene(BuiltinScenes(), opt.scene);
   if (entry == nullptr) throw InputError("unknown scene '" + opt.scene + "'", "--scene");
   ParamValues values;
@@ -84,7 +84,7 @@ int RunExport(const ExportOptions& opt) {
   std::normal_distribution<double> torque_noise(0.0, opt.torque_noise_Nm);
   std::normal_distribution<double> position_noise(0.0, opt.position_noise_m);
   std::ofstream csv(opt.csv_out);
-  if (!csv) throw InputError("cannot write '" + opt.csv_out + "'", "--out");
+  if (!csv) throw WriteError(opt.csv_out, "--out");
   csv.precision(12);
   csv << "# Recording exported from scene '" << opt.scene << "' (seed " << opt.seed
       << "): sensor wrenches in sensor frames [N, N m] with noise sigma " << opt.force_noise_N
@@ -139,6 +139,7 @@ int RunExport(const ExportOptions& opt) {
   }
   // NaN truth is written as "nan": the analysis reads the truth columns strictly, so replace.
   csv.close();
+  if (!csv) throw WriteError(opt.csv_out, "--out");
   {
     std::ifstream in(opt.csv_out);
     std::stringstream buffer;
@@ -146,11 +147,14 @@ int RunExport(const ExportOptions& opt) {
     std::string text = buffer.str();
     for (size_t pos = 0; (pos = text.find(",nan", pos)) != std::string::npos;)
       text.erase(pos + 1, 3);
-    std::ofstream(opt.csv_out) << text;
+    std::ofstream rewritten(opt.csv_out);
+    rewritten << text;
+    rewritten.close();
+    if (!in || !rewritten) throw WriteError(opt.csv_out, "--out");
   }
 
   std::ofstream grasp(opt.grasp_out);
-  if (!grasp) throw InputError("cannot write '" + opt.grasp_out + "'", "--grasp-out");
+  if (!grasp) throw WriteError(opt.grasp_out, "--grasp-out");
   grasp.precision(17);
   grasp << "# Grasp description of " << opt.csv_out << " (bench export-recording --scene "
         << opt.scene << ")\n\n[motion]\nfilter = \"savitzky_golay\"\nwindow = 9\norder = 3\n\n"
@@ -162,6 +166,8 @@ int RunExport(const ExportOptions& opt) {
           << ", " << r.z() << "]\norientation_wxyz = [" << q.w() << ", " << q.x() << ", " << q.y()
           << ", " << q.z() << "]\n";
   }
+  grasp.close();
+  if (!grasp) throw WriteError(opt.grasp_out, "--grasp-out");
   std::cerr << "wrote " << samples.size() << " sensor samples and " << next_motion
             << " motion-capture samples to " << opt.csv_out << ", grasp description to "
             << opt.grasp_out << '\n';

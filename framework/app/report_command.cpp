@@ -55,7 +55,7 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
-int RunReport(const ReportCommandOptions& opt) {
+[[nodiscard]] int RunReport(const ReportCommandOptions& opt) {
   ResultsDb db(opt.db, ResultsDb::Mode::kReadOnly);
   if (!opt.plots.empty()) {
     PlotOptions plot;
@@ -91,7 +91,10 @@ int RunReport(const ReportCommandOptions& opt) {
   const std::filesystem::path dir(opt.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create '" + opt.out + "': " + ec.message(), "--out");
+  if (ec) {
+    throw EnvironmentError("--out: cannot create '" + opt.out + "': " + ec.message(),
+                           "check the directory's permissions and free space");
+  }
   if (opt.format == "html") report.plot_directory = (dir / "plots").string();
   const std::filesystem::path file = dir / OutFileName(opt.format);
   std::ostringstream text;
@@ -99,7 +102,7 @@ int RunReport(const ReportCommandOptions& opt) {
   std::ofstream out(file);
   out << text.str();
   out.close();
-  if (!out) throw InputError("cannot write '" + file.string() + "'", "--out");
+  if (!out) throw WriteError(file.string(), "--out");
   std::cerr << "wrote " << file.string() << '\n';
   return 0;
 }

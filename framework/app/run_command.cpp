@@ -20,6 +20,7 @@
 #include "framework/experiment/experiment.hpp"
 #include "framework/report/report.hpp"
 #include "framework/results/database.hpp"
+#include "framework/results/reader.hpp"
 #include "framework/runner/aggregate.hpp"
 #include "framework/runner/runner.hpp"
 #include "framework/scene.hpp"
@@ -63,21 +64,7 @@ DryRunState ReadDryRunState(const ExperimentPlan& plan, const std::string& path)
   if (!std::filesystem::exists(path)) return state;
   ResultsDb db(path, ResultsDb::Mode::kReadOnly);
   state.done = db.CompletedCells(plan.cell_keys);
-  db.Query(
-      "SELECT mc.config_key, sr.scene, SUM(c.wall_ns), SUM(c.samples) FROM cells c "
-      "JOIN method_configs mc ON mc.method_config_id = c.method_config_id "
-      "JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id "
-      "WHERE c.status = 'ok' AND c.samples > 0 GROUP BY mc.config_key, sr.scene",
-      [&](const auto&, const std::vector<DbValue>& v) {
-        const auto* key = std::get_if<std::string>(&v[0]);
-        const auto* scene = std::get_if<std::string>(&v[1]);
-        const auto* ns = std::get_if<long long>(&v[2]);
-        const auto* samples = std::get_if<long long>(&v[3]);
-        if (key && scene && ns && samples && *samples > 0) {
-          state.ns_per_sample[{*key, *scene}] =
-              static_cast<double>(*ns) / static_cast<double>(*samples);
-        }
-      });
+  state.ns_per_sample = ReadWallTimePerSample(db);
   return state;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <sstream>
 
 namespace wb {
@@ -38,6 +40,18 @@ std::string InputError::Join(const std::vector<InputIssue>& issues) {
     all += issue.ToString();
   }
   return all;
+}
+
+EnvironmentError::EnvironmentError(const std::string& message, const std::string& hint)
+    : std::runtime_error(hint.empty() ? message : message + " (" + hint + ")"),
+      message_(message),
+      hint_(hint) {}
+
+EnvironmentError WriteError(const std::string& path, const std::string& option) {
+  const int error = errno;
+  std::string message = (option.empty() ? "" : option + ": ") + "cannot write '" + path + "'";
+  if (error != 0) message += std::string(": ") + std::strerror(error);
+  return EnvironmentError(message, "check the directory's permissions and free space");
 }
 
 void IssueCollector::Add(const std::string& key_path, const std::string& message,

@@ -1,7 +1,10 @@
 #pragma once
 /// \file
-/// The one error type for bad input and misuse: it carries every
-/// problem found, each with its location, key path and a hint, so users see them all at once.
+/// The two error types and the exit codes they map to. InputError is bad input or misuse: it
+/// carries every problem found, each with its location, key path and a hint, so users see them
+/// all at once. EnvironmentError is a failure of the machine rather than of the input (disk
+/// full, permissions, I/O, a damaged or foreign database file, a lock held too long): the same
+/// command succeeds once the environment is fixed.
 
 #include <cstddef>
 #include <stdexcept>
@@ -42,6 +45,33 @@ class InputError : public std::runtime_error {
   std::vector<InputIssue> issues_;
 };
 
+/// A failure of the environment: disk full, permissions, I/O, a damaged or foreign database
+/// file, a lock held longer than the timeout. what() is "message (hint)".
+class EnvironmentError : public std::runtime_error {
+ public:
+  /// An error with what went wrong and how to fix it (or an empty hint).
+  explicit EnvironmentError(const std::string& message, const std::string& hint = {});
+
+  /// What went wrong.
+  const std::string& message() const { return message_; }
+  /// How to fix it, or empty.
+  const std::string& hint() const { return hint_; }
+
+ private:
+  std::string message_;
+  std::string hint_;
+};
+
+/// The error for a file that cannot be created or written: "OPTION: cannot write 'PATH':
+/// reason" (the reason from errno when it is set).
+[[nodiscard]] EnvironmentError WriteError(const std::string& path, const std::string& option);
+
+/// Exit codes of `bench` (README, Command line).
+inline constexpr int kExitOk = 0;           ///< done
+inline constexpr int kExitFailed = 1;       ///< ran, but a cell, sample or check failed
+inline constexpr int kExitInput = 2;        ///< bad input or usage (InputError)
+inline constexpr int kExitEnvironment = 3;  ///< the environment failed (EnvironmentError)
+
 /// Collects issues and throws them together.
 class IssueCollector {
  public:
@@ -52,7 +82,7 @@ class IssueCollector {
   /// Adds all issues of an error.
   void Add(const InputError& error);
   /// True when nothing was recorded.
-  bool empty() const { return issues_.empty(); }
+  [[nodiscard]] bool empty() const { return issues_.empty(); }
   /// Throws InputError with everything recorded, if anything.
   void ThrowIfAny() const;
   /// The recorded issues.
@@ -63,15 +93,15 @@ class IssueCollector {
 };
 
 /// Levenshtein distance between `a` and `b` (insertions, deletions, substitutions; bytes).
-std::size_t EditDistance(const std::string& a, const std::string& b);
+[[nodiscard]] std::size_t EditDistance(const std::string& a, const std::string& b);
 
 /// The name among `known` nearest to `name` by EditDistance when it is close enough to be a
 /// likely typo (distance ≤ max(2, |name|/3), or `name` differs only in case), else "".
-std::string NearestName(const std::string& name, const std::vector<std::string>& known);
+[[nodiscard]] std::string NearestName(const std::string& name, const std::vector<std::string>& known);
 
 /// The hint for an unknown `name`: "did you mean 'X'? known: a, b, …", or "known: a, b, …"
 /// when no known name is near; `empty_hint` when `known` is empty.
-std::string UnknownNameHint(const std::string& name, const std::vector<std::string>& known,
+[[nodiscard]] std::string UnknownNameHint(const std::string& name, const std::vector<std::string>& known,
                             const std::string& empty_hint = {});
 
 }  // namespace wb

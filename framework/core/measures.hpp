@@ -35,7 +35,7 @@ struct MeasureSettings {
 };
 
 /// True when `resultant` is ≈ 0 compared with `scale` (the sum of the parts' magnitudes).
-inline bool IsNegligible(double resultant, double scale, const MeasureSettings& settings) {
+[[nodiscard]] inline bool IsNegligible(double resultant, double scale, const MeasureSettings& settings) {
   return resultant <= settings.negligible_relative * scale + settings.negligible_absolute;
 }
 

@@ -24,7 +24,7 @@ class CsvTable {
   /// Column names in file order.
   const std::vector<std::string>& columns() const { return columns_; }
   /// Index of column `name`, or -1.
-  int Find(const std::string& name) const;
+  [[nodiscard]] int Find(const std::string& name) const;
   /// Number of data rows.
   std::size_t rows() const { return present_.size() / std::max<std::size_t>(1, columns_.size()); }
   /// Value at (row, column); meaningful only when present(row, column).

@@ -53,7 +53,7 @@ class DescriptionReader {
     }
   }
 
-  bool Real(const toml::table& t, const char* key, const std::string& prefix, double* out) {
+  [[nodiscard]] bool Real(const toml::table& t, const char* key, const std::string& prefix, double* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (auto d = n->value<double>();
@@ -65,7 +65,7 @@ class DescriptionReader {
     return false;
   }
 
-  bool Integer(const toml::table& t, const char* key, const std::string& prefix, int* out) {
+  [[nodiscard]] bool Integer(const toml::table& t, const char* key, const std::string& prefix, int* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (n->is_integer()) {
@@ -76,7 +76,7 @@ class DescriptionReader {
     return false;
   }
 
-  bool Flag(const toml::table& t, const char* key, const std::string& prefix, bool* out) {
+  [[nodiscard]] bool Flag(const toml::table& t, const char* key, const std::string& prefix, bool* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (n->is_boolean()) {
@@ -88,7 +88,7 @@ class DescriptionReader {
   }
 
   template <int N>
-  bool Vector(const toml::table& t, const char* key, const std::string& prefix,
+  [[nodiscard]] bool Vector(const toml::table& t, const char* key, const std::string& prefix,
               Eigen::Matrix<double, N, 1>* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
@@ -147,7 +147,8 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
 
   if (const toml::table* object = root["object"].as_table()) {
     r.RejectUnknown(*object, "object.", {"mass_kg", "inertia_kg_m2"});
-    r.Real(*object, "mass_kg", "object.", &d.object_mass_kg);
+    // Optional keys: absent keeps the default, a bad value is already an issue.
+    (void)r.Real(*object, "mass_kg", "object.", &d.object_mass_kg);
     if (const toml::node* n = object->get("inertia_kg_m2")) {
       Eigen::Matrix<double, 3, 1> diag;
       Eigen::Matrix<double, 9, 1> full;
@@ -196,9 +197,10 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
         }
       }
       m.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
-      r.Real(*s, "handle_mass_kg", prefix, &m.handle_mass_kg);
+      // Optional keys: absent keeps the default, a bad value is already an issue.
+      (void)r.Real(*s, "handle_mass_kg", prefix, &m.handle_mass_kg);
       m.handle_com = m.position;
-      r.Vector<3>(*s, "handle_com_m", prefix, &m.handle_com);
+      (void)r.Vector<3>(*s, "handle_com_m", prefix, &m.handle_com);
       if (m.handle_mass_kg < 0.0) r.Issue(s, prefix + "handle_mass_kg", "must be >= 0");
       for (const auto& other : d.sensors) {
         if (other.name == m.name)
@@ -214,13 +216,15 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
       r.Issue(motion->get("filter"), "motion.filter", "unknown filter '" + *f + "'",
               "supported: savitzky_golay");
     }
-    r.Integer(*motion, "window", "motion.", &d.filter_window);
-    r.Integer(*motion, "order", "motion.", &d.filter_order);
+    // Optional keys: absent keeps the default, a bad value is already an issue.
+    (void)r.Integer(*motion, "window", "motion.", &d.filter_window);
+    (void)r.Integer(*motion, "order", "motion.", &d.filter_order);
   }
   if (const toml::table* processing = root["processing"].as_table()) {
     r.RejectUnknown(*processing, "processing.", {"gravity_m_per_s2", "compensate_handles"});
-    r.Vector<3>(*processing, "gravity_m_per_s2", "processing.", &d.gravity_world);
-    r.Flag(*processing, "compensate_handles", "processing.", &d.compensate_handles);
+    // Optional keys: absent keeps the default, a bad value is already an issue.
+    (void)r.Vector<3>(*processing, "gravity_m_per_s2", "processing.", &d.gravity_world);
+    (void)r.Flag(*processing, "compensate_handles", "processing.", &d.compensate_handles);
   }
   issues.ThrowIfAny();
   return d;

@@ -11,40 +11,12 @@
 #include <sstream>
 
 #include "framework/core/error.hpp"
+#include "framework/results/reader.hpp"
 
 namespace wb {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string SqlQuote(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    out += c;
-    if (c == '\'') out += '\'';
-  }
-  return out + "'";
-}
-
-std::string Text(const DbValue& v) { return FormatDbValueExact(v); }
-
-double Real(const DbValue& v) {
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  if (const auto* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
-  return kNaN;
-}
-
-// The columns that identify a cell apart from its code version.
-constexpr const char* kIdentityColumns =
-    "sr.scene, sr.scenario, sr.params_json, sr.seed, sr.repetition, mc.config_key, c.cost_s, "
-    "c.cost_w, c.tolerance_abs_N, c.tolerance_abs_Nm, c.tolerance_rel, c.series_every";
-constexpr std::size_t kIdentityCount = 12;
-
-std::string Identity(const std::vector<DbValue>& v, std::size_t first) {
-  std::string id;
-  for (std::size_t k = first; k < first + kIdentityCount; ++k) id += Text(v[k]) + '\x1f';
-  return id;
-}
 
 // The run label without its repetition part, so a row collects its repetitions.
 std::string RunWithoutRepetition(const std::string& run) {
@@ -76,22 +48,14 @@ struct MemberCell {
 
 std::vector<MemberCell> Membership(ResultsDb& db, const std::string& experiment) {
   std::vector<MemberCell> out;
-  db.Query(std::string("SELECT ec.entry, sr.scenario, ec.run_label, ec.method_label, c.cell_id, "
-                       "c.code_version, ") +
-               kIdentityColumns +
-               " FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key"
-               " JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id"
-               " JOIN method_configs mc ON mc.method_config_id = c.method_config_id"
-               " WHERE ec.experiment = " +
-               SqlQuote(experiment) + " ORDER BY ec.position",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             MemberCell m;
-             m.key = {Text(v[0]), Text(v[1]), RunWithoutRepetition(Text(v[2])), Text(v[3])};
-             m.cell_id = std::get<long long>(v[4]);
-             m.code_version = Text(v[5]);
-             m.identity = Identity(v, 6);
-             out.push_back(std::move(m));
-           });
+  for (MemberCellRow& row : ReadMembership(db, experiment)) {
+    MemberCell m;
+    m.key = {row.entry, row.scenario, RunWithoutRepetition(row.run_label), row.method_label};
+    m.cell_id = row.cell_id;
+    m.code_version = std::move(row.code_version);
+    m.identity = std::move(row.identity);
+    out.push_back(std::move(m));
+  }
   return out;
 }
 
@@ -103,13 +67,10 @@ struct StoredCell {
 // Every ok cell of the database by identity, all code versions.
 std::map<std::string, std::vector<StoredCell>> CellsByIdentity(ResultsDb& db) {
   std::map<std::string, std::vector<StoredCell>> out;
-  db.Query(std::string("SELECT c.cell_id, c.code_version, c.created_at, ") + kIdentityColumns +
-               " FROM cells c JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id"
-               " JOIN method_configs mc ON mc.method_config_id = c.method_config_id"
-               " WHERE c.status = 'ok'",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             out[Identity(v, 3)].push_back({std::get<long long>(v[0]), Text(v[1]), Text(v[2])});
-           });
+  for (CellVersionRow& row : ReadOkCells(db)) {
+    out[row.identity].push_back(
+        {row.cell_id, std::move(row.code_version), std::move(row.created_at)});
+  }
   return out;
 }
 
@@ -134,9 +95,7 @@ std::map<std::string, std::pair<int, std::string>> StoredVersions(
 
 std::string ResolveExperiment(ResultsDb& db, const std::string& db_path,
                               const std::string& experiment) {
-  std::vector<std::string> names;
-  db.Query("SELECT DISTINCT experiment FROM experiment_cells ORDER BY experiment",
-           [&](const auto&, const std::vector<DbValue>& v) { names.push_back(Text(v[0])); });
+  const std::vector<std::string> names = ReadExperimentNames(db);
   std::string joined;
   for (const auto& n : names) joined += (joined.empty() ? "" : ", ") + n;
   if (experiment.empty()) {
@@ -182,34 +141,12 @@ Side LoadSide(const CompareSide& side, const std::vector<MemberCell>& members,
   return out;
 }
 
-std::string IdList(const std::vector<long long>& ids) {
-  std::string out;
-  for (auto id : ids) out += (out.empty() ? "" : ",") + std::to_string(id);
-  return out;
-}
-
 // metric values per cell
 std::map<long long, std::map<std::string, double>> Aggregates(ResultsDb& db, const Side& side) {
   std::vector<long long> ids;
   for (const auto& [key, cell_ids] : side.cells)
     ids.insert(ids.end(), cell_ids.begin(), cell_ids.end());
-  std::map<long long, std::map<std::string, double>> out;
-  if (ids.empty()) return out;
-  db.Query("SELECT cell_id, metric, value FROM aggregates WHERE cell_id IN (" + IdList(ids) + ")",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             out[std::get<long long>(v[0])][Text(v[1])] = Real(v[2]);
-           });
-  return out;
-}
-
-std::vector<double> SolveTimes(ResultsDb& db, long long cell_id) {
-  std::vector<double> out;
-  db.Query(
-      "SELECT solve_ns FROM series WHERE status = 'ok' AND solve_ns IS NOT NULL AND "
-      "cell_id = " +
-          std::to_string(cell_id),
-      [&](const auto&, const std::vector<DbValue>& v) { out.push_back(Real(v[0])); });
-  return out;
+  return ReadAggregates(db, ids);
 }
 
 double MeanOf(const std::vector<long long>& ids,
@@ -385,11 +322,11 @@ Comparison Compare(const CompareOptions& options) {
     } else {
       kind = "samples";
       for (auto id : ids_b) {
-        const auto t = SolveTimes(db_b, id);
+        const auto t = ReadOkSolveTimes(db_b, id);
         times_b.insert(times_b.end(), t.begin(), t.end());
       }
       for (auto id : ids_c) {
-        const auto t = SolveTimes(db_c, id);
+        const auto t = ReadOkSolveTimes(db_c, id);
         times_c.insert(times_c.end(), t.begin(), t.end());
       }
     }

@@ -38,7 +38,7 @@ struct MannWhitneyResult {
 /// approximation with the tie-corrected variance σ² = n_a n_b/12 · ((N+1) − Σ(t³−t)/(N(N−1)))
 /// and a continuity correction of ½ (as scipy.stats.mannwhitneyu with method="asymptotic",
 /// which compare.py calls).
-MannWhitneyResult MannWhitneyU(const std::vector<double>& a, const std::vector<double>& b);
+[[nodiscard]] MannWhitneyResult MannWhitneyU(const std::vector<double>& a, const std::vector<double>& b);
 
 /// One side of a comparison.
 struct CompareSide {
@@ -87,7 +87,7 @@ struct Comparison {
 /// different from the contender's, the baseline is the newest other code version of the
 /// contender's cells stored in its database. Throws InputError when a side has no cells or both
 /// sides are the same cells.
-Comparison Compare(const CompareOptions& options);
+[[nodiscard]] Comparison Compare(const CompareOptions& options);
 
 /// Writes the comparison as an aligned table (`format` "table") or CSV ("csv", every digit).
 void WriteComparison(const Comparison& comparison, const CompareOptions& options,

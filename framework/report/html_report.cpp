@@ -97,38 +97,17 @@ std::string InlineSvg(const std::string& svg, const std::string& prefix) {
   return out;
 }
 
-/// One stored invocation of an experiment (table `experiments`).
-struct Invocation {
-  std::map<std::string, std::string> fields;  ///< column → value text
-  std::string Get(const std::string& column) const {
-    const auto it = fields.find(column);
-    return it == fields.end() ? "" : it->second;
-  }
-};
-
-std::vector<Invocation> LoadInvocations(ResultsDb& db, const std::string& experiment) {
-  std::vector<Invocation> out;
-  db.Query("SELECT * FROM experiments WHERE name = " + SqlQuote(experiment) +
-               " ORDER BY started_at DESC, experiment_id DESC",
-           [&](const std::vector<std::string>& columns, const std::vector<DbValue>& v) {
-             Invocation inv;
-             for (std::size_t k = 0; k < columns.size(); ++k) inv.fields[columns[k]] = ToText(v[k]);
-             out.push_back(std::move(inv));
-           });
-  return out;
-}
-
 /// The provenance record: the newest invocation's build and configuration, every invocation's
 /// times and counters, and the effective TOML.
 void PrintProvenance(ResultsDb& db, const std::string& experiment, std::ostream& out) {
-  const std::vector<Invocation> runs = LoadInvocations(db, experiment);
+  const std::vector<InvocationRow> runs = ReadInvocations(db, experiment);
   out << "<h3>Provenance</h3>\n";
   if (runs.empty()) {
     out << "<p class=\"note\">No invocation of this experiment is stored (its cells came from "
            "another database).</p>\n";
     return;
   }
-  const Invocation& newest = runs.front();
+  const InvocationRow& newest = runs.front();
   const std::string dirty = newest.Get("git_dirty") == "1" ? " (uncommitted changes)" : "";
   const std::vector<std::pair<std::string, std::string>> record = {
       {"description", newest.Get("description")},
@@ -235,15 +214,9 @@ std::vector<std::string> MethodIds(ResultsDb& db, const std::set<std::string>& e
   std::vector<std::string> ids;
   std::set<std::string> seen;
   for (const auto& experiment : experiments) {
-    db.Query(
-        "SELECT mc.method FROM experiment_cells ec JOIN cells c ON c.cell_key = ec.cell_key "
-        "JOIN method_configs mc ON mc.method_config_id = c.method_config_id WHERE "
-        "ec.experiment = " +
-            SqlQuote(experiment) + " ORDER BY ec.position",
-        [&](const auto&, const std::vector<DbValue>& v) {
-          const std::string id = ToText(v[0]);
-          if (seen.insert(id).second) ids.push_back(id);
-        });
+    for (const std::string& id : ReadExperimentMethodIds(db, experiment)) {
+      if (seen.insert(id).second) ids.push_back(id);
+    }
   }
   return ids;
 }

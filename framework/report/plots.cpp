@@ -233,8 +233,8 @@ bool HasValues(const Curve& curve) {
 }
 
 /// Renders `panels` (stacked, sharing the time axis) under `title`; curves without a finite
-/// value and panels without curves are left out. Returns false when nothing was left to draw.
-bool RenderTimePlot(const std::string& name, const std::string& title, std::vector<Panel> panels,
+/// value and panels without curves are left out; nothing is drawn when nothing is left.
+void RenderTimePlot(const std::string& name, const std::string& title, std::vector<Panel> panels,
                     Plotter* plotter) {
   for (auto& panel : panels) {
     panel.curves.erase(std::remove_if(panel.curves.begin(), panel.curves.end(),
@@ -244,7 +244,7 @@ bool RenderTimePlot(const std::string& name, const std::string& title, std::vect
   panels.erase(
       std::remove_if(panels.begin(), panels.end(), [](const Panel& p) { return p.curves.empty(); }),
       panels.end());
-  if (panels.empty()) return false;
+  if (panels.empty()) return;
   std::ostringstream data, body;
   body << CommonStyle() << "set multiplot layout " << panels.size() << ",1 title "
        << GnuplotString(title) << " noenhanced\n"
@@ -277,17 +277,6 @@ bool RenderTimePlot(const std::string& name, const std::string& title, std::vect
   }
   body << "unset multiplot\n";
   plotter->Render(name, data.str(), body.str(), panels.size() > 1);
-  return true;
-}
-
-/// True when `table` of the database has `column` (columns added late to schema version 2
-/// are missing from files written before them).
-bool HasColumn(ResultsDb& db, const std::string& table, const std::string& column) {
-  bool found = false;
-  db.Query(
-      "SELECT 1 FROM pragma_table_info(" + SqlQuote(table) + ") WHERE name = " + SqlQuote(column),
-      [&](const auto&, const std::vector<DbValue>&) { found = true; });
-  return found;
 }
 
 /// The stored per-sample rows of one scene run and its cells.
@@ -301,40 +290,14 @@ struct RunSeries {
   std::map<long long, std::vector<std::array<double, 12>>> effector_rows;
 };
 
-template <std::size_t N>
-std::array<double, N> Reals(const std::vector<DbValue>& v) {
-  std::array<double, N> out{};
-  for (std::size_t k = 0; k < N; ++k) out[k] = ToReal(v[k]);
-  return out;
-}
-
 RunSeries LoadRunSeries(ResultsDb& db, long long run, const std::vector<const CellRow*>& cells) {
   RunSeries s;
   for (const CellRow* c : cells) {
     s.methods.push_back(c->method);
-    auto& rows = s.method_rows.emplace_back();
-    db.Query("SELECT time_s, F_I, T_I, gamma FROM series WHERE cell_id = " +
-                 std::to_string(c->cell_id) + " ORDER BY sample_index",
-             [&](const auto&, const std::vector<DbValue>& v) { rows.push_back(Reals<4>(v)); });
+    s.method_rows.push_back(ReadCellSeries(db, c->cell_id));
   }
-  const bool pose = HasColumn(db, "run_series", "object_x");
-  const bool wrench = HasColumn(db, "run_series_effectors", "f_x");
-  db.Query(std::string("SELECT time_s, F_I_truth, T_I_truth, F_I_reference, T_I_reference, ") +
-               (pose ? "object_x, object_y, object_z, object_heading" : "NULL, NULL, NULL, NULL") +
-               " FROM run_series WHERE scene_run_id = " + std::to_string(run) +
-               " ORDER BY sample_index",
-           [&](const auto&, const std::vector<DbValue>& v) { s.run_rows.push_back(Reals<9>(v)); });
-  db.Query(std::string("SELECT e.effector, s.time_s, e.alpha_f, e.alpha_t, e.beta, e.beta_lin, "
-                       "e.beta_rot, ") +
-               (wrench ? "e.f_x, e.f_y, e.f_z, e.t_x, e.t_y, e.t_z"
-                       : "NULL, NULL, NULL, NULL, NULL, NULL") +
-               " FROM run_series_effectors e JOIN run_series s ON s.scene_run_id = "
-               "e.scene_run_id AND s.sample_index = e.sample_index WHERE e.scene_run_id = " +
-               std::to_string(run) + " ORDER BY e.effector, e.sample_index",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             const std::vector<DbValue> rest(v.begin() + 1, v.end());
-             s.effector_rows[std::get<long long>(v[0])].push_back(Reals<12>(rest));
-           });
+  s.run_rows = ReadRunSeries(db, run);
+  s.effector_rows = ReadRunEffectorSeries(db, run);
   return s;
 }
 
@@ -361,7 +324,7 @@ double LargestMagnitude(const std::vector<Curve>& curves) {
 /// Drops the curves whose values all lie within 1e-9 × the largest of the panel (a component
 /// the scene leaves at zero, such as f_z of a planar task), and all of them when every value
 /// is 0. Returns false when none is left.
-bool DropZeroCurves(std::vector<Curve>* curves) {
+[[nodiscard]] bool DropZeroCurves(std::vector<Curve>* curves) {
   const double floor = 1e-9 * LargestMagnitude(*curves);
   std::vector<Curve> kept;
   for (auto& c : *curves) {
@@ -704,7 +667,7 @@ std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {
 std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
                                                                 const PlotOptions& options) {
   Plotter plotter(options);
-  const std::vector<CellRow> cells = LoadCells(db, options.experiment);
+  const std::vector<CellRow> cells = ReadExperimentCells(db, options.experiment);
 
   for (const auto& group : GroupCells(cells)) {
     plotter.SetBlock(group.front()->experiment, group.front()->entry, group.front()->scenario);
@@ -733,7 +696,7 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
 
     // Error against each swept key of the entry, the other swept keys held fixed per curve.
     if (runs.size() > 1) {
-      const RunParams params = LoadRunParams(db, runs);
+      const RunParams params = ReadRunParams(db, runs);
       for (const auto& axis : PlanSweepAxes(params, runs)) {
         PlotSweepAxis(group, params, axis, prefix, HumanGroupTitle(*group.front(), ""), &plotter);
       }
@@ -754,14 +717,10 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
   if (options.experiment.empty()) {
     std::vector<std::string> order;
     std::map<std::string, std::map<long long, std::vector<double>>> points;
-    db.Query(
-        "SELECT method, n, real_time_ns FROM timings WHERE aggregate IN ('', 'median') "
-        "ORDER BY method, n",
-        [&](const auto&, const std::vector<DbValue>& v) {
-          const std::string method = ToText(v[0]);
-          if (points.count(method) == 0) order.push_back(method);
-          points[method][std::get<long long>(v[1])].push_back(ToReal(v[2]));
-        });
+    for (const TimingPoint& p : ReadTimingPoints(db)) {
+      if (points.count(p.method) == 0) order.push_back(p.method);
+      points[p.method][p.n].push_back(p.real_time_ns);
+    }
     if (!order.empty()) {
       std::ostringstream data;
       for (const auto& method : order) {

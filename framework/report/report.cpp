@@ -22,15 +22,6 @@
 namespace wb {
 namespace report_detail {
 
-std::string SqlQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += '\'';
-    out += c;
-  }
-  return out + "'";
-}
-
 double ToReal(const DbValue& v) {
   if (const auto* d = std::get_if<double>(&v)) return *d;
   if (const auto* i = std::get_if<long long>(&v)) return static_cast<double>(*i);
@@ -40,44 +31,6 @@ double ToReal(const DbValue& v) {
     if (end != s->c_str() && *end == '\0') return x;
   }
   return kNaN;
-}
-
-std::string ToText(const DbValue& v) { return FormatDbValue(v, ""); }
-
-/// Cells of `experiment` (all when empty), in experiment order, with their aggregates.
-std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment) {
-  std::string sql =
-      "SELECT ec.experiment, ec.entry, sr.scene, sr.scenario, ec.method_label, ec.run_label, "
-      "ec.position, c.cell_id, sr.scene_run_id, sr.effectors, a.metric, a.value "
-      "FROM experiment_cells ec "
-      "JOIN cells c ON c.cell_key = ec.cell_key "
-      "JOIN scene_runs sr ON sr.scene_run_id = c.scene_run_id "
-      "JOIN aggregates a ON a.cell_id = c.cell_id";
-  if (!experiment.empty()) sql += " WHERE ec.experiment = " + SqlQuote(experiment);
-  sql += " ORDER BY ec.experiment, ec.position";
-  std::vector<CellRow> rows;
-  std::map<std::pair<std::string, long long>, std::size_t> index;
-  db.Query(sql, [&](const std::vector<std::string>&, const std::vector<DbValue>& v) {
-    const auto key = std::make_pair(ToText(v[0]), std::get<long long>(v[6]));
-    auto it = index.find(key);
-    if (it == index.end()) {
-      CellRow row;
-      row.experiment = ToText(v[0]);
-      row.entry = ToText(v[1]);
-      row.scene = ToText(v[2]);
-      row.scenario = ToText(v[3]);
-      row.method = ToText(v[4]);
-      row.run = ToText(v[5]);
-      row.position = std::get<long long>(v[6]);
-      row.cell_id = std::get<long long>(v[7]);
-      row.scene_run_id = std::get<long long>(v[8]);
-      row.effectors = std::get<long long>(v[9]);
-      it = index.emplace(key, rows.size()).first;
-      rows.push_back(std::move(row));
-    }
-    rows[it->second].values[ToText(v[10])] = ToReal(v[11]);
-  });
-  return rows;
 }
 
 /// Cells grouped by (experiment, scene entry, scenario), groups in order of first appearance.
@@ -120,19 +73,6 @@ double MeanFinite(const std::vector<double>& values) {
   }
   return count > 0 ? sum / count : kNaN;
 }
-
-RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs) {
-  std::string run_list;
-  for (long long id : runs) run_list += (run_list.empty() ? "" : ",") + std::to_string(id);
-  RunParams params;
-  db.Query("SELECT scene_run_id, name, value FROM scene_run_params WHERE scene_run_id IN (" +
-               run_list + ")",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             params[std::get<long long>(v[0])][ToText(v[1])] = ToText(v[2]);
-           });
-  return params;
-}
-
 
 }  // namespace report_detail
 
@@ -602,10 +542,7 @@ std::vector<TableText> TableTexts(const std::vector<Table>& tables) {
 /// `report.by_run` of the newest stored definition of `experiment` (its effective TOML in
 /// `experiments.config_toml`); false when none is stored or it cannot be read.
 bool StoredByRun(ResultsDb& db, const std::string& experiment) {
-  std::string toml;
-  db.Query("SELECT config_toml FROM experiments WHERE name = " + SqlQuote(experiment) +
-               " ORDER BY started_at DESC, experiment_id DESC LIMIT 1",
-           [&](const auto&, const std::vector<DbValue>& v) { toml = ToText(v[0]); });
+  const std::string toml = ReadNewestConfigToml(db, experiment);
   if (toml.empty()) return false;
   try {
     return ParseExperiment(toml, "experiments.config_toml of '" + experiment + "'", {})
@@ -773,11 +710,9 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
     throw InputError("unknown report format '" + options.format + "'", "--format",
                      "table, markdown, csv, latex or html");
   }
-  std::vector<CellRow> cells = LoadCells(db, options.experiment);
+  std::vector<CellRow> cells = ReadExperimentCells(db, options.experiment);
   if (cells.empty()) {
-    std::vector<std::string> names;
-    db.Query("SELECT DISTINCT experiment FROM experiment_cells ORDER BY experiment",
-             [&](const auto&, const std::vector<DbValue>& v) { names.push_back(ToText(v[0])); });
+    const std::vector<std::string> names = ReadExperimentNames(db);
     std::string known;
     for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
     throw InputError(options.experiment.empty()
@@ -808,7 +743,7 @@ void WriteReport(ResultsDb& db, const ReportOptions& options, std::ostream& out)
   if (options.scenes != nullptr) {
     std::vector<long long> runs;
     for (const auto& c : cells) runs.push_back(c.scene_run_id);
-    run_params = LoadRunParams(db, runs);
+    run_params = ReadRunParams(db, runs);
   }
   std::map<std::string, bool> by_run;  // experiment → one row per run
   std::vector<Table> tables;

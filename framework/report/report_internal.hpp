@@ -11,49 +11,27 @@
 
 #include "framework/report/report.hpp"
 #include "framework/results/database.hpp"
+#include "framework/results/reader.hpp"
 
 namespace wb::report_detail {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// `s` as an SQL string literal.
-std::string SqlQuote(const std::string& s);
 /// A number from a stored value (text that parses as one, too); NaN otherwise.
 double ToReal(const DbValue& v);
-/// A stored value as text ("" for NULL).
-std::string ToText(const DbValue& v);
 /// The mean of the finite values, NaN when there are none.
 double MeanFinite(const std::vector<double>& values);
 /// "beam" when the entry is named after its scene (or `beam#2`), else "sweep (scene beam)".
 std::string EntryTitle(const std::string& entry, const std::string& scene);
 
 /// One cell with its aggregates.
-struct CellRow {
-  std::string experiment, entry, scene, scenario, method, run;
-  long long position = 0;
-  long long cell_id = 0;
-  long long scene_run_id = 0;
-  long long effectors = 0;
-  std::map<std::string, double> values;
-
-  /// The value of `metric`, NaN when the cell has none.
-  double Value(const std::string& metric) const {
-    const auto it = values.find(metric);
-    return it == values.end() ? kNaN : it->second;
-  }
-};
-
-/// Cells of `experiment` (all when empty), in experiment order, with their aggregates.
-std::vector<CellRow> LoadCells(ResultsDb& db, const std::string& experiment);
+using CellRow = ExperimentCellRow;
 
 /// Cells grouped by (experiment, scene entry, scenario), groups in order of first appearance.
 std::vector<std::vector<const CellRow*>> GroupCells(const std::vector<CellRow>& cells);
 
 /// Scene parameters of runs: run id → name → value text.
 using RunParams = std::map<long long, std::map<std::string, std::string>>;
-
-/// The stored scene parameters (`scene_run_params`) of `runs`.
-RunParams LoadRunParams(ResultsDb& db, const std::vector<long long>& runs);
 
 /// One comparison table as the human formats show it.
 struct TableText {

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <nlohmann/json.hpp>
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -219,38 +221,18 @@ CREATE TEMP TABLE IF NOT EXISTS stage_run_effectors (
   PRIMARY KEY (stage_id, sample_index, effector)) WITHOUT ROWID;
 )sql";
 
-std::string JsonEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
+/// `s` as a JSON string (nlohmann_json's escaping; bytes that are not UTF-8 become U+FFFD).
+std::string JsonString(const std::string& s) {
+  return nlohmann::json(s).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-/// {"k": "v", …} with values as strings (exactly the formatted effective parameters).
+/// {"k": "v", …} with values as strings (exactly the formatted effective parameters), keys in
+/// order, one space after ':' and ','.
 std::string ParamsJson(const std::map<std::string, std::string>& params) {
   std::string out = "{";
   for (const auto& [k, v] : params) {
     if (out.size() > 1) out += ", ";
-    out += "\"" + JsonEscape(k) + "\": \"" + JsonEscape(v) + "\"";
+    out += JsonString(k) + ": " + JsonString(v);
   }
   return out + "}";
 }
@@ -296,6 +278,35 @@ std::string EnvironmentHint(int code) {
   }
 }
 
+/// True when SQLite's `code` (primary or extended) is a failure of the environment (disk,
+/// permissions, I/O, a damaged or foreign file, locks, memory) rather than of the input.
+bool IsEnvironmentCode(int code) {
+  switch (code & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_READONLY:
+    case SQLITE_PERM:
+    case SQLITE_CANTOPEN:
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+    case SQLITE_NOMEM:
+    case SQLITE_PROTOCOL:
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// Throws EnvironmentError (with EnvironmentHint) when `code` is an environment failure, else
+/// InputError with `input_hint`.
+[[noreturn]] void ThrowSqlite(int code, const std::string& message,
+                              const std::string& input_hint) {
+  if (IsEnvironmentCode(code)) throw EnvironmentError(message, EnvironmentHint(code));
+  throw InputError(message, {}, input_hint);
+}
+
 /// "SQLite (FILE): message" for connection `db`.
 std::string SqliteMessage(sqlite3* db, const std::string& message) {
   const char* file = sqlite3_db_filename(db, "main");
@@ -309,9 +320,10 @@ class Statement {
   Statement(sqlite3* db, const char* sql) {
     if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
       const std::string message = sqlite3_errmsg(db);
+      const int code = sqlite3_extended_errcode(db);
       sqlite3_finalize(stmt_);
       stmt_ = nullptr;
-      throw InputError("SQLite cannot prepare a statement: " + message, {}, sql);
+      ThrowSqlite(code, "SQLite cannot prepare a statement: " + message, sql);
     }
     db_ = db;
   }
@@ -350,9 +362,7 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    const std::string hint = EnvironmentHint(rc);
-    throw InputError(SqliteMessage(db_, sqlite3_errmsg(db_)), {},
-                     hint.empty() ? std::string(sqlite3_sql(stmt_)) : hint);
+    ThrowSqlite(rc, SqliteMessage(db_, sqlite3_errmsg(db_)), sqlite3_sql(stmt_));
   }
   /// Steps to completion and resets for reuse.
   void Run() {
@@ -445,19 +455,19 @@ struct ResultsDb::Impl {
     }
   }
 
-  /// Runs `sql`; on failure throws InputError naming the file, with SQLite's reason.
+  /// Runs `sql`; on failure throws (Fail) naming the file, with SQLite's reason.
   void Exec(const char* sql) {
     char* error = nullptr;
     if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) Fail(error);
   }
 
-  /// Throws InputError for the statement that just failed, with `error` (sqlite3_exec's
-  /// message, freed here, or null for the connection's) and how to fix it.
+  /// Throws for the statement that just failed, with `error` (sqlite3_exec's message, freed
+  /// here, or null for the connection's) and how to fix it: EnvironmentError for disk,
+  /// permission, I/O and damaged-file failures, InputError otherwise.
   [[noreturn]] void Fail(char* error) {
     const std::string message = error != nullptr ? error : sqlite3_errmsg(db);
     sqlite3_free(error);
-    throw InputError("SQLite (" + path + "): " + message, {},
-                     EnvironmentHint(sqlite3_extended_errcode(db)));
+    ThrowSqlite(sqlite3_extended_errcode(db), "SQLite (" + path + "): " + message, {});
   }
 
   /// Switches the file to WAL journaling (a no-op once it is).
@@ -554,13 +564,20 @@ struct ResultsDb::Impl {
 };
 
 namespace {
-// Opens `target` (a path or a file: URI) with `flags` into *db, or throws InputError naming
-// the database `path`, SQLite's reason and `hint`.
+// Opens `target` (a path or a file: URI) with `flags` into *db, or throws naming the database
+// `path`, SQLite's reason and `hint`: a file that does not exist when it must is an InputError
+// (the argument names nothing), every other failure to open an EnvironmentError.
 void OpenOrThrow(const std::string& path, const std::string& target, int flags,
                  const std::string& hint, sqlite3** db) {
-  if (sqlite3_open_v2(target.c_str(), db, flags, nullptr) == SQLITE_OK) return;
+  const int rc = sqlite3_open_v2(target.c_str(), db, flags, nullptr);
+  if (rc == SQLITE_OK) return;
   const std::string message = *db != nullptr ? sqlite3_errmsg(*db) : "out of memory";
-  throw InputError("cannot open the results database '" + path + "': " + message, {}, hint);
+  const std::string what = "cannot open the results database '" + path + "': " + message;
+  std::error_code ec;
+  if ((flags & SQLITE_OPEN_CREATE) == 0 && !std::filesystem::exists(path, ec)) {
+    throw InputError(what, {}, hint);
+  }
+  throw EnvironmentError(what, hint);
 }
 }  // namespace
 
@@ -581,8 +598,8 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
   // A file the process may not write opens read-only without an error; say so before the
   // first write fails.
   if (!impl_->read_only && sqlite3_db_readonly(impl_->db, "main") == 1) {
-    throw InputError("the results database '" + path + "' is read-only", {},
-                     EnvironmentHint(SQLITE_READONLY));
+    throw EnvironmentError("the results database '" + path + "' is read-only",
+                           EnvironmentHint(SQLITE_READONLY));
   }
   // A WAL database needs its -shm index even to be read; in a directory the process may not
   // write (a shared results archive) it cannot be created. Such a file has no writer, so it
@@ -906,8 +923,9 @@ void ResultsDb::Query(
     const char* next = nullptr;
     if (sqlite3_prepare_v2(impl_->db, tail, static_cast<int>(end - tail), &raw, &next) !=
         SQLITE_OK) {
-      throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {},
-                       "the schema is in results/README.md");
+      ThrowSqlite(sqlite3_extended_errcode(impl_->db),
+                  std::string("SQL error: ") + sqlite3_errmsg(impl_->db),
+                  "the schema is in results/README.md");
     }
     const std::string text(tail, static_cast<std::size_t>(next - tail));
     tail = next;
@@ -945,7 +963,7 @@ void ResultsDb::Query(
       row(names, values);
     }
     if (rc != SQLITE_DONE) {
-      throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {}, text);
+      ThrowSqlite(rc, std::string("SQL error: ") + sqlite3_errmsg(impl_->db), text);
     }
   }
 }

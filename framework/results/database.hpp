@@ -197,10 +197,10 @@ class ResultsDb {
   ResultsDb& operator=(const ResultsDb&) = delete;
 
   /// The file's schema version (PRAGMA user_version).
-  int SchemaVersion();
+  [[nodiscard]] int SchemaVersion();
 
   /// Inserts an `experiments` row with status "running"; returns its id.
-  std::int64_t BeginExperiment(const ExperimentRecord& record);
+  [[nodiscard]] std::int64_t BeginExperiment(const ExperimentRecord& record);
   /// Sets end time, status and counters.
   void FinishExperiment(std::int64_t experiment_id, const ExperimentOutcome& outcome);
   /// Makes `rows` the cell membership of experiment `name` (stale rows removed, in one
@@ -208,12 +208,12 @@ class ResultsDb {
   void SetMembership(const std::string& name, const std::vector<MembershipRow>& rows);
 
   /// Keys among `keys` whose cell is stored with status "ok".
-  std::set<std::string> CompletedCells(const std::vector<std::string>& keys);
+  [[nodiscard]] std::set<std::string> CompletedCells(const std::vector<std::string>& keys);
   /// True when the scene run is stored (its per-sample rows need not be staged again).
-  bool HasSceneRun(const std::string& run_key);
+  [[nodiscard]] bool HasSceneRun(const std::string& run_key);
 
   /// A new staging area id for per-sample rows on this connection.
-  std::int64_t NewStage();
+  [[nodiscard]] std::int64_t NewStage();
   /// Appends cell rows to stage `stage` (one TEMP transaction).
   void StageSeries(std::int64_t stage, const std::vector<SeriesRow>& rows);
   /// Appends scene-run rows to stage `stage` (one TEMP transaction).
@@ -240,7 +240,7 @@ class ResultsDb {
 
   /// Copies everything from the database at `path` that is not yet here (by content keys), in
   /// one transaction; returns the number of cells added.
-  std::int64_t MergeFrom(const std::string& path);
+  [[nodiscard]] std::int64_t MergeFrom(const std::string& path);
 
  private:
   struct Impl;

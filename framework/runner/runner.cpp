@@ -234,6 +234,8 @@ class Worker {
         return !Stopped();
       });
       if (filled > 0 && !Stopped()) process();
+    } catch (const EnvironmentError&) {
+      throw;  // staging rows failed (disk, permissions): stop the run, not just this cell
     } catch (const std::exception& e) {
       scene_error = std::string("scene '") + run.scene + "' failed: " + e.what();
     }

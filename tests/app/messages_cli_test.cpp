@@ -182,6 +182,48 @@ TEST_F(MessagesCliTest, CompareFailsOnARegressionOnlyWhenAsked) {
   EXPECT_NE(alone.find("only one code version"), std::string::npos) << alone;
 }
 
+TEST_F(MessagesCliTest, ExitCodesTellInputErrorsFromEnvironmentErrors) {
+  int code = -1;
+  // Input errors (2): a database that does not exist, an unknown format, SQL that does not
+  // parse, an unknown option.
+  const std::string missing = (dir_ / "missing.db").string();
+  std::string out = RunBench("report --db " + missing, &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("cannot open the results database '" + missing + "'"), std::string::npos)
+      << out;
+  const std::string run = RunBench(
+      "run " + Source("experiments/smoke.toml") + " --db " + db_ + " --format none --progress none",
+      &code);
+  ASSERT_EQ(code, 0) << run;
+  out = RunBench("report --db " + db_ + " --format tabel", &code);
+  EXPECT_EQ(code, 2) << out;
+  out = RunBench("query \"SELEKT 1\" --db " + db_, &code);
+  EXPECT_EQ(code, 2) << out;
+  out = RunBench("report --db " + db_ + " --no-such-option", &code);
+  EXPECT_EQ(code, 2) << out;
+
+  // Environment errors (3): a file that is not a database, for every command that reads one
+  // and for `bench run`, which writes one; a file that cannot be written.
+  const std::string notes = (dir_ / "notes.db").string();
+  std::ofstream(notes) << "these are notes, not an SQLite database; long enough for a header\n";
+  for (const std::string& args :
+       {"report --db " + notes, "query \"SELECT 1\" --db " + notes, "compare --db " + notes,
+        "run " + Source("experiments/smoke.toml") + " --db " + notes + " --progress none"}) {
+    out = RunBench(args, &code);
+    EXPECT_EQ(code, 3) << args << ": " << out;
+    EXPECT_NE(out.find("file is not a database (the file is damaged or not a WrenchBench "
+                       "database; use a new --db file)"),
+              std::string::npos)
+        << args << ": " << out;
+  }
+  // /proc takes no new files, not even from root (whom permission bits do not stop).
+  out = RunBench("export-recording --scene snapshots --out /proc/wb_recording.csv --grasp-out " +
+                     (dir_ / "g.toml").string(),
+                 &code);
+  EXPECT_EQ(code, 3) << out;
+  EXPECT_NE(out.find("--out: cannot write '/proc/wb_recording.csv'"), std::string::npos) << out;
+}
+
 TEST_F(MessagesCliTest, NoReferencesOutsideTheRepository) {
   std::string texts;
   for (const char* doc :

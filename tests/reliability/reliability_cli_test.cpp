@@ -6,7 +6,7 @@
 ///   uninterrupted run;
 /// - two `bench run` processes on one database file at once both succeed;
 /// - a read-only database file or directory, and a full disk (RLIMIT_FSIZE in the child), give
-///   a clear error and a non-zero exit, never a crash or a damaged database;
+///   a clear error and exit code 3 (environment), never a crash or a damaged database;
 /// - determinism: the same experiment twice, and `--jobs 1` against `--jobs 2`, give identical
 ///   aggregates and series.
 /// Kill points are scaled by the measured duration of the uninterrupted run, so the test adapts
@@ -394,7 +394,8 @@ TEST_F(ReliabilityTest, ReadOnlyDatabaseGivesAClearError) {
   ASSERT_EQ(chmod(db.c_str(), 0444), 0);
   const Exit file = Bench(RunArgs(db, {}, {"--force"}), as_user);
   const std::string file_err = Stderr();
-  EXPECT_TRUE(file.exited && file.code != 0) << "signal " << file.signal << ": " << file_err;
+  // Exit 3: the environment, not the input, is at fault.
+  EXPECT_TRUE(file.exited && file.code == 3) << "signal " << file.signal << ": " << file_err;
   EXPECT_NE(file_err.find("read"), std::string::npos) << file_err;
   EXPECT_NE(file_err.find(db), std::string::npos) << file_err;
   EXPECT_EQ(file_err.find("Sanitizer"), std::string::npos) << file_err;
@@ -403,7 +404,7 @@ TEST_F(ReliabilityTest, ReadOnlyDatabaseGivesAClearError) {
   ASSERT_EQ(chmod(dir_.c_str(), 0555), 0);
   const std::string fresh = Path("fresh.db");
   const Exit directory = Wait(Spawn(RunArgs(fresh), "/dev/null", as_user));
-  EXPECT_TRUE(directory.exited && directory.code != 0) << "signal " << directory.signal;
+  EXPECT_TRUE(directory.exited && directory.code == 3) << "signal " << directory.signal;
   EXPECT_FALSE(std::filesystem::exists(fresh));
 
   // Reading it there still works: a WAL database cannot create its -shm index in a read-only
@@ -439,7 +440,7 @@ TEST_F(ReliabilityTest, FullDiskGivesAClearErrorAndResumes) {
   full.file_size_limit = static_cast<rlim_t>(reference_size / 3);
   const Exit e = Bench(RunArgs(db, kLonger, {"--jobs", "2"}), full);
   const std::string err = Stderr();
-  EXPECT_TRUE(e.exited && e.code != 0) << "signal " << e.signal << ": " << err;
+  EXPECT_TRUE(e.exited && e.code == 3) << "signal " << e.signal << ": " << err;
   EXPECT_TRUE(err.find("full") != std::string::npos || err.find("I/O") != std::string::npos) << err;
   EXPECT_EQ(err.find("Sanitizer"), std::string::npos) << err;
   ASSERT_TRUE(std::filesystem::exists(db));

@@ -169,7 +169,7 @@ TEST_F(CompareTest, OneCodeVersionOnlyIsAnError) {
   const std::string db = Run(kExperiment, "code-1");
   CompareOptions options;
   options.contender.db = db;
-  EXPECT_THROW(Compare(options), InputError);
+  EXPECT_THROW((void)Compare(options), InputError);
 }
 
 }  // namespace

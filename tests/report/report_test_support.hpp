@@ -44,7 +44,8 @@ class ReportDbTest : public ::testing::Test {
     options.build.build_type = "Release";
     options.build.host = "test-host";
     const std::string db = (dir_ / name).string();
-    RunExperiment(plan, FakeMethods(), FakeScenes(), db, options);
+    // The outcome is not needed: the tests read what was stored, error cells included.
+    (void)RunExperiment(plan, FakeMethods(), FakeScenes(), db, options);
     return db;
   }
 

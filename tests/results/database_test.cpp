@@ -2,7 +2,8 @@
 /// The results database: schema version, read-only queries refusing writes, NaN stored as
 /// NULL, one cell per key, reads not blocked by an open write transaction (WAL), opening a new
 /// file another connection is locking, one experiment started twice at once, merge without
-/// duplicates.
+/// duplicates; input errors told apart from environment errors (a file that is not a database,
+/// a damaged one); parameters stored as JSON and as rows, read back equal by the typed reader.
 
 #include "framework/results/database.hpp"
 
@@ -14,9 +15,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "framework/core/error.hpp"
+#include "framework/results/reader.hpp"
 
 namespace wb {
 namespace {
@@ -159,7 +163,7 @@ TEST_F(DatabaseTest, OpeningANewFileWaitsForAnotherConnectionsWriteLock) {
     try {
       ResultsDb db(path, ResultsDb::Mode::kReadWrite);
       opened = db.SchemaVersion() == kSchemaVersion;
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {  // a lock past the timeout is an EnvironmentError
       error = e.what();
     }
   });
@@ -228,7 +232,81 @@ TEST_F(DatabaseTest, MergeAddsOnlyWhatIsMissing) {
   EXPECT_EQ(
       Rows(out, "SELECT entry, run, value FROM summary WHERE metric = 'F_I_mean' ORDER BY run"),
       (std::vector<std::vector<std::string>>{{"fake", "seed=1", "1"}, {"fake", "seed=2", "3"}}));
-  EXPECT_THROW(out.MergeFrom(Db("missing.db")), InputError);
+  EXPECT_THROW((void)out.MergeFrom(Db("missing.db")), InputError);
+}
+
+TEST_F(DatabaseTest, AFileThatIsNotADatabaseIsAnEnvironmentError) {
+  const std::string path = Db("notes.db");
+  {
+    std::ofstream out(path);
+    out << "these are notes, not an SQLite database; long enough to fill a header.\n";
+  }
+  for (const auto mode : {ResultsDb::Mode::kReadOnly, ResultsDb::Mode::kReadWrite}) {
+    try {
+      ResultsDb db(path, mode);
+      ADD_FAILURE() << "opened " << path;
+    } catch (const EnvironmentError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a database"), std::string::npos) << e.what();
+      EXPECT_NE(e.hint().find("damaged or not a WrenchBench database"), std::string::npos);
+    }
+  }
+  // A missing file and bad SQL stay input errors.
+  EXPECT_THROW(ResultsDb(Db("missing.db"), ResultsDb::Mode::kReadOnly), InputError);
+  { ResultsDb create(Db("ok.db"), ResultsDb::Mode::kReadWrite); }
+  ResultsDb db(Db("ok.db"), ResultsDb::Mode::kReadOnly);
+  EXPECT_THROW(db.Query("SELEKT 1", [](const auto&, const auto&) {}), InputError);
+  EXPECT_THROW(db.Query("SELECT nope FROM cells", [](const auto&, const auto&) {}), InputError);
+}
+
+TEST_F(DatabaseTest, ADamagedDatabaseIsAnEnvironmentError) {
+  const std::string path = Db("damaged.db");
+  {
+    ResultsDb db(path, ResultsDb::Mode::kReadWrite);
+    for (int k = 0; k < 50; ++k) db.CommitCell(Cell("cell-" + std::to_string(k), k), -1, -1);
+  }
+  {
+    ResultsDb checkpoint(path, ResultsDb::Mode::kReadWrite);  // the last close folds the WAL in
+  }
+  ASSERT_FALSE(std::filesystem::exists(path + "-wal") &&
+               std::filesystem::file_size(path + "-wal") > 0);
+  const auto size = std::filesystem::file_size(path);
+  ASSERT_GT(size, 8192u);
+  {
+    // Every page after the first (the header and schema) overwritten with garbage.
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(4096);
+    const std::string garbage(static_cast<std::size_t>(size) - 4096, '\x5a');
+    f.write(garbage.data(), static_cast<std::streamsize>(garbage.size()));
+  }
+  try {
+    ResultsDb db(path, ResultsDb::Mode::kReadOnly);
+    const auto cells = ReadExperimentCells(db, "");
+    const auto names = ReadExperimentNames(db);
+    ADD_FAILURE() << "read " << cells.size() << " cells, " << names.size() << " experiments";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(e.hint().find("damaged"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(DatabaseTest, ParametersAsJsonAndAsRowsAgree) {
+  ResultsDb db(Db("a.db"), ResultsDb::Mode::kReadWrite);
+  CellRecord cell = Cell("cell-1", 1.0);
+  // Text that JSON must escape: quotes, backslashes, control characters, non-ASCII.
+  cell.run.params = {{"dt_s", "0.001"},
+                     {"label", "a \"quoted\" \\ path\twith\ttabs\nand a line \x01 \xc2\xb5"}};
+  db.CommitCell(cell, -1, -1);
+  db.SetMembership("e", {{"cell-1", "seed=1", "split", 0, "fake"}});
+  const auto cells = ReadExperimentCells(db, "e");
+  ASSERT_EQ(cells.size(), 1u);
+  const auto rows = ReadRunParams(db, {cells[0].scene_run_id});
+  ASSERT_EQ(rows.count(cells[0].scene_run_id), 1u);
+  EXPECT_EQ(rows.at(cells[0].scene_run_id), cell.run.params);
+  const auto json = Rows(db, "SELECT params_json FROM scene_runs");
+  ASSERT_EQ(json.size(), 1u);
+  const auto parsed = nlohmann::json::parse(json[0][0]);
+  EXPECT_EQ(parsed.get<std::map<std::string, std::string>>(), cell.run.params) << json[0][0];
+  // The layout of the stored text stays what version 2 files hold: `{"k": "v", "k2": "v2"}`.
+  EXPECT_EQ(json[0][0].rfind("{\"dt_s\": \"0.001\", \"label\": \"", 0), 0u) << json[0][0];
 }
 
 }  // namespace
