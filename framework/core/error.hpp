@@ -97,11 +97,13 @@ class IssueCollector {
 
 /// The name among `known` nearest to `name` by EditDistance when it is close enough to be a
 /// likely typo (distance ≤ max(2, |name|/3), or `name` differs only in case), else "".
-[[nodiscard]] std::string NearestName(const std::string& name, const std::vector<std::string>& known);
+[[nodiscard]] std::string NearestName(const std::string& name,
+                                      const std::vector<std::string>& known);
 
 /// The hint for an unknown `name`: "did you mean 'X'? known: a, b, …", or "known: a, b, …"
 /// when no known name is near; `empty_hint` when `known` is empty.
-[[nodiscard]] std::string UnknownNameHint(const std::string& name, const std::vector<std::string>& known,
-                            const std::string& empty_hint = {});
+[[nodiscard]] std::string UnknownNameHint(const std::string& name,
+                                          const std::vector<std::string>& known,
+                                          const std::string& empty_hint = {});
 
 }  // namespace wb

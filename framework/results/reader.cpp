@@ -1,7 +1,6 @@
 #include "framework/results/reader.hpp"
 
 #include <cstdlib>
-
 #include <nlohmann/json.hpp>
 
 namespace wb {
@@ -171,8 +170,8 @@ std::vector<std::string> ReadExperimentMethodIds(ResultsDb& db, const std::strin
 
 std::vector<std::array<double, 4>> ReadCellSeries(ResultsDb& db, long long cell_id) {
   std::vector<std::array<double, 4>> rows;
-  db.Query("SELECT time_s, F_I, T_I, gamma FROM series WHERE cell_id = " +
-               std::to_string(cell_id) + " ORDER BY sample_index",
+  db.Query("SELECT time_s, F_I, T_I, gamma FROM series WHERE cell_id = " + std::to_string(cell_id) +
+               " ORDER BY sample_index",
            [&](const auto&, const std::vector<DbValue>& v) { rows.push_back(Reals<4>(v)); });
   return rows;
 }
@@ -257,11 +256,11 @@ std::map<long long, std::map<std::string, double>> ReadAggregates(
     ResultsDb& db, const std::vector<long long>& cell_ids) {
   std::map<long long, std::map<std::string, double>> out;
   if (cell_ids.empty()) return out;
-  db.Query("SELECT cell_id, metric, value FROM aggregates WHERE cell_id IN (" + IdList(cell_ids) +
-               ")",
-           [&](const auto&, const std::vector<DbValue>& v) {
-             out[std::get<long long>(v[0])][FormatDbValueExact(v[1])] = ToReal(v[2]);
-           });
+  db.Query(
+      "SELECT cell_id, metric, value FROM aggregates WHERE cell_id IN (" + IdList(cell_ids) + ")",
+      [&](const auto&, const std::vector<DbValue>& v) {
+        out[std::get<long long>(v[0])][FormatDbValueExact(v[1])] = ToReal(v[2]);
+      });
   return out;
 }
 

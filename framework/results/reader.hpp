@@ -19,16 +19,16 @@ namespace wb {
 /// One cell of an experiment (table `experiment_cells` joined to its cell and scene run), with
 /// its aggregate metrics.
 struct ExperimentCellRow {
-  std::string experiment;      ///< experiment name
-  std::string entry;           ///< label of its scene entry
-  std::string scene;           ///< scene id
-  std::string scenario;        ///< "" when none
-  std::string method;          ///< method label
-  std::string run;             ///< run label
-  long long position = 0;      ///< order in the experiment
-  long long cell_id = 0;       ///< `cells.cell_id`
-  long long scene_run_id = 0;  ///< `scene_runs.scene_run_id`
-  long long effectors = 0;     ///< n of the run's first sample
+  std::string experiment;                ///< experiment name
+  std::string entry;                     ///< label of its scene entry
+  std::string scene;                     ///< scene id
+  std::string scenario;                  ///< "" when none
+  std::string method;                    ///< method label
+  std::string run;                       ///< run label
+  long long position = 0;                ///< order in the experiment
+  long long cell_id = 0;                 ///< `cells.cell_id`
+  long long scene_run_id = 0;            ///< `scene_runs.scene_run_id`
+  long long effectors = 0;               ///< n of the run's first sample
   std::map<std::string, double> values;  ///< metric → value (NULL → NaN)
 
   /// The value of `metric`, NaN when the cell has none.
@@ -149,6 +149,6 @@ struct InapplicableCellRow {
 /// The cells of `experiment` with samples whose every sample is not_applicable, in position
 /// order.
 [[nodiscard]] std::vector<InapplicableCellRow> ReadInapplicableCells(ResultsDb& db,
-                                                                    const std::string& experiment);
+                                                                     const std::string& experiment);
 
 }  // namespace wb

@@ -56,9 +56,9 @@ struct RunResult {
   double wall_s = 0.0;             ///< wall time of the whole run
 };
 
-/// Runs `plan` into the database at `database_path` (created if needed). Throws EnvironmentError on
-/// database trouble; a method or scene that throws becomes a cell with status "error" and a
-/// failure row, and the run carries on.
+/// Runs `plan` into the database at `database_path` (created if needed). Throws
+/// EnvironmentError on database trouble (disk, permissions, locks); a method or scene that
+/// throws becomes a cell with status "error" and a failure row, and the run carries on.
 [[nodiscard]] RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods,
                         const SceneCatalog& scenes, const std::string& database_path,
                         const RunOptions& options);

@@ -217,9 +217,11 @@ TEST_F(MessagesCliTest, ExitCodesTellInputErrorsFromEnvironmentErrors) {
         << args << ": " << out;
   }
   // /proc takes no new files, not even from root (whom permission bits do not stop).
-  out = RunBench("export-recording --scene snapshots --out /proc/wb_recording.csv --grasp-out " +
-                     (dir_ / "g.toml").string(),
-                 &code);
+  out = RunBench(
+      "export-recording --scene random --set duration_s=0.1 --set dt_s=0.01 --out "
+      "/proc/wb_recording.csv --grasp-out " +
+          (dir_ / "g.toml").string(),
+      &code);
   EXPECT_EQ(code, 3) << out;
   EXPECT_NE(out.find("--out: cannot write '/proc/wb_recording.csv'"), std::string::npos) << out;
 }
