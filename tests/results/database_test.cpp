@@ -304,7 +304,8 @@ TEST_F(DatabaseTest, ParametersAsJsonAndAsRowsAgree) {
   const auto json = Rows(db, "SELECT params_json FROM scene_runs");
   ASSERT_EQ(json.size(), 1u);
   const auto parsed = nlohmann::json::parse(json[0][0]);
-  EXPECT_EQ(parsed.get<std::map<std::string, std::string>>(), cell.run.params) << json[0][0];
+  const auto from_json = parsed.get<std::map<std::string, std::string>>();
+  EXPECT_EQ(from_json, cell.run.params) << json[0][0];
   // The layout of the stored text stays what version 2 files hold: `{"k": "v", "k2": "v2"}`.
   EXPECT_EQ(json[0][0].rfind("{\"dt_s\": \"0.001\", \"label\": \"", 0), 0u) << json[0][0];
 }
