@@ -129,6 +129,14 @@ int RunRun(const RunCommandOptions& opt) {
   if (shard.count > 1) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
   std::cerr << '\n';
   if (opt.dry_run) {
+    // The count and what multiplies it, as checked against the limits before expanding.
+    std::cout << "cells: " << plan.runs.size() << " scene runs x " << plan.methods.size()
+              << " method configurations = " << plan.cell_count()
+              << " (limits: max_scene_runs = " << spec.max_scene_runs
+              << ", max_cells = " << spec.max_cells << ")\n";
+    for (const auto& factor : CountExperiment(spec, BuiltinMethods(), BuiltinScenes()).factors) {
+      std::cout << "  " << factor << '\n';
+    }
     const DryRunState stored = ReadDryRunState(plan, spec.database);
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const auto& run = plan.runs[i];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -478,33 +479,71 @@ std::string FileStem(const std::string& path) {
 /// One point of a sweep: key → value, in axis order.
 using SweepPoint = std::vector<std::pair<std::string, SourcedValue>>;
 
-std::vector<SweepPoint> SweepPoints(const SweepSpec& sweep) {
-  std::vector<SweepPoint> points{SweepPoint{}};
-  for (const auto& axis : sweep.grid) {
-    std::vector<SweepPoint> next;
-    for (const auto& point : points) {
-      for (const auto& v : axis.values) {
-        SweepPoint p = point;
-        p.emplace_back(axis.key, v);
-        next.push_back(std::move(p));
-      }
-    }
-    points = std::move(next);
-  }
+/// a · b, or UINT64_MAX when that overflows.
+std::uint64_t SaturatingMul(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t product = 0;
+  return __builtin_mul_overflow(a, b, &product) ? std::numeric_limits<std::uint64_t>::max()
+                                                : product;
+}
+
+/// a + b, or UINT64_MAX when that overflows.
+std::uint64_t SaturatingAdd(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t sum = 0;
+  return __builtin_add_overflow(a, b, &sum) ? std::numeric_limits<std::uint64_t>::max() : sum;
+}
+
+/// The length of the paired lists (the shortest, should they differ; 0 when there are none).
+std::size_t PairedLength(const SweepSpec& sweep) {
+  if (sweep.paired.empty()) return 0;
+  std::size_t length = sweep.paired.front().values.size();
+  for (const auto& axis : sweep.paired) length = std::min(length, axis.values.size());
+  return length;
+}
+
+/// Number of points of `sweep`: the product of the grid axes' lengths and the paired length
+/// (saturating).
+std::uint64_t SweepPointCount(const SweepSpec& sweep) {
+  std::uint64_t n = 1;
+  for (const auto& axis : sweep.grid) n = SaturatingMul(n, axis.values.size());
+  if (!sweep.paired.empty()) n = SaturatingMul(n, PairedLength(sweep));
+  return n;
+}
+
+/// Point `index` (< SweepPointCount) of `sweep`, built without expanding the others: grid axes
+/// in key order, the last one varying fastest, then the paired lists, innermost.
+SweepPoint SweepPointAt(const SweepSpec& sweep, std::uint64_t index) {
+  SweepPoint point(sweep.grid.size() + sweep.paired.size());
   if (!sweep.paired.empty()) {
-    std::size_t length = sweep.paired.front().values.size();
-    for (const auto& axis : sweep.paired) length = std::min(length, axis.values.size());
-    std::vector<SweepPoint> next;
-    for (const auto& point : points) {
-      for (std::size_t k = 0; k < length; ++k) {
-        SweepPoint p = point;
-        for (const auto& axis : sweep.paired) p.emplace_back(axis.key, axis.values[k]);
-        next.push_back(std::move(p));
-      }
+    const std::size_t length = PairedLength(sweep);
+    const std::size_t k = index % length;
+    index /= length;
+    for (std::size_t a = 0; a < sweep.paired.size(); ++a) {
+      point[sweep.grid.size() + a] = {sweep.paired[a].key, sweep.paired[a].values[k]};
     }
-    points = std::move(next);
   }
-  return points;
+  for (std::size_t a = sweep.grid.size(); a-- > 0;) {
+    const std::size_t size = sweep.grid[a].values.size();
+    point[a] = {sweep.grid[a].key, sweep.grid[a].values[index % size]};
+    index /= size;
+  }
+  return point;
+}
+
+/// "10 dt_s x 5 size_m x 4 paired (a, b)": the axes of `sweep` with more than one value.
+std::string SweepFactors(const SweepSpec& sweep) {
+  std::string text;
+  const auto add = [&text](const std::string& factor) {
+    text += (text.empty() ? "" : " x ") + factor;
+  };
+  for (const auto& axis : sweep.grid) {
+    if (axis.values.size() != 1) add(std::to_string(axis.values.size()) + " " + axis.key);
+  }
+  if (PairedLength(sweep) != 1 && !sweep.paired.empty()) {
+    std::string keys;
+    for (const auto& axis : sweep.paired) keys += (keys.empty() ? "" : ", ") + axis.key;
+    add(std::to_string(PairedLength(sweep)) + " paired (" + keys + ")");
+  }
+  return text;
 }
 
 bool Swept(const SweepSpec& sweep, const std::string& key) {
@@ -577,6 +616,60 @@ std::uint64_t RepetitionSeed(std::uint64_t seed, int repetition) {
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return (z ^ (z >> 31)) >> 1;  // 63 bits: fits an SQLite INTEGER
+}
+
+std::string FormatCount(std::uint64_t n) {
+  constexpr std::uint64_t kSaturated = std::numeric_limits<std::uint64_t>::max();
+  return n == kSaturated ? "more than " + std::to_string(kSaturated - 1) : std::to_string(n);
+}
+
+GridCount CountExperiment(const ExperimentSpec& spec, const MethodCatalog& methods,
+                          const SceneCatalog& scenes) {
+  GridCount count;
+  const auto plural = [](std::uint64_t n, const std::string& word) {
+    return FormatCount(n) + " " + word + (n == 1 ? "" : "s");
+  };
+  for (const SceneSpec& s : spec.scenes) {
+    const SceneEntry* entry = FindScene(scenes, s.id);
+    if (entry == nullptr) continue;
+    std::uint64_t scenarios = 1;
+    if (!s.scenarios.empty()) {
+      scenarios = s.scenarios.size();
+    } else if (!entry->info.scenarios.empty() && s.params.count("scenario") == 0 &&
+               !Swept(s.sweep, "scenario")) {
+      scenarios = entry->info.scenarios.size();
+    }
+    const std::uint64_t points = SweepPointCount(s.sweep);
+    const std::uint64_t runs =
+        SaturatingMul(SaturatingMul(SaturatingMul(scenarios, points), spec.seeds.size()),
+                      static_cast<std::uint64_t>(spec.repetitions));
+    count.runs = SaturatingAdd(count.runs, runs);
+    if (runs > 1) {
+      std::string line = s.key_path + " (" + s.id + "): ";
+      std::string factors;
+      const auto add = [&factors](const std::string& f) {
+        if (!f.empty()) factors += (factors.empty() ? "" : " x ") + f;
+      };
+      if (scenarios != 1) add(plural(scenarios, "scenario"));
+      add(SweepFactors(s.sweep));
+      if (spec.seeds.size() != 1) add(plural(spec.seeds.size(), "seed"));
+      if (spec.repetitions != 1)
+        add(plural(static_cast<std::uint64_t>(spec.repetitions), "repetition"));
+      count.factors.push_back(line + factors + " = " + plural(runs, "scene run"));
+    }
+  }
+  for (const MethodSpec& m : spec.methods) {
+    if (FindMethod(methods, m.id) == nullptr) continue;
+    const std::uint64_t points = SweepPointCount(m.sweep);
+    count.methods = SaturatingAdd(count.methods, points);
+    if (points > 1) {
+      count.factors.push_back((m.key_path.empty() ? m.id : m.key_path) + " (" + m.id +
+                              "): " + SweepFactors(m.sweep) + " = " +
+                              plural(points, "method configuration"));
+    }
+  }
+  count.cells = SaturatingMul(count.runs, count.methods);
+  return count;
 }
 
 ExperimentSpec LoadExperiment(const std::string& path, const std::vector<std::string>& overrides) {
@@ -676,8 +769,8 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
 
   SpecReader r(&issues);
   r.CheckKeys(root, "",
-              {"name", "description", "database", "seeds", "repetitions", "measures", "series",
-               "report", "scenes", "methods"});
+              {"name", "description", "database", "seeds", "repetitions", "max_cells",
+               "max_scene_runs", "measures", "series", "report", "scenes", "methods"});
   spec.name = r.String(root, "name", "", false).value_or(FileStem(file));
   if (spec.name.empty()) r.Issue(Where(root), "name", "the experiment name must not be empty");
   spec.description = r.String(root, "description", "", false).value_or("");
@@ -705,6 +798,12 @@ ExperimentSpec ParseExperiment(const std::string& text, const std::string& file,
     }
   }
   spec.repetitions = static_cast<int>(r.Integer(root, "repetitions", "", 1, 1000000).value_or(1));
+  spec.max_cells = static_cast<std::uint64_t>(
+      r.Integer(root, "max_cells", "", 1, std::numeric_limits<long long>::max())
+          .value_or(static_cast<long long>(kDefaultMaxCells)));
+  spec.max_scene_runs = static_cast<std::uint64_t>(
+      r.Integer(root, "max_scene_runs", "", 1, std::numeric_limits<long long>::max())
+          .value_or(static_cast<long long>(kDefaultMaxSceneRuns)));
 
   if (const auto* m = r.Table(root, "measures", "")) {
     r.CheckKeys(*m, "measures.",
@@ -838,7 +937,14 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
   plan.spec = spec;
   plan.code_version = code_version;
 
-  std::set<std::string> labels;
+  // Pass 1, nothing expanded: ids, scenarios and sweep keys of every entry.
+  struct ScenePrep {
+    const SceneSpec* spec = nullptr;
+    const SceneEntry* entry = nullptr;
+    std::vector<std::string> scenarios;
+    SweepSpec sweep;  ///< the known axes
+  };
+  std::vector<ScenePrep> scene_preps;
   for (std::size_t si = 0; si < spec.scenes.size(); ++si) {
     const SceneSpec& s = spec.scenes[si];
     const SceneEntry* entry = FindScene(scenes, s.id);
@@ -887,10 +993,70 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
       scenarios = entry->info.scenarios;
     }
 
-    const std::vector<SweepPoint> points = SweepPoints(
-        entry->describe ? KnownAxes(s.sweep, entry->describe(), s.key_path, &issues) : s.sweep);
+    scene_preps.push_back(ScenePrep{
+        &s, entry, scenarios,
+        entry->describe ? KnownAxes(s.sweep, entry->describe(), s.key_path, &issues) : s.sweep});
+  }
+  struct MethodPrep {
+    const MethodSpec* spec = nullptr;
+    const MethodEntry* entry = nullptr;
+    SweepSpec sweep;  ///< the known axes
+  };
+  std::vector<MethodPrep> method_preps;
+  for (const MethodSpec& m : spec.methods) {
+    const MethodEntry* entry = FindMethod(methods, m.id);
+    if (entry == nullptr) {
+      std::vector<std::string> known;
+      for (const auto& e : methods) known.push_back(e.info.id);
+      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column,
+                            m.key_path + (m.key_path.empty() ? "" : ".id"),
+                            "unknown method '" + m.id + "'", UnknownNameHint(m.id, known)});
+      continue;
+    }
+    if (!entry->available) {
+      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column, m.key_path + ".id",
+                            "method '" + m.id + "' is not available in this build",
+                            entry->unavailable_reason});
+      continue;
+    }
+    method_preps.push_back(MethodPrep{
+        &m, entry,
+        entry->describe ? KnownAxes(m.sweep, entry->describe(), m.key_path, &issues) : m.sweep});
+  }
+
+  // The size, counted before anything is expanded; refused (with every issue so far) beyond
+  // the limits. Scene runs are bounded on their own: they cost far more than a cell, and with
+  // no valid method there are no cells but the runs would still be built.
+  const GridCount count = CountExperiment(spec, methods, scenes);
+  const bool too_many_runs = count.runs > spec.max_scene_runs;
+  if (too_many_runs || std::max(count.cells, count.methods) > spec.max_cells) {
+    std::string hint = "what multiplies: ";
+    for (std::size_t k = 0; k < count.factors.size(); ++k) {
+      hint += (k == 0 ? "" : "; ") + count.factors[k];
+    }
+    if (count.factors.empty()) hint += "nothing (the entries themselves)";
+    const std::string key = too_many_runs ? "max_scene_runs" : "max_cells";
+    hint += ". Reduce the sweeps, or raise the limit with " + key + " = N (--set " + key + "=N)";
+    issues.Add(InputIssue{spec.file, 0, 0, key,
+                          "the experiment expands to " + FormatCount(count.cells) + " cells (" +
+                              FormatCount(count.runs) + " scene runs x " +
+                              FormatCount(count.methods) + " method configurations), more than " +
+                              key + " = " +
+                              std::to_string(too_many_runs ? spec.max_scene_runs : spec.max_cells),
+                          hint});
+    issues.ThrowIfAny();
+  }
+
+  // Pass 2: the expansion, one point at a time.
+  std::set<std::string> labels;
+  for (const ScenePrep& prep : scene_preps) {
+    const SceneSpec& s = *prep.spec;
+    const SceneEntry* entry = prep.entry;
+    const std::vector<std::string>& scenarios = prep.scenarios;
+    const std::uint64_t point_count = SweepPointCount(prep.sweep);
     for (const auto& scenario : scenarios) {
-      for (const auto& point : points) {
+      for (std::uint64_t point_index = 0; point_index < point_count; ++point_index) {
+        const SweepPoint point = SweepPointAt(prep.sweep, point_index);
         for (const std::uint64_t base_seed : spec.seeds) {
           for (int rep = 0; rep < spec.repetitions; ++rep) {
             SceneRunPlan run;
@@ -946,25 +1112,12 @@ ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& m
   }
 
   std::set<std::string> method_labels;
-  for (const MethodSpec& m : spec.methods) {
-    const MethodEntry* entry = FindMethod(methods, m.id);
-    if (entry == nullptr) {
-      std::vector<std::string> known;
-      for (const auto& e : methods) known.push_back(e.info.id);
-      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column,
-                            m.key_path + (m.key_path.empty() ? "" : ".id"),
-                            "unknown method '" + m.id + "'", UnknownNameHint(m.id, known)});
-      continue;
-    }
-    if (!entry->available) {
-      issues.Add(InputIssue{m.location.file, m.location.line, m.location.column, m.key_path + ".id",
-                            "method '" + m.id + "' is not available in this build",
-                            entry->unavailable_reason});
-      continue;
-    }
-    for (const auto& point :
-         SweepPoints(entry->describe ? KnownAxes(m.sweep, entry->describe(), m.key_path, &issues)
-                                     : m.sweep)) {
+  for (const MethodPrep& prep : method_preps) {
+    const MethodSpec& m = *prep.spec;
+    const MethodEntry* entry = prep.entry;
+    const std::uint64_t point_count = SweepPointCount(prep.sweep);
+    for (std::uint64_t point_index = 0; point_index < point_count; ++point_index) {
+      const SweepPoint point = SweepPointAt(prep.sweep, point_index);
       MethodPlan mp;
       mp.method = m.id;
       mp.key_path = m.key_path;

@@ -93,6 +93,17 @@ struct ReportSpec {
   bool by_run = false;    ///< one row per (method, run) instead of averaging runs
 };
 
+/// The default of `max_cells`: the largest number of cells (scene runs × method
+/// configurations) and of method configurations PlanExperiment builds. A cell costs its content
+/// key in the plan (about 100 bytes), so 10^6 cells plan in about 100 MB.
+constexpr std::uint64_t kDefaultMaxCells = 1000000;
+
+/// The default of `max_scene_runs`: the largest number of scene runs PlanExperiment builds. A
+/// planned scene run holds its parameters, labels and key (about 3.7 kB) and creating it takes
+/// about 0.2 ms (measured: 10^6 runs of the random scene took 3.7 GB and 206 s to plan), so
+/// 10^5 runs plan in about 0.4 GB and 20 s.
+constexpr std::uint64_t kDefaultMaxSceneRuns = 100000;
+
 /// A parsed, structurally checked experiment file.
 struct ExperimentSpec {
   std::string file;                             ///< path as given
@@ -101,11 +112,13 @@ struct ExperimentSpec {
   std::string database = "results/results.db";  ///< `database`, relative to the working directory
   std::vector<std::uint64_t> seeds{1};          ///< `seeds`
   int repetitions = 1;                          ///< `repetitions` per seed (derived seeds)
-  MeasureSpec measures;                         ///< `[measures]`
-  SeriesSpec series;                            ///< `[series]`
-  ReportSpec report;                            ///< `[report]`
-  std::vector<SceneSpec> scenes;                ///< `[[scenes]]`
-  std::vector<MethodSpec> methods;              ///< `[[methods]]`
+  std::uint64_t max_cells = kDefaultMaxCells;   ///< `max_cells`: refuse more cells
+  std::uint64_t max_scene_runs = kDefaultMaxSceneRuns;  ///< `max_scene_runs`: refuse more runs
+  MeasureSpec measures;                                 ///< `[measures]`
+  SeriesSpec series;                                    ///< `[series]`
+  ReportSpec report;                                    ///< `[report]`
+  std::vector<SceneSpec> scenes;                        ///< `[[scenes]]`
+  std::vector<MethodSpec> methods;                      ///< `[[methods]]`
   std::string effective_toml;  ///< the document after `--set` overrides (what is recorded)
   std::string config_hash;     ///< SHA-256 of effective_toml
 };
@@ -165,9 +178,32 @@ struct ExperimentPlan {
   }
 };
 
+/// The size of an experiment's expansion, counted arithmetically (nothing is expanded). Every
+/// count saturates at UINT64_MAX instead of overflowing.
+struct GridCount {
+  std::uint64_t runs = 0;  ///< scene runs: Σ entries scenarios × grid × paired × seeds × reps
+  std::uint64_t methods = 0;  ///< method configurations: Σ entries grid × paired
+  std::uint64_t cells = 0;    ///< runs × methods
+  /// What multiplies, one line per entry with more than one point, e.g.
+  /// "scenes[0] (random): 3 scenarios x 10 dt_s x 10 size_m x 1 seed = 300 runs".
+  std::vector<std::string> factors;
+};
+
+/// Counts the runs, method configurations and cells `spec` expands to, as written (every swept
+/// key counts, known or not). Unknown scene or method ids count nothing.
+GridCount CountExperiment(const ExperimentSpec& spec, const MethodCatalog& methods,
+                          const SceneCatalog& scenes);
+
+/// `n` in decimal, or "more than 18446744073709551614" when it saturated at UINT64_MAX.
+std::string FormatCount(std::uint64_t n);
+
 /// Expands scenarios, sweeps, seeds and repetitions, creates every scene and method once to
 /// validate ids, availability and parameters, and computes the content keys. Throws InputError
-/// listing every problem. The catalogues are arguments so tests can inject fakes.
+/// listing every problem. Sweep keys are checked and the expansion counted (CountExperiment)
+/// before anything is expanded: more than `spec.max_cells` cells or method configurations, or
+/// more than `spec.max_scene_runs` scene runs, is refused with the counts and the entries that
+/// multiply, without expanding. The catalogues are arguments so tests can inject
+/// fakes.
 ExperimentPlan PlanExperiment(const ExperimentSpec& spec, const MethodCatalog& methods,
                               const SceneCatalog& scenes, const std::string& code_version);
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -343,6 +344,114 @@ TEST(PlanExperiment, KeysDependOnParametersSeedAndCodeVersion) {
   EXPECT_NE(other_code.cell_keys, a.cell_keys);
   // Setting a parameter to its default value is the same experiment.
   EXPECT_EQ(Plan(toml, {"scenes.fake.params.squeeze_N=2.0"}).cell_keys, a.cell_keys);
+}
+
+/// "[v, v+1, …]" with `count` values from `first`.
+std::string Values(int first, int count) {
+  std::string list = "[";
+  for (int k = 0; k < count; ++k) list += (k == 0 ? "" : ", ") + std::to_string(first + k);
+  return list + "]";
+}
+
+TEST(PlanExperiment, CountsTheGridWithoutExpandingIt) {
+  // 2 scenarios × 3 × 2 paired × 2 seeds × 2 repetitions scene runs, 2 × 3 method configurations.
+  const auto spec = ParseExperiment(R"toml(
+seeds = [1, 2]
+repetitions = 2
+[[scenes]]
+id = "fake"
+[scenes.sweep]
+squeeze_N = [1.0, 2.0, 3.0]
+[scenes.paired]
+duration_s = [0.1, 0.2]
+dt_s = [0.01, 0.02]
+[[methods]]
+id = "split"
+[methods.sweep]
+bias_N = [0.0, 1.0]
+[[methods]]
+id = "iterative"
+[[methods]]
+id = "nowhere"
+)toml",
+                                    "x.toml", {});
+  const GridCount count = CountExperiment(spec, FakeMethods(), FakeScenes());
+  EXPECT_EQ(count.runs, 48U);
+  EXPECT_EQ(count.methods, 3U);  // the unknown id counts nothing
+  EXPECT_EQ(count.cells, 144U);
+  ASSERT_EQ(count.factors.size(), 2U);
+  EXPECT_EQ(count.factors[0],
+            "scenes[0] (fake): 2 scenarios x 3 squeeze_N x 2 paired (dt_s, duration_s) x 2 seeds "
+            "x 2 repetitions = 48 scene runs");
+  EXPECT_EQ(count.factors[1], "methods[0] (split): 2 bias_N = 2 method configurations");
+}
+
+TEST(PlanExperiment, AGridBeyondTheLimitIsRefusedWithItsCountBeforeExpanding) {
+  // 2 scenarios × 100^4 = 2·10^8 scene runs × 50 method configurations = 10^10 cells; expanding
+  // them would take hundreds of GB.
+  const std::string toml =
+      "[[scenes]]\nid = \"fake\"\n[scenes.sweep]\nduration_s = " + Values(1, 100) +
+      "\ndt_s = " + Values(1, 100) + "\nsqueeze_N = " + Values(1, 100) +
+      "\nfail_at_s = " + Values(1, 100) +
+      "\n[[methods]]\nid = \"split\"\n[methods.sweep]\nbias_N = " + Values(1, 50) + "\n";
+  const auto issues = IssuesOf([&] { Plan(toml); });
+  ASSERT_EQ(issues.size(), 1U) << InputError(issues).what();
+  EXPECT_EQ(issues[0].key_path, "max_scene_runs");
+  EXPECT_EQ(issues[0].message,
+            "the experiment expands to 10000000000 cells (200000000 scene runs x 50 method "
+            "configurations), more than max_scene_runs = 100000");
+  EXPECT_NE(issues[0].hint.find("scenes[0] (fake): 2 scenarios x 100 dt_s x 100 duration_s x 100 "
+                                "fail_at_s x 100 squeeze_N = 200000000 scene runs"),
+            std::string::npos)
+      << issues[0].hint;
+  EXPECT_NE(issues[0].hint.find("methods[0] (split): 50 bias_N"), std::string::npos);
+  EXPECT_NE(issues[0].hint.find("--set max_scene_runs=N"), std::string::npos);
+
+  // Few runs but many cells: max_cells; raising it plans them.
+  const std::string cells =
+      "[[scenes]]\nid = \"fake\"\n[scenes.sweep]\nsqueeze_N = " + Values(1, 300) +
+      "\n[[methods]]\nid = \"split\"\n[methods.sweep]\nbias_N = " + Values(-999, 2000) + "\n";
+  const auto refused = IssuesOf([&] { Plan(cells); });
+  ASSERT_EQ(refused.size(), 1U) << InputError(refused).what();
+  EXPECT_EQ(refused[0].key_path, "max_cells");
+  EXPECT_NE(refused[0].message.find("1200000 cells (600 scene runs x 2000 method"),
+            std::string::npos)
+      << refused[0].message;
+  // The limit is inclusive and set by the file or --set.
+  const std::string small =
+      "[[scenes]]\nid = \"fake\"\nscenarios = [\"agree\"]\n[scenes.sweep]\nsqueeze_N = " +
+      Values(1, 3) + "\n[[methods]]\nid = \"split\"\n[methods.sweep]\nbias_N = " + Values(1, 4) +
+      "\n";
+  EXPECT_EQ(IssuesOf([&] { Plan(small, {"max_cells=11"}); }).size(), 1U);
+  EXPECT_EQ(Plan(small, {"max_cells=12"}).cell_count(), 12U);
+  EXPECT_EQ(IssuesOf([&] { Plan("max_scene_runs = 2\n" + small); }).size(), 1U);
+}
+
+TEST(PlanExperiment, AnOverflowingGridIsCountedSaturatedAndReportedWithTheUnknownKeys) {
+  // 20 keys of 10 values: 10^20 points overflows 64 bits. The unknown keys are reported, and
+  // the count (as written) saturates instead of wrapping to a small number.
+  std::string toml = "methods = [\"split\"]\n[[scenes]]\nid = \"fake\"\n[scenes.sweep]\n";
+  for (int k = 0; k < 20; ++k) toml += "k" + std::to_string(k) + " = " + Values(0, 10) + "\n";
+  const auto issues = IssuesOf([&] { Plan(toml); });
+  ASSERT_EQ(issues.size(), 21U) << InputError(issues).what();
+  EXPECT_NE(Find(issues, "scenes[0].sweep.k7"), nullptr);
+  const InputIssue* limit = Find(issues, "max_scene_runs");
+  ASSERT_NE(limit, nullptr) << InputError(issues).what();
+  EXPECT_NE(limit->message.find("more than 18446744073709551614 cells"), std::string::npos)
+      << limit->message;
+  EXPECT_EQ(FormatCount(std::numeric_limits<std::uint64_t>::max() - 1), "18446744073709551614");
+}
+
+TEST(ParseExperiment, TheLimitsArePositiveIntegers) {
+  const auto issues = IssuesOf([] {
+    ParseExperiment(
+        "max_cells = 0\nmax_scene_runs = \"many\"\nmethods = [\"split\"]\n[[scenes]]\nid = "
+        "\"fake\"\n",
+        "x.toml", {});
+  });
+  ASSERT_EQ(issues.size(), 2U) << InputError(issues).what();
+  EXPECT_NE(Find(issues, "max_cells"), nullptr);
+  EXPECT_NE(Find(issues, "max_scene_runs"), nullptr);
 }
 
 TEST(Overrides, SetAnyKeyByPathIndexOrId) {
