@@ -38,6 +38,12 @@ Status Method::Decompose(const Problem& p, Decomposition* out) {
               "effectors");
   } else if (!AllFinite(p)) {
     out->Fail(Status::kFailed, "input holds NaN or Inf");
+  } else if (n > caps.max_effectors && !caps.limit_note.empty()) {
+    // Refused before Prepare(n), which may allocate what the cost names.
+    out->Fail(Status::kNotApplicable, info_.id + ": n = " + std::to_string(n) +
+                                          " effectors is beyond its limit of " +
+                                          std::to_string(caps.max_effectors) + " (cost " +
+                                          caps.cost + "; " + caps.limit_note + ")");
   } else if (n < caps.min_effectors || n > caps.max_effectors) {
     out->Fail(Status::kNotApplicable,
               info_.id + " applies to " + std::to_string(caps.min_effectors) + ".." +

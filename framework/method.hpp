@@ -26,6 +26,11 @@ struct Capabilities {
   bool time_series = true;                    ///< fast enough for per-sample use on time series
   int min_effectors = 1;                      ///< smallest n it applies to
   int max_effectors = INT_MAX;                ///< largest n it applies to
+  /// Time and memory of one Decompose in n, e.g. "O(n) time and memory" (`bench list`).
+  std::string cost;
+  /// What max_effectors rests on when it bounds the cost rather than the method's domain: the
+  /// measurement at the limit. Empty when max_effectors is the domain (e.g. planar n = 2).
+  std::string limit_note;
 };
 
 /// Static description of a method.

@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,18 @@ int RunCli(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;
+  } catch (const LimitError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 3;
+  } catch (const std::bad_alloc&) {
+    // Every database write is one transaction that rolls back when an exception leaves it, so
+    // what was committed before stays intact.
+    std::string command = "bench";
+    for (const auto* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::cerr << "error: out of memory while running '" << command
+              << "' (the input asks for more memory than the process may use; results committed "
+                 "before are intact)\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

@@ -1,7 +1,9 @@
 /// \file
 /// `bench list methods|scenes [--verbose]`: the catalogues with references and parameters.
 
+#include <climits>
 #include <iostream>
+#include <string>
 
 #include "framework/app/cli.hpp"
 #include "framework/catalog.hpp"
@@ -22,6 +24,14 @@ void AddListCommand(CLI::App& app, CliState& state) {
       for (const auto& m : BuiltinMethods()) {
         std::cout << m.info.id << (m.available ? "" : " (unavailable)") << "  "
                   << m.info.display_name << "  [" << m.info.citation << "]\n";
+        // The cost in n and the largest n, with what that limit rests on.
+        const Capabilities& caps = m.info.capabilities;
+        std::cout << "    n = " << caps.min_effectors << ".."
+                  << (caps.max_effectors == INT_MAX ? std::string("any")
+                                                    : std::to_string(caps.max_effectors));
+        if (!caps.limit_note.empty()) std::cout << " (limit: " << caps.limit_note << ")";
+        if (!caps.cost.empty()) std::cout << "; cost " << caps.cost;
+        std::cout << '\n';
         if (!*verbose) continue;
         std::cout << "    " << m.info.summary << '\n';
         if (!m.available) std::cout << "    unavailable: " << m.unavailable_reason << '\n';

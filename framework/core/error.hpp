@@ -42,6 +42,13 @@ class InputError : public std::runtime_error {
   std::vector<InputIssue> issues_;
 };
 
+/// A resource limit was reached (a time limit such as `bench query --timeout`): not bad input,
+/// so the command line reports it with its own exit code (3, as for running out of memory).
+class LimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Collects issues and throws them together.
 class IssueCollector {
  public:

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -898,7 +899,38 @@ void ResultsDb::WriteTimings(const std::vector<TimingRecord>& rows) {
 void ResultsDb::Query(
     const std::string& sql,
     const std::function<void(const std::vector<std::string>&, const std::vector<DbValue>&)>& row,
-    bool read_only) {
+    bool read_only, double timeout_s) {
+  // The time limit: SQLite calls the handler every kProgressSteps virtual-machine instructions
+  // (well under a millisecond) and stops the statement with SQLITE_INTERRUPT when it returns
+  // non-zero. The guard removes the handler however the loop ends.
+  using Clock = std::chrono::steady_clock;
+  struct Deadline {
+    Clock::time_point at;
+    bool reached = false;
+  } deadline{Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(std::max(timeout_s, 0.0))),
+             false};
+  constexpr int kProgressSteps = 10000;
+  struct HandlerGuard {
+    sqlite3* db;
+    ~HandlerGuard() { sqlite3_progress_handler(db, 0, nullptr, nullptr); }
+  } guard{impl_->db};
+  if (timeout_s > 0.0) {
+    sqlite3_progress_handler(
+        impl_->db, kProgressSteps,
+        [](void* data) -> int {
+          auto* d = static_cast<Deadline*>(data);
+          if (Clock::now() >= d->at) d->reached = true;
+          return d->reached ? 1 : 0;
+        },
+        &deadline);
+  }
+  const auto timed_out = [&] {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", timeout_s);
+    return LimitError(std::string("the query was stopped at its time limit of ") + seconds +
+                      " s (--timeout SECONDS sets it, 0 for none)");
+  };
   const char* tail = sql.c_str();
   const char* end = sql.c_str() + sql.size();
   while (tail < end) {
@@ -906,6 +938,7 @@ void ResultsDb::Query(
     const char* next = nullptr;
     if (sqlite3_prepare_v2(impl_->db, tail, static_cast<int>(end - tail), &raw, &next) !=
         SQLITE_OK) {
+      if (deadline.reached) throw timed_out();
       throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {},
                        "the schema is in results/README.md");
     }
@@ -945,6 +978,7 @@ void ResultsDb::Query(
       row(names, values);
     }
     if (rc != SQLITE_DONE) {
+      if (deadline.reached) throw timed_out();
       throw InputError(std::string("SQL error: ") + sqlite3_errmsg(impl_->db), {}, text);
     }
   }

@@ -232,11 +232,13 @@ class ResultsDb {
 
   /// Runs `sql` (one or more statements); for each result row calls `row(columns, values)`.
   /// On a read-only connection, and always when `read_only` is true, a statement that would
-  /// write is refused with an InputError before it runs.
+  /// write is refused with an InputError before it runs. With `timeout_s` > 0, SQLite is
+  /// interrupted (sqlite3_progress_handler) once that much wall time has passed since the call,
+  /// which throws LimitError; rows already delivered stay delivered.
   void Query(
       const std::string& sql,
       const std::function<void(const std::vector<std::string>&, const std::vector<DbValue>&)>& row,
-      bool read_only = true);
+      bool read_only = true, double timeout_s = 0.0);
 
   /// Copies everything from the database at `path` that is not yet here (by content keys), in
   /// one transaction; returns the number of cells added.

@@ -299,6 +299,7 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
 
 MethodInfo Beam2dMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(1): a closed form for n = 2";
   info.id = "beam2d";
   info.display_name = "Analytic planar two-effector decomposition (pTtTC)";
   info.citation = "Donner2018 Sec. III-C, eq. 17-21 and 24, Fig. 7(c)";

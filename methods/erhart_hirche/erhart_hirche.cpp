@@ -8,6 +8,9 @@ namespace wb {
 
 MethodInfo ErhartHircheMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(n) time and memory";
+  info.capabilities.max_effectors = 100000;
+  info.capabilities.limit_note = "EH";
   info.id = "erhart_hirche";
   info.display_name = "Erhart-Hirche internal wrench (constraint violation)";
   info.citation = "Erhart2016 eq. 53-54; Erhart2015 Sec. III-A eq. 6-8";

@@ -6,6 +6,7 @@ namespace wb {
 
 MethodInfo Groten1dMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(1): a closed form for n = 2";
   info.id = "groten_1d";
   info.display_name = "1-D rule (Groten)";
   info.citation = "Donner2018 eq. 8";

@@ -56,6 +56,19 @@ MethodInfo OptMethod::InfoFor(const Params& params) {
   // allocates only in the rare ipopt fallback).
   info.capabilities.allocation_free = params.backend == "ipm";
   info.capabilities.time_series = params.backend == "ipm";
+  if (params.backend == "ipopt") {
+    info.capabilities.cost = "Ipopt on the smoothed problem, superlinear in n";
+    info.capabilities.max_effectors = kIpoptMaxEffectors;
+    info.capabilities.limit_note = kIpoptLimitNote;
+  } else {
+    info.capabilities.cost =
+        "O(n) time and memory per ipm iteration, 15-60 iterations (the Ipopt fallback only up "
+        "to n = " +
+        std::to_string(kIpoptMaxEffectors) + ")";
+    info.capabilities.max_effectors = 2000;
+    info.capabilities.limit_note =
+        "measured 0.14-0.25 s at n = 1000, 0.5 s and 42 MB at n = 3000, 1.3-15 s at n = 5000";
+  }
   info.invariance_note =
       "rotation and permutation invariant up to the choice within a non-unique optimal set "
       "(Donner2018 Sec. III-A: e.g. n > 2 point masses); the ipm returns a central point of it";
@@ -108,6 +121,12 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
       // active with vanishing multipliers); Ipopt, independent of it, answers those, and the
       // certificate below checks its answer like any other.
       if (params_.fallback != "ipopt") return;
+      if (n > kIpoptMaxEffectors) {
+        out->message +=
+            " (the Ipopt fallback is not tried above n = " + std::to_string(kIpoptMaxEffectors) +
+            ": " + kIpoptLimitNote + ")";
+        return;
+      }
       const int ipm_iterations = out->iterations;
       used_ipopt = true;
       out->fallback = true;

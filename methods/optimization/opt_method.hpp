@@ -27,6 +27,13 @@
 
 namespace wb {
 
+/// The largest n on which `opt` runs Ipopt (backend = "ipopt", or the fallback after a stalled
+/// ipm): Ipopt's time grows steeply with n, far beyond the ipm's.
+constexpr int kIpoptMaxEffectors = 30;
+/// The measurement kIpoptMaxEffectors rests on.
+constexpr const char* kIpoptLimitNote =
+    "Ipopt measured 2.4 s at n = 10, 6.4 s at n = 30, 30 s at n = 100";
+
 /// Donner2018's convex decomposition (eq. 17–21) with an own interior-point solver or Ipopt.
 class OptMethod final : public Method {
  public:

@@ -7,6 +7,9 @@ namespace wb {
 
 MethodInfo PointMassMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(n) time and memory";
+  info.capabilities.max_effectors = 100000;
+  info.capabilities.limit_note = "measured 27 ms at n = 10^5";
   info.id = "pm";
   info.display_name = "Point-mass approximation";
   info.citation = "Donner2018 Sec. III-A, eq. 22-23";

@@ -10,6 +10,9 @@ namespace wb {
 
 MethodInfo GmPlusMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(n) time and memory";
+  info.capabilities.max_effectors = 100000;
+  info.capabilities.limit_note = "GM";
   info.id = "gm_plus";
   info.display_name = "Parametrised inverse G_M+";
   info.citation = "Erhart2015 eq. 11-14 (Theorem 1)";

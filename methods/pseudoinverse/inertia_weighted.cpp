@@ -8,6 +8,9 @@ namespace wb {
 
 MethodInfo InertiaWeightedMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(n) time and memory (a 6 x 6 solve of G M G^T)";
+  info.capabilities.max_effectors = 100000;
+  info.capabilities.limit_note = "IW";
   info.id = "inertia_weighted";
   info.display_name = "Inertia-weighted inverse M G^T (G M G^T)^-1";
   info.citation = "Verginis Sec. III, Remark 1";

@@ -6,6 +6,9 @@ namespace wb {
 
 MethodInfo NonsqueezingMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost = "O(n) time and memory";
+  info.capabilities.max_effectors = 100000;
+  info.capabilities.limit_note = "NS";
   info.id = "nonsqueezing";
   info.display_name = "Nonsqueezing pseudoinverse G+\u0394";
   info.citation = "Erhart2015 eq. 10; Donner2018 eq. 7";

@@ -238,6 +238,10 @@ void SchmidtsMethod::Params::Visit(ParamVisitor& v) {
 
 MethodInfo SchmidtsMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost =
+      "O(starts x iterations x n) with Ipopt, several hundred iterations per start";
+  info.capabilities.max_effectors = 100;
+  info.capabilities.limit_note = "measured 1-2 s at n <= 5, 6.6 s at n = 50, 11 s at n = 100";
   info.id = "schmidts";
   info.display_name = "Internal-force maximisation (Schmidts et al.)";
   info.citation = "Schmidts et al. 2016; Donner2018 Sec. III, Fig. 5(c)";

@@ -57,6 +57,13 @@ LeverSolver MakeLeverSolver(const Positions& rho, double position_magnitude) {
 
 MethodInfo VirtualLinkageMethod::StaticInfo() {
   MethodInfo info;
+  info.capabilities.cost =
+      "O(n^2) memory (n(n-1)/2 links, the 3n x 3n matrix E E^T) and O(n^3) time (its "
+      "factorisation)";
+  info.capabilities.max_effectors = 300;
+  info.capabilities.limit_note =
+      "measured 0.6 s and 27 MB at n = 300, 1.7 s at n = 400, 1.3 GB and over 3 minutes at n = "
+      "3000";
   info.id = "virtual_linkage";
   info.display_name = "Virtual linkage (Williams & Khatib)";
   info.citation = "Williams & Khatib 1993; Donner2018 Sec. II-B, V-B";

@@ -11,6 +11,8 @@
 /// - degenerate geometry and wrenches: coincident effectors (off and at the CoM), collinear,
 ///   coplanar (three and four in a plane), n = 1, n = 200, zero object wrench with h ≠ 0, h = 0,
 ///   missing or non-positive inertias;
+/// - n = 1000 and 5000 for every method: within a wall-time budget, and not_applicable naming the
+///   limit beyond the method's stated max_effectors (its cost in n is in its catalogue entry);
 /// - for methods that solve Donner2018 eq. 17–21 (`opt`, `beam2d`, `schmidts`): an ok result
 ///   carries its certificate (residuals, duality gap) and lies in the balls (19)–(21).
 ///
@@ -18,6 +20,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -478,6 +482,45 @@ TEST_P(HostilityTest, TwoHundredEffectors) {
   RunAndCheck(*method, centred, "random_n200_centred", &tally);
   RunAndCheck(*method, WithoutObjectWrench(centred), "zero_object_wrench_n200", &tally);
   Report("n = 200", tally);
+}
+
+/// Wall-time budget of one Decompose at n = 1000…5000: every method's limit rests on a
+/// measurement of about 1 s at the limit on a loaded 2-core machine, and a refusal is immediate,
+/// so 15 s (60 s under the sanitizers, which slow Eigen code several times) is only exceeded by
+/// a method that runs far beyond its stated cost (virtual_linkage took over 3 minutes at
+/// n = 3000 before it had a limit).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kLargeNBudgetS = 60.0;
+#else
+constexpr double kLargeNBudgetS = 15.0;
+#endif
+
+TEST_P(HostilityTest, ThousandsOfEffectorsFinishFastOrAreRefused) {
+  // Every method, slow ones included: beyond its stated limit a method must refuse at once.
+  // The promise is that of every other case here (a correct result or a status with a reason),
+  // within kLargeNBudgetS; beyond the limit the status is not_applicable, naming the limit.
+  auto method = Make();
+  const Capabilities& caps = method->info().capabilities;
+  EXPECT_FALSE(caps.cost.empty()) << GetParam() << " states no cost in n";
+  EXPECT_NE(caps.max_effectors, INT_MAX) << GetParam() << " states no limit on n";
+  std::mt19937_64 rng(kSeed + 5);
+  Tally tally;
+  for (const int n : {1000, 5000}) {
+    Problem p = testing::RandomProblem(rng, n, true);
+    testing::AddRandomDynamics(rng, &p);
+    const auto start = std::chrono::steady_clock::now();
+    const Decomposition d = RunAndCheck(*method, p, "random_n" + std::to_string(n), &tally);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[hostility] %s n = %d: %s in %.3f s%s%s\n", GetParam().c_str(), n,
+                StatusName(d.status), seconds, d.message.empty() ? "" : ": ", d.message.c_str());
+    EXPECT_LE(seconds, kLargeNBudgetS) << GetParam() << " at n = " << n;
+    if (n > caps.max_effectors) {
+      EXPECT_EQ(d.status, Status::kNotApplicable) << GetParam() << " at n = " << n;
+      EXPECT_NE(d.message.find(std::to_string(caps.max_effectors)), std::string::npos) << d.message;
+    }
+  }
+  Report("n = 1000, 5000", tally);
 }
 
 // opt with the ipopt backend (the smoothed NLP, ~0.3 s per solve) on a few small hostile cases:

@@ -7,6 +7,10 @@
 /// - two `bench run` processes on one database file at once both succeed;
 /// - a read-only database file or directory, and a full disk (RLIMIT_FSIZE in the child), give
 ///   a clear error and a non-zero exit, never a crash or a damaged database;
+/// - hostile input under a 4 GiB address-space limit (RLIMIT_AS): a 3 x 10^8-point sweep, 3000
+///   effectors for every method, an endless query and a billion-row one, report and merge
+///   misuse; each ends with a clear message and exit 1-3, never std::bad_alloc, and the database
+///   keeps its contents;
 /// - determinism: the same experiment twice, and `--jobs 1` against `--jobs 2`, give identical
 ///   aggregates and series.
 /// Kill points are scaled by the measured duration of the uninterrupted run, so the test adapts
@@ -21,6 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "framework/catalog.hpp"
 #include "framework/scene.hpp"
 
 namespace wb {
@@ -52,6 +58,8 @@ struct SpawnOptions {
   bool drop_root = false;                  ///< when running as root, become `nobody` before exec
   rlim_t file_size_limit = RLIM_INFINITY;  ///< RLIMIT_FSIZE (SIGXFSZ ignored: writes fail)
   std::string stdout_file;                 ///< where stdout goes (absolute path; empty: /dev/null)
+  rlim_t address_space_limit = RLIM_INFINITY;  ///< RLIMIT_AS in the child before exec
+  std::string stdin_file;                      ///< where stdin comes from (empty: inherited)
 };
 
 constexpr uid_t kNobody = 65534;
@@ -120,6 +128,15 @@ class ReliabilityTest : public ::testing::Test {
       signal(SIGXFSZ, SIG_IGN);
       const rlimit limit{options.file_size_limit, options.file_size_limit};
       if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
+    }
+    if (options.address_space_limit != RLIM_INFINITY) {
+      const rlimit limit{options.address_space_limit, options.address_space_limit};
+      if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(126);
+    }
+    if (!options.stdin_file.empty()) {
+      const int in = open(options.stdin_file.c_str(), O_RDONLY);
+      if (in < 0) _exit(126);
+      dup2(in, STDIN_FILENO);
     }
     if (options.drop_root && geteuid() == 0) {
       if (setgid(kNobody) != 0 || setuid(kNobody) != 0) _exit(126);
@@ -468,6 +485,126 @@ TEST_F(ReliabilityTest, ResultsDoNotDependOnTheRunOrTheJobCount) {
   EXPECT_EQ(series.size(), 6U * 101U);
   EXPECT_EQ(Series(b), series);
   EXPECT_EQ(Series(one), series);
+}
+
+/// A 4 GiB address-space limit for hostile-input runs. AddressSanitizer reserves terabytes of
+/// address space for its shadow memory, so under it no limit is set (the inputs are refused
+/// before they allocate much either way, which is what the assertions check).
+SpawnOptions FourGiB() {
+  SpawnOptions options;
+#if !defined(__SANITIZE_ADDRESS__)
+  options.address_space_limit = rlim_t{4} << 30;
+#endif
+  return options;
+}
+
+/// Every command on hostile input under 4 GiB of address space: a clear message, exit 1, 2 or 3,
+/// never std::bad_alloc or a signal, and the database the run was writing keeps its contents.
+TEST_F(ReliabilityTest, HostileInputUnderAnAddressSpaceLimitEndsWithAClearMessage) {
+  const std::string db = Path("kept.db");
+  ASSERT_EQ(Bench(RunArgs(db)).code, 0) << Stderr();
+  const auto before = Summary(db, "smoke");
+  ASSERT_FALSE(before.empty());
+  const auto expect_clear = [&](const Exit& e, const std::string& what, const std::string& needle) {
+    const std::string err = Stderr();
+    EXPECT_TRUE(e.exited && e.code >= 1 && e.code <= 3)
+        << what << ": signal " << e.signal << " exit " << e.code << ": " << err;
+    EXPECT_EQ(err.find("bad_alloc"), std::string::npos) << what << ": " << err;
+    EXPECT_EQ(err.find("Sanitizer"), std::string::npos) << what << ": " << err;
+    EXPECT_NE(err.find(needle), std::string::npos) << what << ": " << err;
+  };
+
+  // 1. A sweep of 3 scenarios x 10^8 points (the random scene's parameters, 10 values each):
+  //    allocated 4 GB and died with std::bad_alloc before it was counted.
+  std::vector<std::string> grid;
+  for (const char* key : {"duration_s", "dt_s", "size_m", "force_N", "torque_Nm",
+                          "frequency_max_Hz", "effectors_min", "effectors_max"}) {
+    std::string values = "[";
+    for (int k = 0; k < 10; ++k) {
+      const bool count = std::string(key).rfind("effectors", 0) == 0;
+      values += (k ? "," : "") + (count ? std::to_string(3 + k) : std::to_string(0.01 * (k + 1)));
+    }
+    grid.push_back(std::string("scenes[0].sweep.") + key + "=" + values + "]");
+  }
+  grid.emplace_back("scenes[0].scenarios=[\"general\",\"aligned\",\"internal\"]");
+  expect_clear(Bench(RunArgs(db, grid), FourGiB()), "run", "max_scene_runs");
+  EXPECT_NE(Stderr().find("300000000 scene runs"), std::string::npos) << Stderr();
+  EXPECT_EQ(Inconsistency(db, 1), "");
+  EXPECT_EQ(Summary(db, "smoke"), before);
+
+  // 2. One problem with 3000 effectors for every method: an answer or not_applicable at once
+  //    (virtual_linkage took over 3 minutes and 1.3 GB on it).
+  {
+    std::ofstream problem(Path("n3000.jsonl"));
+    problem << "{\"id\": \"n3000\", \"effectors\": [";
+    std::mt19937_64 rng(3000);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < 3000; ++i) {
+      problem << (i ? "," : "") << "{\"position\": [" << u(rng) << "," << u(rng) << "," << u(rng)
+              << "], \"force\": [" << 10 * u(rng) << "," << 10 * u(rng) << "," << 10 * u(rng)
+              << "]}";
+    }
+    problem << "]}\n";
+  }
+  for (const auto& entry : BuiltinMethods()) {
+    if (!entry.available) continue;
+    SpawnOptions options = FourGiB();
+    options.stdout_file = Path("decompose.jsonl");
+    const Exit e = Bench({"decompose", "--method", entry.info.id, "--input", Path("n3000.jsonl")},
+                         options);
+    std::ifstream in(options.stdout_file);
+    const std::string line{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_TRUE(e.exited && (e.code == 0 || e.code == 1)) << entry.info.id << ": " << Stderr();
+    EXPECT_EQ(Stderr().find("bad_alloc"), std::string::npos) << entry.info.id << ": " << Stderr();
+    EXPECT_EQ(line.find("bad_alloc"), std::string::npos) << entry.info.id << ": " << line;
+    if (entry.info.capabilities.max_effectors < 3000) {
+      EXPECT_NE(line.find("\"status\":\"not_applicable\""), std::string::npos)
+          << entry.info.id << ": " << line.substr(0, 300);
+    }
+  }
+
+  // 3. A query that never ends, and one that returns a billion rows.
+  const std::string endless =
+      "WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) SELECT count(*) FROM c";
+  const auto t0 = Clock::now();
+  expect_clear(Bench({"query", endless, "--db", db, "--timeout", "1"}, FourGiB()), "query",
+               "time limit of 1 s");
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 60.0);
+  SpawnOptions rows = FourGiB();
+  rows.stdout_file = Path("rows.txt");
+  const Exit many = Bench({"query",
+                           "WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c LIMIT "
+                           "1000000000) SELECT x FROM c",
+                           "--db", db},
+                          rows);
+  EXPECT_TRUE(many.exited && many.code == 0) << many.signal << ": " << Stderr();
+  EXPECT_NE(Stderr().find("output cut at 10000 rows"), std::string::npos) << Stderr();
+  {
+    std::ifstream in(rows.stdout_file);
+    const std::string table{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_NE(table.find("(10000 rows shown; more rows were cut at --max-rows 10000)"),
+              std::string::npos)
+        << table.substr(table.size() > 200 ? table.size() - 200 : 0);
+  }
+  rows.stdout_file = Path("rows.csv");
+  ASSERT_EQ(Bench({"query", "SELECT metric FROM summary", "--db", db, "--format", "csv",
+                   "--max-rows", "3"},
+                  rows)
+                .code,
+            0)
+      << Stderr();
+  {
+    std::ifstream in(rows.stdout_file);
+    const std::string csv{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;  // header and 3 rows
+  }
+
+  // 4. Reports, comparisons and merges of the database still read it whole.
+  expect_clear(Bench({"report", "--db", db, "--experiment", "nowhere"}, FourGiB()), "report",
+               "nowhere");
+  expect_clear(Bench({"merge", db, Path("missing.db")}, FourGiB()), "merge", "missing.db");
+  EXPECT_EQ(Inconsistency(db, 1), "");
+  EXPECT_EQ(Summary(db, "smoke"), before);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/catalog.hpp"
+
 namespace wb::testing {
 namespace {
 
@@ -33,6 +35,11 @@ bool MustSolve(const std::string& id, const Problem& p) {
   if (!p.r.allFinite() || !p.h.allFinite() || p.n() < 1 || !p.mass.allFinite() ||
       !p.rotational_inertia.allFinite() || !p.commanded_acceleration.allFinite() ||
       !p.linear_velocity.allFinite() || !p.angular_velocity.allFinite()) {
+    return false;
+  }
+  // Beyond its stated limit on n (its cost, in its catalogue entry) a method refuses.
+  if (const MethodEntry* entry = FindMethod(BuiltinMethods(), id);
+      entry != nullptr && p.n() > entry->info.capabilities.max_effectors) {
     return false;
   }
   if (id == "pm" || id == "pinv" || id == "nonsqueezing" || id == "virtual_linkage" ||
