@@ -514,16 +514,13 @@ TEST_F(ReliabilityTest, HostileInputUnderAnAddressSpaceLimitEndsWithAClearMessag
     EXPECT_NE(err.find(needle), std::string::npos) << what << ": " << err;
   };
 
-  // 1. A sweep of 3 scenarios x 10^8 points (the random scene's parameters, 10 values each):
-  //    allocated 4 GB and died with std::bad_alloc before it was counted.
+  // 1. A sweep of 3 scenarios x 10^8 points (four of the random scene's parameters, 100 values
+  //    each): such grids allocated 4 GB and died with std::bad_alloc before they were counted.
   std::vector<std::string> grid;
-  for (const char* key : {"duration_s", "dt_s", "size_m", "force_N", "torque_Nm",
-                          "frequency_max_Hz", "effectors_min", "effectors_max"}) {
+  // (smoke.toml fixes the others, which may not be swept as well)
+  for (const char* key : {"size_m", "force_N", "torque_Nm", "frequency_max_Hz"}) {
     std::string values = "[";
-    for (int k = 0; k < 10; ++k) {
-      const bool count = std::string(key).rfind("effectors", 0) == 0;
-      values += (k ? "," : "") + (count ? std::to_string(3 + k) : std::to_string(0.01 * (k + 1)));
-    }
+    for (int k = 0; k < 100; ++k) values += (k ? "," : "") + std::to_string(0.1 * (k + 1));
     grid.push_back(std::string("scenes[0].sweep.") + key + "=" + values + "]");
   }
   grid.emplace_back("scenes[0].scenarios=[\"general\",\"aligned\",\"internal\"]");
