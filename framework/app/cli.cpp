@@ -2,8 +2,8 @@
 
 #include <filesystem>
 #include <iostream>
-#include <new>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -71,8 +71,17 @@ int RunCli(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitEnvironment;
-  } catch (const std::bad_alloc& e) {
-    std::cerr << "error: out of memory (" << e.what() << ")\n";
+  } catch (const LimitError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const std::bad_alloc&) {
+    // Every database write is one transaction that rolls back when an exception leaves it, so
+    // what was committed before stays intact.
+    std::string command = "bench";
+    for (const auto* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::cerr << "error: out of memory while running '" << command
+              << "' (the input asks for more memory than the process may use; results committed "
+                 "before are intact)\n";
     return kExitEnvironment;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -70,7 +70,15 @@ class EnvironmentError : public std::runtime_error {
 inline constexpr int kExitOk = 0;           ///< done
 inline constexpr int kExitFailed = 1;       ///< ran, but a cell, sample or check failed
 inline constexpr int kExitInput = 2;        ///< bad input or usage (InputError)
-inline constexpr int kExitEnvironment = 3;  ///< the environment failed (EnvironmentError)
+inline constexpr int kExitEnvironment = 3;  ///< the environment failed or a limit was reached
+
+
+/// A resource limit was reached (a time limit such as `bench query --timeout`): not bad input,
+/// so the command line reports it with its own exit code (3, as for running out of memory).
+class LimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Collects issues and throws them together.
 class IssueCollector {
