@@ -981,6 +981,20 @@ void SocpIpm::StartFromColdPoint() {
   }
 }
 
+namespace {
+// True when the dual residual `dres` after a step of length `step` from an iterate with dual
+// residual `last_dres` exceeds twice the exact (1 − step) contraction of the linearised dual
+// equation, by more than a tenth of the tolerance: the unrefined solves' rounding error then
+// accumulates in the dual iterate. It does so long before the gap is small when the optimal
+// multipliers are large, e.g. nearly parallel applied forces whose balls (19) are all active
+// with nearly parallel normals (multipliers of order 1/angle between them), where an
+// unrefined run loses its dual residual and has to be repeated from the start.
+bool DualResidualDrifted(double last_dres, double step, double dres,
+                         const SocpIpmSettings& settings) {
+  return dres > 2.0 * (1.0 - step) * last_dres + 0.1 * settings.feasibility_tolerance;
+}
+}  // namespace
+
 WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
   SocpResult best;
   best.status = SocpStatus::kNumericalError;
@@ -1007,9 +1021,16 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     return res;
   };
   SocpResult res;
+  // Refinement of the corrector solve: always with `refine_always`, from the first iteration
+  // whose dual residual did not contract with the step (see DualResidualDrifted) and once the
+  // gap is small.
+  bool refine_all = refine_always;
+  double last_dres = 0.0, last_step = 0.0;
   for (int it = 0;; ++it) {
     double pres, dres, gap, pcost, dcost;
     Residuals(&pres, &dres, &gap, &pcost, &dcost);
+    if (it > 0 && DualResidualDrifted(last_dres, last_step, dres, settings)) refine_all = true;
+    last_dres = dres;
     res.iterations = it;
     res.primal_residual = pres;
     res.dual_residual = dres;
@@ -1132,8 +1153,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
       }
     }
     // Rounding error in the direction matters near the optimum, where the scaled KKT system
-    // grows ill-conditioned; farther out the next iteration absorbs it.
-    const bool refine = refine_always || res.duality_gap < 1e-6;
+    // grows ill-conditioned, and wherever it has made the dual residual drift; elsewhere the
+    // next iteration absorbs it.
+    const bool refine = refine_all || res.duality_gap < 1e-6;
     SolveKkt(-r_y_, &dy, refine ? settings.refinement_steps : 0);
     double step = SlackStepAndMaxStep(1.0 / 0.99);
     step *= 0.99;
@@ -1141,6 +1163,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
       res.status = SocpStatus::kNumericalError;
       return finish(res);
     }
+    last_step = step;
     y_ += step * dy;
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16

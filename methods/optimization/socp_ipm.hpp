@@ -24,7 +24,8 @@
 /// cold start. Each Newton step eliminates ds and dz per cone and each epigraph variable u_k
 /// (a scalar coupled to one 3-vector), solves two 3 × 3 Cholesky systems per effector (force
 /// and torque) and one 6 × 6 Schur system for the grasp multipliers: O(n) per iteration. Near
-/// the optimum the corrector's solve is followed by iterative refinement of the dual and
+/// the optimum, and from the first iteration whose dual residual did not contract with its step,
+/// the corrector's solve is followed by iterative refinement of the dual and
 /// equality rows of the unreduced KKT system, the rows whose errors accumulate in the residuals
 /// (ds comes from the primal equation; the z rows hold by construction, and their computed
 /// residual would be rounding noise); the affine predictor only sets the centring parameter and

@@ -1,9 +1,14 @@
-# The regression driver of opt's ipm (opt_regression.cpp): 1856 seeded instances, cold and warm,
-# checked against the stored baseline. It takes about a second, so it runs in every stage of the
+# The regression driver of opt's ipm (opt_regression.cpp): 1856 seeded instances and 200 scene
+# samples (scene_problems.txt), cold and warm, checked against the stored baseline. It takes about a second, so it runs in every stage of the
 # suite; `ctest -L regression` runs it alone. After an intended change of the solver's answers,
-# regenerate the baseline with `opt_regression --write tests/regression/opt_ipm_baseline.txt`.
+# regenerate the baseline with
+# `opt_regression --scenes tests/regression/scene_problems.txt --write tests/regression/opt_ipm_baseline.txt`.
 add_executable(opt_regression opt_regression.cpp)
 target_link_libraries(opt_regression PRIVATE wb_test_support wb_method_optimization)
 add_test(NAME opt_ipm_regression
-         COMMAND opt_regression --baseline ${CMAKE_CURRENT_SOURCE_DIR}/opt_ipm_baseline.txt)
+         COMMAND opt_regression --scenes ${CMAKE_CURRENT_SOURCE_DIR}/scene_problems.txt
+                 --baseline ${CMAKE_CURRENT_SOURCE_DIR}/opt_ipm_baseline.txt)
 set_tests_properties(opt_ipm_regression PROPERTIES LABELS regression TIMEOUT ${WB_TEST_TIMEOUT_S})
+# Writes samples of a built-in scene as the problem lines of scene_problems.txt.
+add_executable(opt_scene_export opt_scene_export.cpp)
+target_link_libraries(opt_scene_export PRIVATE wb_scenes)
