@@ -1250,7 +1250,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     // primal residual vanish) and s and z are moved a margin τ into their cones along e. The
     // previous optimum is strictly complementary but sits on the cone boundaries (s ∘ z ≈ 0
     // with one factor ≈ 0); the margin re-centres each pair at μ ≈ τ ‖·‖, far below the cold
-    // start's μ ≈ 1, so the run starts well centred close to the new optimum.
+    // start's μ ≈ 1, so the run starts well centred close to the new optimum. The margins are
+    // balanced per cone (below): a ball whose multiplier is large (z₀ ≫ 1, nearly parallel
+    // applied forces) would otherwise restart at sᵀz ≈ τ z₀, far off the centre of the others.
     const double theta = settings.warm_blend;
     // The previous optimum sits on cone boundaries; the farther the data moved, the farther
     // the new optimum lies from it, and the deeper the start must be to stay centred.
@@ -1295,8 +1297,13 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
           z[c] = ln.prev_z.c[k][c];
           if (theta > 0.0) z[c] = (1.0 - theta) * z[c] + theta * ln.z0.c[k][c];
         }
-        s[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(s));
-        z[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(z));
+        // Balanced margins: s moves τ / max(1, z₀) and z moves τ / max(1, s₀) into the cone,
+        // so every pair restarts at sᵀz ≈ 2τ however large its multiplier.
+        const Pack one = Splat(1.0);
+        const Pack tau_s = tau_p / lanes::Max(one, z[0]);
+        const Pack tau_z = tau_p / lanes::Max(one, s[0]);
+        s[0] += ln.present[k] * lanes::Max(zero, tau_s + ConeShift(s));
+        z[0] += ln.present[k] * lanes::Max(zero, tau_z + ConeShift(z));
       }
     }
     res = Run(settings, false);

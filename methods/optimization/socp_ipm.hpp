@@ -60,8 +60,9 @@ struct SocpIpmSettings {
   double gap_tolerance = 1e-13;          ///< relative duality gap at exit
   int refinement_steps = 2;  ///< refinement passes of the corrector solve (stop at 1e-13 rel.)
   double warm_blend = 0.0;   ///< weight of the cold start point in a warm start (0: previous only)
-  /// Least depth (scaled units) by which a warm start moves s and z into their cones; the
-  /// depth grows with the relative change of the data since the previous solution.
+  /// Least complementarity margin τ (scaled units) of a warm start: s moves τ / max(1, z₀) and
+  /// z moves τ / max(1, s₀) into each cone; τ grows with the relative change of the data since
+  /// the previous solution.
   double warm_margin = 1e-5;
   /// Depth per unit relative change of the applied wrenches (max_i ‖Δh_i‖ / σ).
   double warm_margin_per_change = 0.1;
