@@ -54,6 +54,8 @@ class Method {
   /// Sizes internal storage for n effectors. May allocate; not timed. Called automatically by
   /// Decompose when n changes.
   void Prepare(Eigen::Index n);
+  /// The n of the last Prepare (−1 before the first).
+  Eigen::Index prepared_n() const { return prepared_n_; }
 
   /// Decomposes `p` into `out` (h_M, h_I, status, certificates). Checks shapes, finiteness and
   /// required inputs first; a problem the method cannot handle yields kNotApplicable with a

@@ -71,6 +71,8 @@ int RunDecompose(const DecomposeOptions& opt) {
     const Problem& p = parsed.problem;
     d.Resize(p.n());
     m.Resize(p.n());
+    // Sizing for a new n (the first line) is one-time setup, not part of solve_ns.
+    if (method->prepared_n() != p.n()) method->Prepare(p.n());
     const auto start = std::chrono::steady_clock::now();
     method->Decompose(p, &d);
     const auto stop = std::chrono::steady_clock::now();

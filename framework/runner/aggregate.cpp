@@ -96,6 +96,7 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "fallbacks",
                                                  "solve_ns_fallback_median",
                                                  "solve_ns_fallback_max",
+                                                 "solve_ns_setup",
                                                  "iterations_mean",
                                                  "iterations_max"};
   return names;
@@ -254,6 +255,7 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"solve_ns_fallback_median", Percentile(fallback_sorted, 0.5)},
       {"solve_ns_fallback_max",
        fallback_sorted.empty() ? kNaN : static_cast<double>(fallback_sorted.back())},
+      {"solve_ns_setup", static_cast<double>(setup_ns_)},
       {"iterations_mean", iterations_sum_ / ok_or_nan},
       {"iterations_max", ok_ > 0 ? static_cast<double>(iterations_max_) : kNaN},
   };

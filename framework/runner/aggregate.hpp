@@ -70,6 +70,10 @@ class CellAccumulator {
   void Add(const Sample& sample, const Decomposition& d, const SampleMeasures& m,
            std::int64_t solve_ns);
 
+  /// Adds the time of a one-time setup (Method::Prepare and sizing the result for a new n,
+  /// e.g. before the first sample), reported as `solve_ns_setup` and kept out of solve_ns_*.
+  void AddSetup(std::int64_t setup_ns) { setup_ns_ += setup_ns; }
+
   /// The metrics, named as AggregateMetricNames(); NaN where undefined (stored as NULL).
   std::vector<std::pair<std::string, double>> Finish() const;
 
@@ -103,6 +107,7 @@ class CellAccumulator {
   ReferenceAccumulator reference_;
   // Ok samples answered by a fallback solver (Decomposition::fallback): their solve times.
   std::vector<std::int64_t> fallback_solve_ns_;
+  std::int64_t setup_ns_ = 0;  // one-time setups (AddSetup)
 };
 
 }  // namespace wb

@@ -170,6 +170,16 @@ class Worker {
           for (std::size_t k = 0; k < filled; ++k) {
             const Sample& s = batch[k];
             const std::int64_t index = first + static_cast<std::int64_t>(k);
+            const Eigen::Index n_effectors = s.problem.n();
+            if (st->method->prepared_n() != n_effectors || st->d.h_M.cols() != n_effectors) {
+              // One-time setup for a new n (the first sample): timed apart, so that
+              // solve_ns_* are the method's per-sample work alone.
+              const auto p0 = Clock::now();
+              st->method->Prepare(n_effectors);
+              st->d.Resize(n_effectors);
+              st->acc.AddSetup(
+                  std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - p0).count());
+            }
             const auto t0 = Clock::now();
             st->method->Decompose(s.problem, &st->d);
             const auto t1 = Clock::now();

@@ -1,8 +1,10 @@
 #include "tests/runner/fake_plugins.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace wb::testing {
 
@@ -78,6 +80,23 @@ class IterativeMethod final : public Method {
     EqualSplit(p, out);
     out->iterations = 3;
   }
+};
+
+// A one-time setup of kSlowSetupMs in Prepare, then a fast split: the setup must not show in
+// the per-sample solve times.
+class SlowSetupMethod final : public Method {
+ public:
+  struct Params {
+    void Visit(ParamVisitor&) {}
+  };
+  static MethodInfo StaticInfo() { return Info("slow_setup", false); }
+  explicit SlowSetupMethod(const Params&) : Method(StaticInfo()) {}
+
+ protected:
+  void DoPrepare(Eigen::Index) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(kSlowSetupMs));
+  }
+  void DoDecompose(const Problem& p, Decomposition* out) override { EqualSplit(p, out); }
 };
 
 class FlakyMethod final : public Method {
@@ -230,6 +249,7 @@ const MethodCatalog& FakeMethods() {
     c.push_back(MakeMethodEntry<IterativeMethod>());
     c.push_back(MakeMethodEntry<FlakyMethod>());
     c.push_back(MakeMethodEntry<ThrowerMethod>());
+    c.push_back(MakeMethodEntry<SlowSetupMethod>());
     MethodEntry unavailable = MakeMethodEntry<SplitMethod>();
     unavailable.info.id = "unavailable";
     unavailable.available = false;

@@ -18,8 +18,11 @@ namespace wb::testing {
 /// Number of SetWarmStart(true) calls on the "iterative" fake since the last reset.
 extern std::atomic<int> g_warm_start_enabled;
 
+/// Milliseconds the "slow_setup" fake sleeps in Prepare.
+constexpr int kSlowSetupMs = 300;
+
 /// "split", "iterative", "flaky" (every k-th sample fails), "thrower" (throws after k samples),
-/// "unavailable" (not built).
+/// "slow_setup" (sleeps kSlowSetupMs in Prepare, then splits), "unavailable" (not built).
 const MethodCatalog& FakeMethods();
 
 /// "fake" (see the file comment) and "snapshot" (no scenarios, not a time series).

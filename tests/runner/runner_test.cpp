@@ -166,6 +166,38 @@ TEST_F(RunnerTest, WritesCellsAggregatesSeriesAndSummary) {
             Count(db, "SELECT COUNT(*) FROM series WHERE status = 'failed'"));
 }
 
+// A method's one-time setup (Prepare for the first sample's n) is reported as solve_ns_setup
+// and is not in the per-sample solve times: the fake sleeps kSlowSetupMs in Prepare, while each
+// of its decompositions takes microseconds (the bound leaves a machine's scheduling delays
+// two orders of magnitude of room).
+TEST_F(RunnerTest, OneTimeSetupIsTimedApartFromTheSamples) {
+  const ExperimentPlan plan = Plan(R"toml(
+name = "setup_study"
+seeds = [1]
+[[scenes]]
+id = "fake"
+scenarios = ["agree"]
+[scenes.params]
+duration_s = 0.05
+dt_s = 0.001
+[[methods]]
+id = "slow_setup"
+)toml");
+  const std::string db = Db("setup.db");
+  Run(plan, db, Options());
+  ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+  std::map<std::string, double> metrics;
+  r.Query("SELECT metric, value FROM summary WHERE experiment = 'setup_study'",
+          [&](const auto&, const std::vector<DbValue>& v) {
+            if (const auto* d = std::get_if<double>(&v[1])) {
+              metrics[FormatDbValue(v[0])] = *d;
+            }
+          });
+  const double setup_ns = 1e6 * testing::kSlowSetupMs;
+  EXPECT_GE(metrics.at("solve_ns_setup"), setup_ns);
+  EXPECT_LT(metrics.at("solve_ns_max"), 0.5 * setup_ns);
+}
+
 TEST_F(RunnerTest, WarmStartsIterativeMethodsOnTimeSeries) {
   testing::g_warm_start_enabled = 0;
   Run(Plan(kExperiment), Db("w.db"), Options(1));
