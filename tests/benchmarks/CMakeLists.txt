@@ -5,3 +5,7 @@ foreach(source ${WB_BENCHMARK_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE wb_methods wb_scenes wb_test_support benchmark::benchmark)
 endforeach()
+# opt on the shipped scenes' samples: the problem file of the regression's scene families.
+target_compile_definitions(
+  opt_scene_benchmark
+  PRIVATE WB_SCENE_PROBLEMS="${CMAKE_SOURCE_DIR}/tests/regression/scene_problems.txt")
