@@ -290,8 +290,7 @@ int main(int argc, char** argv) {
           iterations[warm] += o.iterations;
         } else {
           const auto f = static_cast<std::size_t>(
-              std::find(families.begin(), families.end(), instances[k].family) -
-              families.begin());
+              std::find(families.begin(), families.end(), instances[k].family) - families.begin());
           family_iterations[f][warm] += o.iterations;
           family_iterations[f][2 + warm] += b.iterations;
         }

@@ -18,7 +18,8 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: opt_scene_export SCENE [--set key=value]... [--every K] [--label NAME]\n");
+    std::fprintf(stderr,
+                 "usage: opt_scene_export SCENE [--set key=value]... [--every K] [--label NAME]\n");
     return 2;
   }
   const std::string scene_id = argv[1];
