@@ -38,6 +38,12 @@ TEST(FuzzCorpusTest, GraspDescription) {
   EXPECT_GT(Replay("grasp_description", &GraspDescription), 0);
 }
 TEST(FuzzCorpusTest, ExperimentToml) { EXPECT_GT(Replay("experiment_toml", &ExperimentToml), 0); }
+TEST(FuzzCorpusTest, ExperimentPlanning) {
+  EXPECT_GT(Replay("experiment_planning", &ExperimentPlanning), 0);
+}
+TEST(FuzzCorpusTest, AnalyzeRecording) {
+  EXPECT_GT(Replay("analyze_recording", &AnalyzeRecording), 0);
+}
 
 }  // namespace
 }  // namespace wb::fuzz

@@ -1,14 +1,21 @@
 #include "tests/fuzz/fuzz_targets.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "framework/app/problem_json.hpp"
 #include "framework/catalog.hpp"
 #include "framework/core/error.hpp"
 #include "framework/core/grasp.hpp"
+#include "framework/core/measures.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/recording/csv_table.hpp"
 #include "framework/recording/recording.hpp"
@@ -46,6 +53,23 @@ const RecordingDescription& FixedDescription() {
       "[motion]\nwindow = 5\norder = 2\n",
       "fuzz.toml");
   return d;
+}
+
+
+// The experiment files shipped in experiments/, read once: the bases that ExperimentPlanning
+// perturbs with `--set` overrides.
+const std::vector<std::string>& ShippedExperiments() {
+  static const std::vector<std::string> texts = [] {
+    std::vector<std::string> out;
+    for (const char* name : {"smoke.toml", "beam.toml", "grasp.toml", "walker.toml",
+                             "scaling.toml", "cooperative_arms.toml"}) {
+      std::ifstream in(std::string(WB_EXPERIMENTS_DIR) + "/" + name, std::ios::binary);
+      if (!in) Fail(std::string("cannot read experiments/") + name);
+      out.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return out;
+  }();
+  return texts;
 }
 
 }  // namespace
@@ -101,6 +125,125 @@ int ExperimentToml(const std::uint8_t* data, std::size_t size) {
     const ExperimentPlan plan = PlanExperiment(spec, BuiltinMethods(), BuiltinScenes(), "fuzz");
     (void)plan;
   } catch (const InputError&) {
+  }
+  return 0;
+}
+
+int ExperimentPlanning(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const auto& bases = ShippedExperiments();
+  const std::string& base = bases[data[0] % bases.size()];
+  std::vector<std::string> overrides;
+  const std::string_view rest(reinterpret_cast<const char*>(data) + 1, size - 1);
+  for (std::size_t begin = 0; begin <= rest.size();) {
+    std::size_t end = rest.find('\n', begin);
+    if (end == std::string_view::npos) end = rest.size();
+    if (end > begin) overrides.emplace_back(rest.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  ExperimentSpec spec;
+  try {
+    spec = ParseExperiment(base, "fuzz.toml", overrides);
+  } catch (const InputError&) {
+    return 0;
+  }
+  // Beyond its limits the planner must refuse from the arithmetic count, before expanding
+  // anything (the fuzzer's time and memory limits catch an expansion); within them, planning
+  // creates every scene run, so inputs of more than a few thousand cells are only slow and the
+  // target stops there.
+  const GridCount count = CountExperiment(spec, BuiltinMethods(), BuiltinScenes());
+  const bool over_limit = count.runs > spec.max_scene_runs ||
+                          std::max(count.cells, count.methods) > spec.max_cells;
+  if (!over_limit && (count.runs > 1024 || count.cells > 4096)) return 0;
+  ExperimentPlan plan;
+  try {
+    plan = PlanExperiment(spec, BuiltinMethods(), BuiltinScenes(), "fuzz");
+  } catch (const InputError& e) {
+    if (e.issues().empty()) Fail("planning threw InputError without an issue");
+    return 0;
+  }
+  if (over_limit) Fail("planned " + FormatCount(count.cells) + " cells beyond the limit");
+  if (plan.runs.size() != count.runs || plan.methods.size() != count.methods) {
+    Fail("planned " + std::to_string(plan.runs.size()) + " runs x " +
+         std::to_string(plan.methods.size()) + " methods, counted " + FormatCount(count.runs) +
+         " x " + FormatCount(count.methods));
+  }
+  // The plan's own invariants: one key per cell, every run keyed and labelled uniquely within
+  // its entry and scenario, sample estimates that a progress display can use.
+  if (plan.cell_keys.size() != plan.cell_count()) Fail("cell_keys does not match runs x methods");
+  std::set<std::string> labels;
+  for (const auto& run : plan.runs) {
+    if (run.run_key.size() != 64) Fail("run key is not a SHA-256 hex digest");
+    if (!std::isfinite(run.expected_samples) || run.expected_samples < 1.0) {
+      Fail("run " + run.label + ": expected_samples " + std::to_string(run.expected_samples));
+    }
+    if (!labels.insert(run.entry + '\x1f' + run.scenario + '\x1f' + run.label).second) {
+      Fail("run label repeated within its entry: " + run.label);
+    }
+  }
+  std::set<std::string> method_labels;
+  for (const auto& m : plan.methods) {
+    if (m.config_key.empty()) Fail("method " + m.label + " without a config key");
+    if (!method_labels.insert(m.label).second) Fail("method label repeated: " + m.label);
+  }
+  return 0;
+}
+
+int AnalyzeRecording(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::size_t split = text.find(kAnalyzeSeparator);
+  if (split == std::string::npos) return 0;
+  ProcessedRecording r;
+  RecordingDescription description;
+  try {
+    description = ParseRecordingDescription(text.substr(0, split), "fuzz.toml");
+    const CsvTable table =
+        CsvTable::Parse(text.substr(split + std::string_view(kAnalyzeSeparator).size()), "fuzz.csv");
+    r = ProcessRecording(table, description);
+  } catch (const InputError& e) {
+    if (e.issues().empty()) Fail("recording rejected without an issue");
+    return 0;
+  }
+  // What `bench analyze` relies on: at least one sample (it reads the duration from the first
+  // and last), time-ordered, finite grasps with one effector per sensor, positive rates.
+  if (r.samples.empty()) Fail("recording accepted without a sample");
+  // The sensor rate is NaN for a single sensor row (no period to measure).
+  if (r.sensor_rate_hz <= 0.0 || !(r.motion_rate_hz > 0.0)) {
+    Fail("rates " + std::to_string(r.sensor_rate_hz) + ", " + std::to_string(r.motion_rate_hz));
+  }
+  if (description.object_mass_kg > 0.0 && !std::isfinite(r.newton_euler_residual_rms)) {
+    Fail("non-finite Newton-Euler residual with an object mass");
+  }
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const Sample& s = r.samples[k];
+    if (!std::isfinite(s.time_s) || (k > 0 && s.time_s < r.samples[k - 1].time_s)) {
+      Fail("samples not time-ordered at " + std::to_string(k));
+    }
+    if (s.problem.n() != static_cast<Eigen::Index>(description.sensors.size())) {
+      Fail("sample with " + std::to_string(s.problem.n()) + " effectors for " +
+           std::to_string(description.sensors.size()) + " sensors");
+    }
+    if (!s.problem.h.allFinite() || !s.problem.r.allFinite()) Fail("non-finite sample");
+  }
+  // The methods and measures `bench analyze` runs, on a few samples (spread over the recording)
+  // to keep each input fast.
+  const MeasureSettings settings;
+  SampleMeasures measures;
+  const std::size_t step = std::max<std::size_t>(1, r.samples.size() / 4);
+  for (std::size_t k = 0; k < r.samples.size(); k += step) {
+    const Problem& p = r.samples[k].problem;
+    if (p.n() > 64) break;
+    for (const auto& entry : BuiltinMethods()) {
+      if (!entry.available || !entry.info.capabilities.time_series) continue;
+      auto method = entry.create({}, {});
+      Decomposition d;
+      if (method->Decompose(p, &d) == Status::kOk) {
+        CheckOk(entry.info.id, p, d);
+        ComputeMeasures(p, d, settings, &measures);
+      } else if (d.message.empty()) {
+        Fail(entry.info.id + ": non-ok status without a message");
+      }
+    }
   }
   return 0;
 }
