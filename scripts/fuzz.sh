@@ -122,11 +122,11 @@ for target in "${targets[@]}"; do
   if [[ $merge == 1 ]]; then
     # Named seeds first, so that the merge keeps them and adds only what they do not reach.
     fresh=$(mktemp -d build/fuzz/merge.XXXXXX)
-    find "$corpus" -maxdepth 1 -type f -not -regex '.*/[0-9a-f]\{40\}$' -exec cp {} "$fresh"/ \;
+    find "$corpus" -maxdepth 1 -type f -regextype posix-basic -not -regex '.*/[0-9a-f]\{40\}$' -exec cp {} "$fresh"/ \;
     if "$exe" -merge=1 -use_counters=0 -max_len="$max_len" -artifact_prefix="${crashes}/" \
          "$fresh" "$corpus" "$work" > "build/fuzz/${target}.merge.log" 2>&1; then
-      find "$corpus" -maxdepth 1 -type f -regex '.*/[0-9a-f]\{40\}$' -delete
-      find "$fresh" -maxdepth 1 -type f -regex '.*/[0-9a-f]\{40\}$' -exec cp {} "$corpus"/ \;
+      find "$corpus" -maxdepth 1 -type f -regextype posix-basic -regex '.*/[0-9a-f]\{40\}$' -delete
+      find "$fresh" -maxdepth 1 -type f -regextype posix-basic -regex '.*/[0-9a-f]\{40\}$' -exec cp {} "$corpus"/ \;
       echo "fuzz: ${target}: kept corpus $(find "$corpus" -type f | wc -l) files," \
            "$(cat "$corpus"/* | wc -c) bytes"
     else
