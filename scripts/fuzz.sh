@@ -43,7 +43,8 @@ coverage only, inputs up to 4096 bytes). The test suite replays it in every buil
 Crashes, leaks, timeouts and UBSan reports stop the target (exit status 1); the reproducer is
 written to build/fuzz/crashes/<target>/ and the log to build/fuzz/<target>.log. Fix the bug,
 then copy the reproducer into tests/fuzz/corpus/<target>/ under a descriptive name so that it
-stays a regression test.
+stays a regression test. An input counts as a timeout after WB_FUZZ_TIMEOUT seconds of wall
+time (default 10; raise it on a loaded machine or under `nice`, where a slow solve is not a hang).
 
 Examples:
   nice -n 19 scripts/fuzz.sh --runs 1000000 --time 0 experiment_planning
@@ -102,7 +103,7 @@ for target in "${targets[@]}"; do
   log="build/fuzz/${target}.log"
   mkdir -p "$work" "$crashes" "$corpus"
   echo "fuzz: ${target}: time ${seconds} s, runs ${runs}"
-  if ! "$exe" -max_total_time="$seconds" -runs="$runs" -timeout=10 -rss_limit_mb=2048 \
+  if ! "$exe" -max_total_time="$seconds" -runs="$runs" -timeout="${WB_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
        -max_len="$max_len" -artifact_prefix="${crashes}/" -print_final_stats=1 \
        "$work" "$corpus" 2> "$log"; then
     echo "fuzz: ${target} FOUND A CRASH; see ${log} and ${crashes}/" >&2

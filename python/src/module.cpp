@@ -130,6 +130,11 @@ class ParamRecorder final : public ParamVisitor {
     d["default"] = *value;
     params.append(d);
   }
+  void StringList(const char* name, std::vector<std::string>* value, const char* doc) override {
+    py::dict d = Base(name, "string list", doc, "");
+    d["default"] = *value;
+    params.append(d);
+  }
   py::list params;
 
  private:
