@@ -44,7 +44,7 @@ Crashes, leaks, timeouts and UBSan reports stop the target (exit status 1); the 
 written to build/fuzz/crashes/<target>/ and the log to build/fuzz/<target>.log. Fix the bug,
 then copy the reproducer into tests/fuzz/corpus/<target>/ under a descriptive name so that it
 stays a regression test. An input counts as a timeout after WB_FUZZ_TIMEOUT seconds of wall
-time (default 10; raise it on a loaded machine or under `nice`, where a slow solve is not a hang).
+time (default 10; raise it on a loaded machine or under nice, where a slow solve is not a hang).
 
 Examples:
   nice -n 19 scripts/fuzz.sh --runs 1000000 --time 0 experiment_planning
