@@ -65,14 +65,15 @@ install(TARGETS ${WB_INSTALL_TARGETS} EXPORT WrenchBenchTargets
 install(TARGETS bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Public headers: core, the plug-in interfaces, every method and scene header. scenes/bullet
-# is internal (it includes Bullet's headers, which no public header does).
+# and scenes/ur5_plate/ur5_bullet.hpp are internal (they include Bullet's headers, which no
+# public header does).
 install(DIRECTORY framework/core DESTINATION ${WB_INSTALL_INCLUDEDIR}/framework
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES framework/catalog.hpp framework/method.hpp framework/params.hpp framework/scene.hpp
         DESTINATION ${WB_INSTALL_INCLUDEDIR}/framework)
 install(DIRECTORY methods DESTINATION ${WB_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY scenes DESTINATION ${WB_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
-        PATTERN bullet EXCLUDE)
+        PATTERN bullet EXCLUDE PATTERN ur5_bullet.hpp EXCLUDE)
 
 install(EXPORT WrenchBenchTargets NAMESPACE WrenchBench:: DESTINATION ${WB_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/WrenchBenchConfig.cmake.in

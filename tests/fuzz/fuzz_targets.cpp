@@ -234,7 +234,7 @@ int AnalyzeRecording(const std::uint8_t* data, std::size_t size) {
     const Problem& p = r.samples[k].problem;
     if (p.n() > 64) break;
     for (const auto& entry : BuiltinMethods()) {
-      if (!entry.available || !entry.info.capabilities.time_series) continue;
+      if (!entry.available || entry.needs_params || !entry.info.capabilities.time_series) continue;
       auto method = entry.create({}, {});
       Decomposition d;
       if (method->Decompose(p, &d) == Status::kOk) {

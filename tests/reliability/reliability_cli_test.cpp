@@ -545,7 +545,8 @@ TEST_F(ReliabilityTest, HostileInputUnderAnAddressSpaceLimitEndsWithAClearMessag
     problem << "]}\n";
   }
   for (const auto& entry : BuiltinMethods()) {
-    if (!entry.available) continue;
+    // A method that needs parameters (`external`: a command) has no default to run here.
+    if (!entry.available || entry.needs_params) continue;
     SpawnOptions options = FourGiB();
     options.stdout_file = Path("decompose.jsonl");
     const Exit e = Bench({"decompose", "--method", entry.info.id, "--input", Path("n3000.jsonl")},
