@@ -462,6 +462,38 @@ void PlotRun(const RunSeries& s, const std::string& name, const std::string& tit
                  plotter);
 }
 
+// ---- scene signals ----------------------------------------------------------------------------
+
+/// One run of an entry whose signals are drawn, with the label of its curves.
+struct SignalRun {
+  long long scene_run_id = 0;
+  std::string title;
+};
+
+/// The scene's own signals of one entry (e.g. ‖τ‖, ‖e_v‖ of ur5_plate [Verginis2017 Figs. 3–9]):
+/// one figure per signal over time, one curve per run (its scenario, and its run label when the
+/// entry has several runs). The runs' signals come from the database (ResultsDb::RunSignals);
+/// a run without stored signals draws no curve, an entry without any draws no figure.
+void PlotSignals(ResultsDb& db, const std::vector<SignalRun>& runs, const std::string& prefix,
+                 const std::string& title, Plotter* plotter) {
+  std::vector<RunSignalRecord> order;  // signals in the order of their first run
+  std::map<std::string, std::vector<Curve>> curves;
+  for (const auto& run : runs) {
+    for (auto& signal : db.RunSignals(run.scene_run_id)) {
+      if (curves.count(signal.info.name) == 0) order.push_back(signal.info);
+      curves[signal.info.name].push_back(Curve{run.title, std::move(signal.points)});
+    }
+  }
+  for (const auto& info : order) {
+    const std::string label =
+        info.description.empty() ? info.name : info.description + " (" + info.name + ")";
+    Panel panel{info.name + " [" + (info.unit.empty() ? "-" : info.unit) + "]",
+                std::move(curves[info.name])};
+    RenderTimePlot(prefix + "_signal_" + info.name, title + " \u2014 " + label, {panel},
+                   plotter);
+  }
+}
+
 // ---- sweep plots ------------------------------------------------------------------------------
 
 std::string ParamOf(const RunParams& params, long long run, const std::string& key) {
@@ -737,6 +769,48 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
       for (const auto& axis : PlanSweepAxes(params, runs)) {
         PlotSweepAxis(group, params, axis, prefix, HumanGroupTitle(*group.front(), ""), &plotter);
       }
+    }
+  }
+
+  // The scenes' signals, per entry over its scenarios and runs; the figures join the block of
+  // the entry's last scenario.
+  {
+    std::vector<std::pair<std::string, std::string>> entries;  // (experiment, entry) in order
+    std::map<std::pair<std::string, std::string>, std::vector<std::vector<const CellRow*>>>
+        by_entry;
+    for (const auto& group : GroupCells(cells)) {
+      const std::pair<std::string, std::string> key{group.front()->experiment,
+                                                    group.front()->entry};
+      if (by_entry.count(key) == 0) entries.push_back(key);
+      by_entry[key].push_back(group);
+    }
+    for (const auto& key : entries) {
+      const auto& groups = by_entry[key];
+      std::vector<SignalRun> runs;
+      std::size_t runs_per_scenario = 0;
+      for (const auto& group : groups) {
+        std::set<long long> seen;
+        for (const CellRow* c : group) seen.insert(c->scene_run_id);
+        runs_per_scenario = std::max(runs_per_scenario, seen.size());
+      }
+      for (const auto& group : groups) {
+        std::set<long long> seen;
+        for (const CellRow* c : group) {
+          if (!seen.insert(c->scene_run_id).second) continue;
+          if (options.max_runs > 0 && seen.size() > static_cast<std::size_t>(options.max_runs)) {
+            break;
+          }
+          std::string label = c->scenario;
+          if (runs_per_scenario > 1 || label.empty()) {
+            label += (label.empty() ? "" : " ") + c->run;
+          }
+          runs.push_back(SignalRun{c->scene_run_id, label});
+        }
+      }
+      const CellRow& last = *groups.back().front();
+      plotter.SetBlock(last.experiment, last.entry, last.scenario);
+      PlotSignals(db, runs, last.experiment + "_" + last.entry,
+                  EntryTitle(last.entry, last.scene), &plotter);
     }
   }
 

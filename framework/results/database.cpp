@@ -19,8 +19,9 @@ namespace {
 // How long a connection waits for another one's lock before SQLITE_BUSY reaches the user.
 constexpr int kBusyTimeoutMs = 60000;
 
-// Schema version 2. Every change to a table or the view bumps kSchemaVersion and is documented
-// in results/README.md.
+// Schema version 3. Every change to a table or the view bumps kSchemaVersion and is documented
+// in results/README.md. Every statement is CREATE … IF NOT EXISTS: run on an older file it adds
+// what that file lacks (see the migration in the constructor).
 constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE IF NOT EXISTS schema_info (
   key TEXT PRIMARY KEY,
@@ -105,6 +106,21 @@ CREATE TABLE IF NOT EXISTS run_series_effectors (
   t_y REAL,
   t_z REAL,
   PRIMARY KEY (scene_run_id, sample_index, effector)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS run_signals (
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  unit TEXT NOT NULL,
+  description TEXT NOT NULL,
+  PRIMARY KEY (scene_run_id, name)
+) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS run_series_signals (
+  scene_run_id INTEGER NOT NULL REFERENCES scene_runs ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  sample_index INTEGER NOT NULL,
+  value REAL,
+  PRIMARY KEY (scene_run_id, name, sample_index)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS method_configs (
   method_config_id INTEGER PRIMARY KEY,
@@ -217,6 +233,9 @@ CREATE TEMP TABLE IF NOT EXISTS stage_run_effectors (
   alpha_f REAL, alpha_t REAL, beta REAL, beta_lin REAL, beta_rot REAL,
   f_x REAL, f_y REAL, f_z REAL, t_x REAL, t_y REAL, t_z REAL,
   PRIMARY KEY (stage_id, sample_index, effector)) WITHOUT ROWID;
+CREATE TEMP TABLE IF NOT EXISTS stage_run_signals (
+  stage_id INTEGER NOT NULL, sample_index INTEGER NOT NULL, position INTEGER NOT NULL, value REAL,
+  PRIMARY KEY (stage_id, position, sample_index)) WITHOUT ROWID;
 )sql";
 
 std::string JsonEscape(const std::string& s) {
@@ -365,6 +384,12 @@ class Statement {
     sqlite3_clear_bindings(stmt_);
   }
   std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
+  /// The column as a double; NULL as NaN.
+  double Real(int column) const {
+    return sqlite3_column_type(stmt_, column) == SQLITE_NULL
+               ? std::numeric_limits<double>::quiet_NaN()
+               : sqlite3_column_double(stmt_, column);
+  }
   std::string Text(int column) const {
     const auto* p = sqlite3_column_text(stmt_, column);
     return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
@@ -524,6 +549,15 @@ struct ResultsDb::Impl {
         param.Bind(1, id).Bind(2, k).Bind(3, v);
         param.Run();
       }
+      Statement signal(db,
+                       "INSERT INTO run_signals (scene_run_id, name, position, unit, description) "
+                       "VALUES (?1, ?2, ?3, ?4, ?5)");
+      for (std::size_t k = 0; k < run.signals.size(); ++k) {
+        const RunSignalRecord& r = run.signals[k];
+        signal.Bind(1, id).Bind(2, r.name).Bind(3, static_cast<std::int64_t>(k));
+        signal.Bind(4, r.unit).Bind(5, r.description);
+        signal.Run();
+      }
     }
     return id;
   }
@@ -607,8 +641,13 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     impl_->Exec("PRAGMA temp_store = FILE");
   }
   const int version = SchemaVersion();
-  if (version == 0 && !impl_->read_only) {
+  const bool known = version >= kOldestSchemaVersion && version <= kSchemaVersion;
+  if ((version == 0 || (known && version < kSchemaVersion)) && !impl_->read_only) {
+    // A new file, or a migration: version 3 only adds tables (run_signals,
+    // run_series_signals), which kSchemaSql creates where they are missing; the version-2
+    // columns added late are added first.
     impl_->Transaction(true, [&] {
+      if (version != 0) impl_->AddLateColumns();
       impl_->Exec(kSchemaSql);
       Statement info(
           impl_->db,
@@ -619,9 +658,10 @@ ResultsDb::ResultsDb(const std::string& path, Mode mode) : impl_(std::make_uniqu
     });
   } else if (version == kSchemaVersion && !impl_->read_only) {
     impl_->AddLateColumns();
-  } else if (version != kSchemaVersion) {
+  } else if (!known) {
     throw InputError("the results database '" + path + "' has schema version " +
-                         std::to_string(version) + ", this build reads version " +
+                         std::to_string(version) + ", this build reads versions " +
+                         std::to_string(kOldestSchemaVersion) + " to " +
                          std::to_string(kSchemaVersion),
                      {},
                      version == 0 ? "it is empty or not a WrenchBench database"
@@ -767,6 +807,9 @@ void ResultsDb::StageRunSeries(std::int64_t stage, const std::vector<RunSeriesRo
                 "INSERT INTO temp.stage_run_effectors (stage_id, sample_index, effector, alpha_f, "
                 "alpha_t, beta, beta_lin, beta_rot, f_x, f_y, f_z, t_x, t_y, t_z) VALUES (?1, "
                 "?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
+    Statement g(impl_->db,
+                "INSERT INTO temp.stage_run_signals (stage_id, sample_index, position, value) "
+                "VALUES (?1, ?2, ?3, ?4)");
     for (const auto& r : rows) {
       s.Bind(1, stage).Bind(2, r.sample_index).Bind(3, r.time_s).Bind(4, r.F_I_truth);
       s.Bind(5, r.T_I_truth).Bind(6, r.energy_flow_internal);
@@ -784,6 +827,11 @@ void ResultsDb::StageRunSeries(std::int64_t stage, const std::vector<RunSeriesRo
         }
         e.Run();
       }
+      for (std::size_t k = 0; k < r.signals.size(); ++k) {
+        g.Bind(1, stage).Bind(2, r.sample_index).Bind(3, static_cast<std::int64_t>(k));
+        g.Bind(4, r.signals[k]);
+        g.Run();
+      }
     }
   });
 }
@@ -793,7 +841,8 @@ void ResultsDb::DropStage(std::int64_t stage) {
   impl_->Transaction(false, [&] {
     for (const char* sql : {"DELETE FROM temp.stage_series WHERE stage_id = ?1",
                             "DELETE FROM temp.stage_run_series WHERE stage_id = ?1",
-                            "DELETE FROM temp.stage_run_effectors WHERE stage_id = ?1"}) {
+                            "DELETE FROM temp.stage_run_effectors WHERE stage_id = ?1",
+                            "DELETE FROM temp.stage_run_signals WHERE stage_id = ?1"}) {
       Statement s(impl_->db, sql);
       s.Bind(1, stage);
       s.Run();
@@ -824,6 +873,14 @@ void ResultsDb::CommitCell(const CellRecord& c, std::int64_t series_stage, std::
                    "stage_id = ?2 ORDER BY sample_index, effector");
       re.Bind(1, run_id).Bind(2, run_stage);
       re.Run();
+      // Staged by position; a value beyond the run's list of signals has no name and is dropped.
+      Statement sg(impl_->db,
+                   "INSERT INTO run_series_signals (scene_run_id, name, sample_index, value) "
+                   "SELECT ?1, s.name, t.sample_index, t.value FROM temp.stage_run_signals t "
+                   "JOIN run_signals s ON s.scene_run_id = ?1 AND s.position = t.position "
+                   "WHERE t.stage_id = ?2 ORDER BY s.name, t.sample_index");
+      sg.Bind(1, run_id).Bind(2, run_stage);
+      sg.Run();
     }
     const std::int64_t method_id = impl_->InsertMethodConfig(c.method);
     Statement drop(impl_->db, "DELETE FROM cells WHERE cell_key = ?1");
@@ -950,6 +1007,33 @@ void ResultsDb::Query(
   }
 }
 
+std::vector<StoredSignal> ResultsDb::RunSignals(std::int64_t scene_run_id) {
+  std::vector<StoredSignal> out;
+  Statement exists(impl_->db,
+                   "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = "
+                   "'run_series_signals'");
+  if (!exists.Step()) return out;  // schema version 2
+  Statement list(impl_->db,
+                 "SELECT name, unit, description FROM run_signals WHERE scene_run_id = ?1 "
+                 "ORDER BY position");
+  list.Bind(1, scene_run_id);
+  while (list.Step()) {
+    out.push_back(StoredSignal{RunSignalRecord{list.Text(0), list.Text(1), list.Text(2)}, {}});
+  }
+  Statement values(impl_->db,
+                   "SELECT g.time_s, v.value FROM run_series_signals v JOIN run_series g ON "
+                   "g.scene_run_id = v.scene_run_id AND g.sample_index = v.sample_index WHERE "
+                   "v.scene_run_id = ?1 AND v.name = ?2 ORDER BY v.sample_index");
+  for (auto& signal : out) {
+    values.Bind(1, scene_run_id).Bind(2, signal.info.name);
+    while (values.Step()) {
+      signal.points.emplace_back(values.Real(0), values.Real(1));
+    }
+    values.Reset();
+  }
+  return out;
+}
+
 std::int64_t ResultsDb::MergeFrom(const std::string& path) {
   {
     ResultsDb source(path, Mode::kReadOnly);  // checks existence and schema version
@@ -1043,6 +1127,22 @@ INSERT OR IGNORE INTO timings (recorded_at, benchmark, method, n, aggregate, ite
 SELECT recorded_at, benchmark, method, n, aggregate, iterations, real_time_ns, cpu_time_ns,
   git_commit, code_version, build_type, compiler, host FROM src.timings;
 )sql");
+      // A version-2 source has no signals.
+      Statement has_signals(impl_->db,
+                            "SELECT 1 FROM src.sqlite_master WHERE type = 'table' AND name = "
+                            "'run_series_signals'");
+      if (has_signals.Step()) {
+        impl_->Exec(R"sql(
+INSERT OR IGNORE INTO run_signals (scene_run_id, name, position, unit, description)
+SELECT m.scene_run_id, r.name, r.position, r.unit, r.description FROM src.run_signals r
+  JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
+  JOIN main.scene_runs m ON m.run_key = s.run_key;
+INSERT OR IGNORE INTO run_series_signals (scene_run_id, name, sample_index, value)
+SELECT m.scene_run_id, r.name, r.sample_index, r.value FROM src.run_series_signals r
+  JOIN src.scene_runs s ON s.scene_run_id = r.scene_run_id
+  JOIN main.scene_runs m ON m.run_key = s.run_key;
+)sql");
+      }
       Statement count(impl_->db, "SELECT COUNT(*) FROM temp.merge_new");
       count.Step();
       added = count.Int(0);

@@ -23,7 +23,17 @@
 namespace wb {
 
 /// Version of the schema written by this build (results/README.md documents each version).
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
+/// The oldest schema version this build still opens: a read-write connection migrates such a
+/// file to kSchemaVersion, a read-only one reads it as it is (what it lacks reads as empty).
+inline constexpr int kOldestSchemaVersion = 2;
+
+/// One named per-sample signal of a scene run (table `run_signals`), e.g. a controller error.
+struct RunSignalRecord {
+  std::string name;         ///< identifier, e.g. "e_v_norm"
+  std::string unit;         ///< e.g. "m", "" when mixed or dimensionless
+  std::string description;  ///< one phrase
+};
 
 /// Reproducibility record of one `bench run` invocation (table `experiments`).
 struct ExperimentRecord {
@@ -67,6 +77,9 @@ struct SceneRunRecord {
   int effectors = 0;                          ///< n of the first sample (0 when there were none)
   std::string code_version;                   ///< code version of the recording
   std::map<std::string, std::string> params;  ///< effective scene parameters
+  /// The scene's per-sample signals, in the order of RunSeriesRow::signals; empty when the
+  /// run has none.
+  std::vector<RunSignalRecord> signals{};
 };
 
 /// A method configuration (table `method_configs`).
@@ -110,6 +123,16 @@ struct RunSeriesRow {
   double object_heading = std::numeric_limits<double>::quiet_NaN();
   /// The applied wrench h_i = [f_x f_y f_z t_x t_y t_z] per effector [N; N m], in {o}.
   std::vector<std::array<double, 6>> applied;
+  /// The scene's signals at this sample, in the order of SceneRunRecord::signals (table
+  /// `run_series_signals`); may be shorter than that list, or empty.
+  std::vector<double> signals{};
+};
+
+/// One stored signal of a scene run with its samples (tables `run_signals`,
+/// `run_series_signals`).
+struct StoredSignal {
+  RunSignalRecord info;                           ///< name, unit, description
+  std::vector<std::pair<double, double>> points;  ///< (time [s], value) in sample order; NaN = NULL
 };
 
 /// A group of failed samples of a cell, or a cell-level error (first_sample = -1).
@@ -188,7 +211,9 @@ class ResultsDb {
     kReadOnly,   ///< SQLITE_OPEN_READONLY + query_only; the file must exist
   };
 
-  /// Opens `path`; throws InputError when it cannot be opened or its schema version differs.
+  /// Opens `path`; throws InputError when it cannot be opened or its schema version is not
+  /// between kOldestSchemaVersion and kSchemaVersion. A read-write connection migrates an
+  /// older file to kSchemaVersion (in one transaction).
   ResultsDb(const std::string& path, Mode mode);
   ~ResultsDb();
   ResultsDb(ResultsDb&&) noexcept;
@@ -237,6 +262,11 @@ class ResultsDb {
       const std::string& sql,
       const std::function<void(const std::vector<std::string>&, const std::vector<DbValue>&)>& row,
       bool read_only = true);
+
+  /// The stored signals of scene run `scene_run_id` (scene_runs.scene_run_id) in the scene's
+  /// order, each with its samples; empty when the run has none or the file predates them
+  /// (schema version 2).
+  std::vector<StoredSignal> RunSignals(std::int64_t scene_run_id);
 
   /// Copies everything from the database at `path` that is not yet here (by content keys), in
   /// one transaction; returns the number of cells added.

@@ -113,6 +113,10 @@ class Worker {
     std::int64_t next_index = 0;
     int effectors = 0;
     std::vector<RunSeriesRow> run_rows;
+    // The scene's named signals (SceneInfo::signals), stored with the run when some sample
+    // carried values for them.
+    std::vector<RunSignalRecord> signal_infos;
+    bool any_signals = false;
     Decomposition applied;  // h_M = h: the method-independent shares of the applied wrench
     SampleMeasures shares;
 
@@ -149,6 +153,8 @@ class Worker {
             row.object_position[static_cast<std::size_t>(c)] = s.object_position[c];
           }
           row.object_heading = s.object_heading_rad;
+          row.signals = s.signals;
+          any_signals = any_signals || !s.signals.empty();
           row.applied.resize(static_cast<std::size_t>(n));
           for (Eigen::Index i = 0; i < n; ++i) {
             for (int c = 0; c < 6; ++c) {
@@ -221,6 +227,9 @@ class Worker {
       const SceneEntry* entry = FindScene(scenes_, run.scene);
       if (entry == nullptr) throw InputError("scene '" + run.scene + "' is not in the catalogue");
       std::unique_ptr<Scene> scene = entry->create(run.values, run.key_path + ".params.");
+      for (const auto& signal : scene->info().signals) {
+        signal_infos.push_back(RunSignalRecord{signal.name, signal.unit, signal.description});
+      }
       scene->Record(run.seed, [&](const Sample& s) {
         if (Stopped()) return false;
         if (next_index == 0 && filled == 0) effectors = static_cast<int>(s.problem.n());
@@ -257,6 +266,7 @@ class Worker {
     run_record.effectors = effectors;
     run_record.code_version = plan_.code_version;
     run_record.params = run.effective;
+    if (any_signals) run_record.signals = signal_infos;
 
     bool run_series_moved = false;
     for (auto& st : states) {

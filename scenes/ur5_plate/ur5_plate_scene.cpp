@@ -122,9 +122,9 @@ SceneInfo Ur5PlateScene::StaticInfo() {
       {"tau_norm", "N m", "joint torque norm ||tau|| of the four arms"},
       {"e_p_norm", "m", "position error ||e_p||"},
       {"e_o", "", "orientation error e_o = tr(I - R_d^T R_o)/2"},
-      {"e_v_norm", "", "velocity error ||e_v|| (m/s and rad/s mixed)"},
-      {"h_int_norm", "", "eq. 11 internal wrench ||h_int|| (N and N m mixed)"},
-      {"e_int_norm", "", "||h_int - h_int,d|| (N and N m mixed)"},
+      {"e_v_norm", "m/s, rad/s", "velocity error ||e_v|| (m/s and rad/s mixed)"},
+      {"h_int_norm", "N, N m", "eq. 11 internal wrench ||h_int|| (N and N m mixed)"},
+      {"e_int_norm", "N, N m", "||h_int - h_int,d|| (N and N m mixed)"},
       {"weld_drift", "m", "largest flange-to-plate position error of the welds"},
   };
   return info;

@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "framework/report/report.hpp"
@@ -261,6 +262,119 @@ TEST_F(PlotsTest, ScriptsRunFromTheDirectoryTheyAreWrittenTo) {
       "cd '" + moved.string() + "' && gnuplot '" + stem + ".gp' 2>/dev/null";
   ASSERT_EQ(std::system(command.c_str()), 0);
   EXPECT_GT(std::filesystem::file_size(moved / (stem + ".png")), 1000U);
+}
+
+// An entry whose scene stores two signals in both scenarios, and one whose runs store none.
+constexpr const char* kSignals = R"toml(
+name = "signals"
+seeds = [1]
+
+[[scenes]]
+id = "fake"
+label = "sig"
+scenarios = ["agree", "squeeze"]
+[scenes.params]
+duration_s = 0.05
+dt_s = 0.01
+signals = true
+
+[[scenes]]
+id = "fake"
+label = "plain"
+[scenes.params]
+duration_s = 0.05
+dt_s = 0.01
+
+[[methods]]
+id = "split"
+
+[[methods]]
+id = "iterative"
+
+[series]
+every = 1
+)toml";
+
+TEST_F(PlotsTest, EachSignalIsOneFigureWithOneCurvePerScenario) {
+  const std::string db = RunInto(kSignals);
+  const auto dir = Plot(db);
+  // One figure per signal of the entry that has them, none for the other entry.
+  const auto scripts = Files(dir, ".gp");
+  std::vector<std::string> signal_scripts;
+  for (const auto& gp : scripts) {
+    if (gp.filename().string().find("_signal_") != std::string::npos) {
+      signal_scripts.push_back(gp.filename().string());
+    }
+  }
+  EXPECT_EQ(signal_scripts,
+            (std::vector<std::string>{"signals_sig_signal_speed.gp", "signals_sig_signal_squeeze.gp"}));
+  // The curves are the stored signals of the entry's two scene runs, one per scenario.
+  ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+  std::map<std::string, long long> run_of;  // scenario → scene_run_id
+  r.Query("SELECT scenario, scene_run_id FROM scene_runs WHERE scene_run_id IN (SELECT "
+          "scene_run_id FROM scene_run_params WHERE name = 'signals' AND value = 'true')",
+          [&](const auto&, const std::vector<DbValue>& v) {
+            run_of[std::get<std::string>(v[0])] = std::get<long long>(v[1]);
+          });
+  ASSERT_EQ(run_of.size(), 2U);
+  for (const auto& [signal, unit, index] :
+       {std::tuple<std::string, std::string, std::size_t>{"speed", "m/s", 0},
+        std::tuple<std::string, std::string, std::size_t>{"squeeze", "N", 1}}) {
+    const std::string stem = "signals_sig_signal_" + signal;
+    const auto blocks = DataBlocks(ReadFile(dir / (stem + ".dat")));
+    ASSERT_EQ(blocks.size(), 2U) << stem;
+    for (const auto& [scenario, run] : run_of) {
+      ASSERT_EQ(blocks.count(scenario), 1U) << stem << " has no curve " << scenario;
+      const auto stored = r.RunSignals(run);
+      ASSERT_EQ(stored.size(), 2U);
+      const auto& points = stored[index].points;
+      const auto& rows = blocks.at(scenario);
+      ASSERT_EQ(rows.size(), 6U);  // samples at t = 0, 0.01, …, 0.05
+      ASSERT_EQ(points.size(), rows.size());
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        EXPECT_EQ(rows[k].at(0), points[k].first);
+        EXPECT_EQ(rows[k].at(1), points[k].second);
+      }
+    }
+    // The speed signal is t; the squeeze is 0 (agree) or 2 N (squeeze) plus N(0, 0.1) noise.
+    if (signal == "speed") {
+      for (const auto& row : blocks.at("agree")) EXPECT_EQ(row.at(1), row.at(0));
+    } else {
+      for (const auto& row : blocks.at("squeeze")) EXPECT_NEAR(row.at(1), 2.0, 0.6);
+    }
+    const std::string text = ReadFile(dir / (stem + ".gp"));
+    EXPECT_NE(text.find("set ylabel \"" + signal + " [" + unit + "]\""), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("title \"agree\""), std::string::npos) << text;
+    EXPECT_NE(text.find("title \"squeeze\""), std::string::npos) << text;
+  }
+  if (!testing::OnPath("gnuplot")) GTEST_SKIP() << "gnuplot not installed: images not rendered";
+  PlotOptions svg;
+  svg.directory = (dir_ / "svg").string();
+  svg.formats = {"svg"};
+  WritePlots(r, svg);
+  // Two curves, each drawn as a key sample, a line and markers: the key names both.
+  const std::string image = ReadFile(dir_ / "svg" / "signals_sig_signal_speed.svg");
+  EXPECT_NE(image.find(">agree</text>"), std::string::npos);
+  EXPECT_NE(image.find(">squeeze</text>"), std::string::npos);
+}
+
+TEST_F(PlotsTest, AVersion2DatabaseIsPlottedWithoutSignals) {
+  const std::string db = RunInto(kSignals);
+  const auto current = Plot(db, "true", "current");
+  DowngradeToVersion2(db);
+  const auto old = Plot(db, "true", "old");
+  // The same figures and data, but those of the signals that the file does not have.
+  std::vector<std::string> expected, got;
+  for (const auto& f : Files(current, ".dat")) {
+    if (f.filename().string().find("_signal_") == std::string::npos) {
+      expected.push_back(f.filename().string());
+    }
+  }
+  for (const auto& f : Files(old, ".dat")) got.push_back(f.filename().string());
+  EXPECT_FALSE(expected.empty());
+  EXPECT_EQ(got, expected);
+  for (const auto& name : got) EXPECT_EQ(ReadFile(old / name), ReadFile(current / name)) << name;
 }
 
 }  // namespace

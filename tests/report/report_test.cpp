@@ -138,6 +138,42 @@ TEST_F(ReportTest, TwoEntriesOfOneSceneAreTwoTableBlocks) {
   EXPECT_EQ(split_rows, expected);
 }
 
+TEST_F(ReportTest, AVersion2DatabaseStillReports) {
+  // Runs whose scene stores signals: a version-2 file has none, and its tables are the same.
+  const std::string db = RunInto(R"toml(
+name = "old"
+seeds = [1, 2]
+[[scenes]]
+id = "fake"
+scenarios = ["agree", "squeeze"]
+[scenes.params]
+duration_s = 0.05
+dt_s = 0.01
+signals = true
+[[methods]]
+id = "split"
+[[methods]]
+id = "iterative"
+[series]
+every = 1
+)toml",
+                                 "v2.db");
+  ReportOptions options;
+  const std::string current = Report(db, options);
+  options.format = "csv";
+  const std::string current_csv = Report(db, options);
+  DowngradeToVersion2(db);
+  {
+    ResultsDb r(db, ResultsDb::Mode::kReadOnly);
+    ASSERT_EQ(r.SchemaVersion(), 2);
+  }
+  options.format = "table";
+  EXPECT_EQ(Report(db, options), current);
+  options.format = "csv";
+  EXPECT_EQ(Report(db, options), current_csv);
+  EXPECT_FALSE(current_csv.empty());
+}
+
 TEST_F(ReportTest, SweepsThatCrossShareTheirCommonRun) {
   // Two one-dimensional sweeps through the same point (dt_s = 0.01, duration_s = 0.1).
   const std::string db = RunInto(R"toml(

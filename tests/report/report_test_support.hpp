@@ -12,6 +12,7 @@
 #include <string>
 
 #include "framework/experiment/experiment.hpp"
+#include "framework/results/database.hpp"
 #include "framework/runner/runner.hpp"
 #include "tests/runner/fake_plugins.hpp"
 
@@ -46,6 +47,16 @@ class ReportDbTest : public ::testing::Test {
     const std::string db = (dir_ / name).string();
     RunExperiment(plan, FakeMethods(), FakeScenes(), db, options);
     return db;
+  }
+
+  /// Turns the database at `path` into one written by a schema-version-2 build: version 3 only
+  /// added the tables run_signals and run_series_signals.
+  static void DowngradeToVersion2(const std::string& path) {
+    ResultsDb db(path, ResultsDb::Mode::kReadWrite);
+    db.Query(
+        "DROP TABLE run_series_signals; DROP TABLE run_signals; UPDATE schema_info SET value = "
+        "'2' WHERE key = 'schema_version'; PRAGMA user_version = 2",
+        [](const auto&, const auto&) {}, false);
   }
 
   static std::string ReadFile(const std::filesystem::path& path) {

@@ -61,6 +61,31 @@ class DatabaseTest : public ::testing::Test {
     return rows;
   }
 
+  /// Turns the file into one written by a schema-version-2 build: version 3 only added the
+  /// tables run_signals and run_series_signals.
+  static void DowngradeToVersion2(const std::string& path) {
+    ResultsDb db(path, ResultsDb::Mode::kReadWrite);
+    db.Query(
+        "DROP TABLE run_series_signals; DROP TABLE run_signals; UPDATE schema_info SET value = "
+        "'2' WHERE key = 'schema_version'; PRAGMA user_version = 2",
+        [](const auto&, const auto&) {}, false);
+  }
+
+  /// Commits a cell of run "run-1" with two signals over three samples; NaN at the last one.
+  static void CommitCellWithSignals(ResultsDb& db, const std::string& key) {
+    CellRecord cell = Cell(key, 1.0);
+    cell.run.signals = {{"speed", "m/s", "object speed"}, {"e_o", "", "orientation error"}};
+    std::vector<RunSeriesRow> rows(3);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      rows[k].sample_index = static_cast<std::int64_t>(2 * k);
+      rows[k].time_s = 0.1 * static_cast<double>(k);
+      rows[k].signals = {1.5 * static_cast<double>(k), k == 2 ? std::nan("") : -0.25};
+    }
+    const std::int64_t stage = db.NewStage();
+    db.StageRunSeries(stage, rows);
+    db.CommitCell(cell, -1, stage);
+  }
+
   std::filesystem::path dir_;
 };
 
@@ -265,6 +290,9 @@ TEST_F(DatabaseTest, AVersion2FileWrittenBeforeThePoseColumnsGainsThem) {
     }
     db.Query("ALTER TABLE run_series_effectors DROP COLUMN t_z", [](const auto&, const auto&) {},
              false);
+    // …and without the tables of version 3 (DowngradeToVersion2 would reopen it for writing).
+    db.Query("DROP TABLE run_series_signals; DROP TABLE run_signals; PRAGMA user_version = 2",
+             [](const auto&, const auto&) {}, false);
   }
   {
     ResultsDb old(Db("old.db"), ResultsDb::Mode::kReadOnly);  // read as it is
@@ -286,6 +314,96 @@ TEST_F(DatabaseTest, AVersion2FileWrittenBeforeThePoseColumnsGainsThem) {
   db.CommitCell(Cell("cell-1", 1.0), -1, stage);
   EXPECT_EQ(Rows(db, "SELECT object_x FROM run_series"),
             (std::vector<std::vector<std::string>>{{"1"}}));
+}
+
+TEST_F(DatabaseTest, StoresTheSignalsOfASceneRunOnceInTheirOrder) {
+  ResultsDb db(Db("s.db"), ResultsDb::Mode::kReadWrite);
+  CommitCellWithSignals(db, "cell-1");
+  // A second cell of the same run (another method) stores no second copy.
+  CellRecord other = Cell("cell-2", 2.0);
+  other.method.config_key = "method-2";
+  db.CommitCell(other, -1, -1);
+  const std::vector<StoredSignal> signals = db.RunSignals(1);
+  ASSERT_EQ(signals.size(), 2U);
+  EXPECT_EQ(signals[0].info.name, "speed");  // the scene's order, not the names'
+  EXPECT_EQ(signals[0].info.unit, "m/s");
+  EXPECT_EQ(signals[1].info.name, "e_o");
+  EXPECT_EQ(signals[1].info.description, "orientation error");
+  EXPECT_EQ(signals[0].points, (std::vector<std::pair<double, double>>{
+                                   {0.0, 0.0}, {0.1, 1.5}, {0.2, 3.0}}));
+  ASSERT_EQ(signals[1].points.size(), 3U);
+  EXPECT_EQ(signals[1].points[0].second, -0.25);
+  EXPECT_TRUE(std::isnan(signals[1].points[2].second));  // stored as NULL
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM run_series_signals"),
+            (std::vector<std::vector<std::string>>{{"6"}}));
+  EXPECT_TRUE(db.RunSignals(2).empty());  // no such run
+}
+
+TEST_F(DatabaseTest, AVersion2FileIsReadAsItIsMergedAndMigrated) {
+  {
+    ResultsDb db(Db("v2.db"), ResultsDb::Mode::kReadWrite);
+    CommitCellWithSignals(db, "cell-1");
+  }
+  DowngradeToVersion2(Db("v2.db"));
+  {
+    ResultsDb old(Db("v2.db"), ResultsDb::Mode::kReadOnly);  // read as it is, not migrated
+    EXPECT_EQ(old.SchemaVersion(), 2);
+    EXPECT_TRUE(old.RunSignals(1).empty());
+    EXPECT_EQ(Rows(old, "SELECT COUNT(*) FROM cells"),
+              (std::vector<std::vector<std::string>>{{"1"}}));
+  }
+  {
+    // Merged into a version-3 file: everything but the signals it does not have.
+    ResultsDb out(Db("out.db"), ResultsDb::Mode::kReadWrite);
+    EXPECT_EQ(out.MergeFrom(Db("v2.db")), 1);
+    EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM run_series"),
+              (std::vector<std::vector<std::string>>{{"3"}}));
+    EXPECT_TRUE(out.RunSignals(1).empty());
+  }
+  // Opened for writing: migrated to version 3 in place, its rows kept, signals stored anew.
+  ResultsDb db(Db("v2.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_EQ(db.SchemaVersion(), kSchemaVersion);
+  EXPECT_EQ(Rows(db, "SELECT value FROM schema_info WHERE key = 'schema_version'"),
+            (std::vector<std::vector<std::string>>{{std::to_string(kSchemaVersion)}}));
+  EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM run_series"),
+            (std::vector<std::vector<std::string>>{{"3"}}));
+  CellRecord cell = Cell("cell-3", 1.0);
+  cell.run.run_key = "run-2";
+  cell.run.signals = {{"speed", "m/s", "object speed"}};
+  RunSeriesRow row;
+  row.signals = {4.0};
+  const std::int64_t stage = db.NewStage();
+  db.StageRunSeries(stage, {row});
+  db.CommitCell(cell, -1, stage);
+  const auto signals = db.RunSignals(2);
+  ASSERT_EQ(signals.size(), 1U);
+  EXPECT_EQ(signals[0].points, (std::vector<std::pair<double, double>>{{0.0, 4.0}}));
+}
+
+TEST_F(DatabaseTest, MergeCopiesTheSignalsOfNewSceneRuns) {
+  {
+    ResultsDb shard(Db("shard.db"), ResultsDb::Mode::kReadWrite);
+    CommitCellWithSignals(shard, "cell-1");
+  }
+  ResultsDb out(Db("out.db"), ResultsDb::Mode::kReadWrite);
+  EXPECT_EQ(out.MergeFrom(Db("shard.db")), 1);
+  EXPECT_EQ(out.MergeFrom(Db("shard.db")), 0);
+  ResultsDb shard(Db("shard.db"), ResultsDb::Mode::kReadOnly);
+  const auto merged = out.RunSignals(1);
+  const auto original = shard.RunSignals(1);
+  ASSERT_EQ(merged.size(), 2U);
+  ASSERT_EQ(merged.size(), original.size());
+  for (std::size_t k = 0; k < merged.size(); ++k) {
+    EXPECT_EQ(merged[k].info.name, original[k].info.name);
+    EXPECT_EQ(merged[k].info.unit, original[k].info.unit);
+    ASSERT_EQ(merged[k].points.size(), 3U);
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(merged[k].points[i].first, original[k].points[i].first);
+      EXPECT_TRUE(merged[k].points[i].second == original[k].points[i].second ||
+                  (std::isnan(merged[k].points[i].second) &&
+                   std::isnan(original[k].points[i].second)));
+    }
+  }
 }
 
 }  // namespace

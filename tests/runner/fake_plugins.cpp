@@ -130,6 +130,7 @@ class FakeScene final : public Scene {
     double squeeze_N = 2.0;
     bool truth = true;
     bool reference = false;
+    bool signals = false;
     double fail_at_s = -1.0;
     void Visit(ParamVisitor& v) {
       v.Choice("scenario", &scenario, "agree: truth 0; squeeze: truth squeeze_N", "agree|squeeze");
@@ -138,6 +139,7 @@ class FakeScene final : public Scene {
       v.Real("squeeze_N", &squeeze_N, "injected squeeze", "N", 0.0, 1e3);
       v.Flag("truth", &truth, "emit ground truth");
       v.Flag("reference", &reference, "emit the squeeze as a reference (never a truth)");
+      v.Flag("signals", &signals, "emit the per-sample signals speed and squeeze");
       v.Real("fail_at_s", &fail_at_s, "throw at this time (negative: never)", "s", -1.0, 1e4);
     }
   };
@@ -146,6 +148,8 @@ class FakeScene final : public Scene {
     info.id = "fake";
     info.display_name = "fake two-effector scene";
     info.scenarios = {"agree", "squeeze"};
+    info.signals = {{"speed", "m/s", "object speed t"},
+                    {"squeeze", "N", "injected squeeze plus noise"}};
     return info;
   }
   explicit FakeScene(const Params& p) : Scene(StaticInfo()), params_(p) {}
@@ -181,6 +185,7 @@ class FakeScene final : public Scene {
       // The object moves along x with p_x = t²/2 (its velocity above) and turns at 0.1 rad/s.
       s.object_position = Vector3d(0.5 * s.time_s * s.time_s, 0.0, 0.0);
       s.object_heading_rad = 0.1 * s.time_s;
+      if (params_.signals) s.signals = {s.time_s, squeeze + noise(rng)};
       if (!sink(s)) return k + 1;
     }
     return k;

@@ -329,6 +329,65 @@ TEST_F(RunnerTest, JobCountDoesNotChangeResults) {
   EXPECT_EQ(Summary(Db("j1.db")), Summary(Db("j4.db")));
 }
 
+TEST_F(RunnerTest, StoresTheScenesSignalsOncePerSceneRunAsRecorded) {
+  // Two scenarios, two methods, every 3rd sample stored.
+  const std::string toml = R"toml(
+name = "fake_study"
+seeds = [1]
+[[scenes]]
+id = "fake"
+scenarios = ["agree", "squeeze"]
+[scenes.params]
+duration_s = 0.1
+signals = true
+[[methods]]
+id = "split"
+[[methods]]
+id = "iterative"
+[series]
+every = 3
+)toml";
+  const ExperimentPlan plan = Plan(toml);
+  Run(plan, Db("g.db"), Options());
+  ResultsDb db(Db("g.db"), ResultsDb::Mode::kReadOnly);
+  ASSERT_EQ(plan.runs.size(), 2U);
+  for (const SceneRunPlan& run : plan.runs) {
+    // The scene recorded again in memory: the stored values must be its signals exactly.
+    std::vector<std::pair<double, std::vector<double>>> recorded;
+    const SceneEntry* entry = FindScene(FakeScenes(), run.scene);
+    ASSERT_NE(entry, nullptr);
+    const auto scene = entry->create(run.values, "");
+    std::int64_t index = 0;
+    scene->Record(run.seed, [&](const Sample& s) {
+      if (index++ % 3 == 0) recorded.emplace_back(s.time_s, s.signals);
+      return true;
+    });
+    long long id = -1;
+    db.Query("SELECT scene_run_id FROM scene_runs WHERE run_key = '" + run.run_key + "'",
+             [&](const auto&, const std::vector<DbValue>& v) { id = std::get<long long>(v[0]); });
+    const std::vector<StoredSignal> stored = db.RunSignals(id);
+    ASSERT_EQ(stored.size(), scene->info().signals.size());
+    for (std::size_t k = 0; k < stored.size(); ++k) {
+      EXPECT_EQ(stored[k].info.name, scene->info().signals[k].name);
+      EXPECT_EQ(stored[k].info.unit, scene->info().signals[k].unit);
+      EXPECT_EQ(stored[k].info.description, scene->info().signals[k].description);
+      ASSERT_EQ(stored[k].points.size(), recorded.size()) << stored[k].info.name;
+      for (std::size_t i = 0; i < recorded.size(); ++i) {
+        EXPECT_EQ(stored[k].points[i].first, recorded[i].first);
+        EXPECT_EQ(stored[k].points[i].second, recorded[i].second[k])
+            << stored[k].info.name << " at sample " << 3 * i;
+      }
+    }
+  }
+  // Once per scene run, not per (run, method) cell: 2 runs x 2 signals x 34 stored samples.
+  EXPECT_EQ(Count(Db("g.db"), "SELECT COUNT(*) FROM run_series_signals"), 2 * 2 * 34);
+  EXPECT_EQ(Count(Db("g.db"), "SELECT COUNT(*) FROM run_signals"), 2 * 2);
+  // A scene run whose samples carry no signals stores none.
+  Run(Plan(toml, {"scenes[0].params.signals=false"}), Db("none.db"), Options());
+  EXPECT_EQ(Count(Db("none.db"), "SELECT COUNT(*) FROM run_series_signals"), 0);
+  EXPECT_EQ(Count(Db("none.db"), "SELECT COUNT(*) FROM run_signals"), 0);
+}
+
 TEST_F(RunnerTest, SplitsMethodsOfASingleRunAcrossWorkers) {
   const std::string toml = R"toml(
 name = "fake_study"
