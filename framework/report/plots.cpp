@@ -485,8 +485,8 @@ void PlotSignals(ResultsDb& db, const std::vector<SignalRun>& runs, const std::s
     }
   }
   for (const auto& info : order) {
-    const std::string label =
-        info.description.empty() ? info.name : info.description + " (" + info.name + ")";
+    // The y axis names the signal and its unit, the title says what it is.
+    const std::string label = info.description.empty() ? info.name : info.description;
     Panel panel{info.name + " [" + (info.unit.empty() ? "-" : info.unit) + "]",
                 std::move(curves[info.name])};
     RenderTimePlot(prefix + "_signal_" + info.name, title + " \u2014 " + label, {panel},
