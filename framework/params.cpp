@@ -81,7 +81,7 @@ bool ParseStringList(const std::string& text, std::vector<std::string>* out) {
   return true;
 }
 
-bool ParseReal(const std::string& text, double* out) {
+[[nodiscard]] bool ParseReal(const std::string& text, double* out) {
   const std::string t = Trim(text);
   if (t.empty()) return false;
   char* end = nullptr;

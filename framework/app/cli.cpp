@@ -1,7 +1,9 @@
 #include "framework/app/cli.hpp"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -59,13 +61,31 @@ int RunCli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? kExitOk : kExitInput;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    return kExitInput;
+  } catch (const EnvironmentError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const LimitError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitEnvironment;
+  } catch (const std::bad_alloc&) {
+    // Every database write is one transaction that rolls back when an exception leaves it, so
+    // what was committed before stays intact.
+    std::string command = "bench";
+    for (const auto* sub : app.get_subcommands()) command += " " + sub->get_name();
+    std::cerr << "error: out of memory while running '" << command
+              << "' (the input asks for more memory than the process may use; results committed "
+                 "before are intact)\n";
+    return kExitEnvironment;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    return kExitInput;
   }
   return state.exit_code;
 }

@@ -222,10 +222,10 @@ class ResultsDb {
   ResultsDb& operator=(const ResultsDb&) = delete;
 
   /// The file's schema version (PRAGMA user_version).
-  int SchemaVersion();
+  [[nodiscard]] int SchemaVersion();
 
   /// Inserts an `experiments` row with status "running"; returns its id.
-  std::int64_t BeginExperiment(const ExperimentRecord& record);
+  [[nodiscard]] std::int64_t BeginExperiment(const ExperimentRecord& record);
   /// Sets end time, status and counters.
   void FinishExperiment(std::int64_t experiment_id, const ExperimentOutcome& outcome);
   /// Makes `rows` the cell membership of experiment `name` (stale rows removed, in one
@@ -233,12 +233,12 @@ class ResultsDb {
   void SetMembership(const std::string& name, const std::vector<MembershipRow>& rows);
 
   /// Keys among `keys` whose cell is stored with status "ok".
-  std::set<std::string> CompletedCells(const std::vector<std::string>& keys);
+  [[nodiscard]] std::set<std::string> CompletedCells(const std::vector<std::string>& keys);
   /// True when the scene run is stored (its per-sample rows need not be staged again).
-  bool HasSceneRun(const std::string& run_key);
+  [[nodiscard]] bool HasSceneRun(const std::string& run_key);
 
   /// A new staging area id for per-sample rows on this connection.
-  std::int64_t NewStage();
+  [[nodiscard]] std::int64_t NewStage();
   /// Appends cell rows to stage `stage` (one TEMP transaction).
   void StageSeries(std::int64_t stage, const std::vector<SeriesRow>& rows);
   /// Appends scene-run rows to stage `stage` (one TEMP transaction).
@@ -257,11 +257,13 @@ class ResultsDb {
 
   /// Runs `sql` (one or more statements); for each result row calls `row(columns, values)`.
   /// On a read-only connection, and always when `read_only` is true, a statement that would
-  /// write is refused with an InputError before it runs.
+  /// write is refused with an InputError before it runs. With `timeout_s` > 0, SQLite is
+  /// interrupted (sqlite3_progress_handler) once that much wall time has passed since the call,
+  /// which throws LimitError; rows already delivered stay delivered.
   void Query(
       const std::string& sql,
       const std::function<void(const std::vector<std::string>&, const std::vector<DbValue>&)>& row,
-      bool read_only = true);
+      bool read_only = true, double timeout_s = 0.0);
 
   /// The stored signals of scene run `scene_run_id` (scene_runs.scene_run_id) in the scene's
   /// order, each with its samples; empty when the run has none or the file predates them
@@ -270,7 +272,7 @@ class ResultsDb {
 
   /// Copies everything from the database at `path` that is not yet here (by content keys), in
   /// one transaction; returns the number of cells added.
-  std::int64_t MergeFrom(const std::string& path);
+  [[nodiscard]] std::int64_t MergeFrom(const std::string& path);
 
  private:
   struct Impl;

@@ -981,6 +981,20 @@ void SocpIpm::StartFromColdPoint() {
   }
 }
 
+namespace {
+// True when the dual residual `dres` after a step of length `step` from an iterate with dual
+// residual `last_dres` exceeds twice the exact (1 − step) contraction of the linearised dual
+// equation, by more than a tenth of the tolerance: the unrefined solves' rounding error then
+// accumulates in the dual iterate. It does so long before the gap is small when the optimal
+// multipliers are large, e.g. nearly parallel applied forces whose balls (19) are all active
+// with nearly parallel normals (multipliers of order 1/angle between them), where an
+// unrefined run loses its dual residual and has to be repeated from the start.
+bool DualResidualDrifted(double last_dres, double step, double dres,
+                         const SocpIpmSettings& settings) {
+  return dres > 2.0 * (1.0 - step) * last_dres + 0.1 * settings.feasibility_tolerance;
+}
+}  // namespace
+
 WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, bool refine_always) {
   SocpResult best;
   best.status = SocpStatus::kNumericalError;
@@ -1007,9 +1021,16 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
     return res;
   };
   SocpResult res;
+  // Refinement of the corrector solve: always with `refine_always`, from the first iteration
+  // whose dual residual did not contract with the step (see DualResidualDrifted) and once the
+  // gap is small.
+  bool refine_all = refine_always;
+  double last_dres = 0.0, last_step = 0.0;
   for (int it = 0;; ++it) {
     double pres, dres, gap, pcost, dcost;
     Residuals(&pres, &dres, &gap, &pcost, &dcost);
+    if (it > 0 && DualResidualDrifted(last_dres, last_step, dres, settings)) refine_all = true;
+    last_dres = dres;
     res.iterations = it;
     res.primal_residual = pres;
     res.dual_residual = dres;
@@ -1132,8 +1153,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
       }
     }
     // Rounding error in the direction matters near the optimum, where the scaled KKT system
-    // grows ill-conditioned; farther out the next iteration absorbs it.
-    const bool refine = refine_always || res.duality_gap < 1e-6;
+    // grows ill-conditioned, and wherever it has made the dual residual drift; elsewhere the
+    // next iteration absorbs it.
+    const bool refine = refine_all || res.duality_gap < 1e-6;
     SolveKkt(-r_y_, &dy, refine ? settings.refinement_steps : 0);
     double step = SlackStepAndMaxStep(1.0 / 0.99);
     step *= 0.99;
@@ -1141,6 +1163,7 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Run(const SocpIpmSettings& settings, b
       res.status = SocpStatus::kNumericalError;
       return finish(res);
     }
+    last_step = step;
     y_ += step * dy;
     for (Lanes& ln : lanes_) {
 #pragma GCC unroll 16
@@ -1227,7 +1250,9 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
     // primal residual vanish) and s and z are moved a margin τ into their cones along e. The
     // previous optimum is strictly complementary but sits on the cone boundaries (s ∘ z ≈ 0
     // with one factor ≈ 0); the margin re-centres each pair at μ ≈ τ ‖·‖, far below the cold
-    // start's μ ≈ 1, so the run starts well centred close to the new optimum.
+    // start's μ ≈ 1, so the run starts well centred close to the new optimum. The margins are
+    // balanced per cone (below): a ball whose multiplier is large (z₀ ≫ 1, nearly parallel
+    // applied forces) would otherwise restart at sᵀz ≈ τ z₀, far off the centre of the others.
     const double theta = settings.warm_blend;
     // The previous optimum sits on cone boundaries; the farther the data moved, the farther
     // the new optimum lies from it, and the deeper the start must be to stay centred.
@@ -1272,8 +1297,13 @@ WB_LANES_MULTIVERSION SocpResult SocpIpm::Solve(const Positions& r, const Wrench
           z[c] = ln.prev_z.c[k][c];
           if (theta > 0.0) z[c] = (1.0 - theta) * z[c] + theta * ln.z0.c[k][c];
         }
-        s[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(s));
-        z[0] += ln.present[k] * lanes::Max(zero, tau_p + ConeShift(z));
+        // Balanced margins: s moves τ / max(1, z₀) and z moves τ / max(1, s₀) into the cone,
+        // so every pair restarts at sᵀz ≈ 2τ however large its multiplier.
+        const Pack one = Splat(1.0);
+        const Pack tau_s = tau_p / lanes::Max(one, z[0]);
+        const Pack tau_z = tau_p / lanes::Max(one, s[0]);
+        s[0] += ln.present[k] * lanes::Max(zero, tau_s + ConeShift(s));
+        z[0] += ln.present[k] * lanes::Max(zero, tau_z + ConeShift(z));
       }
     }
     res = Run(settings, false);
