@@ -435,14 +435,14 @@ struct SignalRun {
 
 /// The scene's own signals of one entry (e.g. ‖τ‖, ‖e_v‖ of ur5_plate [Verginis2017 Figs. 3–9]):
 /// one figure per signal over time, one curve per run (its scenario, and its run label when the
-/// entry has several runs). The runs' signals come from the database (ResultsDb::RunSignals);
+/// entry has several runs). The runs' signals come from the database (ReadRunSignals);
 /// a run without stored signals draws no curve, an entry without any draws no figure.
 void PlotSignals(ResultsDb& db, const std::vector<SignalRun>& runs, const std::string& prefix,
                  const std::string& title, Plotter* plotter) {
   std::vector<RunSignalRecord> order;  // signals in the order of their first run
   std::map<std::string, std::vector<Curve>> curves;
   for (const auto& run : runs) {
-    for (auto& signal : db.RunSignals(run.scene_run_id)) {
+    for (auto& signal : ReadRunSignals(db, run.scene_run_id)) {
       if (curves.count(signal.info.name) == 0) order.push_back(signal.info);
       curves[signal.info.name].push_back(Curve{run.title, std::move(signal.points)});
     }
@@ -452,8 +452,7 @@ void PlotSignals(ResultsDb& db, const std::vector<SignalRun>& runs, const std::s
     const std::string label = info.description.empty() ? info.name : info.description;
     Panel panel{info.name + " [" + (info.unit.empty() ? "-" : info.unit) + "]",
                 std::move(curves[info.name])};
-    RenderTimePlot(prefix + "_signal_" + info.name, title + " \u2014 " + label, {panel},
-                   plotter);
+    RenderTimePlot(prefix + "_signal_" + info.name, title + " \u2014 " + label, {panel}, plotter);
   }
 }
 
@@ -772,8 +771,8 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
       }
       const CellRow& last = *groups.back().front();
       plotter.SetBlock(last.experiment, last.entry, last.scenario);
-      PlotSignals(db, runs, last.experiment + "_" + last.entry,
-                  EntryTitle(last.entry, last.scene), &plotter);
+      PlotSignals(db, runs, last.experiment + "_" + last.entry, EntryTitle(last.entry, last.scene),
+                  &plotter);
     }
   }
 

@@ -395,12 +395,6 @@ class Statement {
     sqlite3_clear_bindings(stmt_);
   }
   std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
-  /// The column as a double; NULL as NaN.
-  double Real(int column) const {
-    return sqlite3_column_type(stmt_, column) == SQLITE_NULL
-               ? std::numeric_limits<double>::quiet_NaN()
-               : sqlite3_column_double(stmt_, column);
-  }
   std::string Text(int column) const {
     const auto* p = sqlite3_column_text(stmt_, column);
     return p == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(p));
@@ -1057,33 +1051,6 @@ void ResultsDb::Query(
       ThrowSqlite(rc, std::string("SQL error: ") + sqlite3_errmsg(impl_->db), text);
     }
   }
-}
-
-std::vector<StoredSignal> ResultsDb::RunSignals(std::int64_t scene_run_id) {
-  std::vector<StoredSignal> out;
-  Statement exists(impl_->db,
-                   "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = "
-                   "'run_series_signals'");
-  if (!exists.Step()) return out;  // schema version 2
-  Statement list(impl_->db,
-                 "SELECT name, unit, description FROM run_signals WHERE scene_run_id = ?1 "
-                 "ORDER BY position");
-  list.Bind(1, scene_run_id);
-  while (list.Step()) {
-    out.push_back(StoredSignal{RunSignalRecord{list.Text(0), list.Text(1), list.Text(2)}, {}});
-  }
-  Statement values(impl_->db,
-                   "SELECT g.time_s, v.value FROM run_series_signals v JOIN run_series g ON "
-                   "g.scene_run_id = v.scene_run_id AND g.sample_index = v.sample_index WHERE "
-                   "v.scene_run_id = ?1 AND v.name = ?2 ORDER BY v.sample_index");
-  for (auto& signal : out) {
-    values.Bind(1, scene_run_id).Bind(2, signal.info.name);
-    while (values.Step()) {
-      signal.points.emplace_back(values.Real(0), values.Real(1));
-    }
-    values.Reset();
-  }
-  return out;
 }
 
 std::int64_t ResultsDb::MergeFrom(const std::string& path) {

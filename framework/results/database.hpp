@@ -128,13 +128,6 @@ struct RunSeriesRow {
   std::vector<double> signals{};
 };
 
-/// One stored signal of a scene run with its samples (tables `run_signals`,
-/// `run_series_signals`).
-struct StoredSignal {
-  RunSignalRecord info;                           ///< name, unit, description
-  std::vector<std::pair<double, double>> points;  ///< (time [s], value) in sample order; NaN = NULL
-};
-
 /// A group of failed samples of a cell, or a cell-level error (first_sample = -1).
 struct FailureRecord {
   std::int64_t first_sample = -1;  ///< first sample with this status and message
@@ -264,11 +257,6 @@ class ResultsDb {
       const std::string& sql,
       const std::function<void(const std::vector<std::string>&, const std::vector<DbValue>&)>& row,
       bool read_only = true, double timeout_s = 0.0);
-
-  /// The stored signals of scene run `scene_run_id` (scene_runs.scene_run_id) in the scene's
-  /// order, each with its samples; empty when the run has none or the file predates them
-  /// (schema version 2).
-  std::vector<StoredSignal> RunSignals(std::int64_t scene_run_id);
 
   /// Copies everything from the database at `path` that is not yet here (by content keys), in
   /// one transaction; returns the number of cells added.

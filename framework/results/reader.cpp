@@ -204,6 +204,31 @@ std::map<long long, std::vector<std::array<double, 12>>> ReadRunEffectorSeries(
   return rows;
 }
 
+std::vector<StoredSignal> ReadRunSignals(ResultsDb& db, long long scene_run_id) {
+  std::vector<StoredSignal> signals;
+  bool stored = false;  // the tables of schema version 3
+  db.Query("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'run_series_signals'",
+           [&](const auto&, const std::vector<DbValue>&) { stored = true; });
+  if (!stored) return signals;
+  const std::string run = std::to_string(scene_run_id);
+  db.Query("SELECT name, unit, description FROM run_signals WHERE scene_run_id = " + run +
+               " ORDER BY position",
+           [&](const auto&, const std::vector<DbValue>& v) {
+             signals.push_back(StoredSignal{{ToText(v[0]), ToText(v[1]), ToText(v[2])}, {}});
+           });
+  for (auto& signal : signals) {
+    db.Query(
+        "SELECT r.time_s, v.value FROM run_series_signals v JOIN run_series r ON "
+        "r.scene_run_id = v.scene_run_id AND r.sample_index = v.sample_index WHERE "
+        "v.scene_run_id = " +
+            run + " AND v.name = " + SqlQuote(signal.info.name) + " ORDER BY v.sample_index",
+        [&](const auto&, const std::vector<DbValue>& v) {
+          signal.points.emplace_back(ToReal(v[0]), ToReal(v[1]));
+        });
+  }
+  return signals;
+}
+
 std::vector<TimingPoint> ReadTimingPoints(ResultsDb& db) {
   std::vector<TimingPoint> points;
   db.Query(

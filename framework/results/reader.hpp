@@ -90,6 +90,17 @@ struct InvocationRow {
 [[nodiscard]] std::map<long long, std::vector<std::array<double, 12>>> ReadRunEffectorSeries(
     ResultsDb& db, long long scene_run_id);
 
+/// One stored signal of a scene run with its samples (tables `run_signals`,
+/// `run_series_signals`).
+struct StoredSignal {
+  RunSignalRecord info;                           ///< name, unit, description
+  std::vector<std::pair<double, double>> points;  ///< (time [s], value) in sample order; NaN = NULL
+};
+
+/// The stored signals of one scene run in the scene's order, each with its samples; empty when
+/// the run has none or the file predates them (schema version 2).
+[[nodiscard]] std::vector<StoredSignal> ReadRunSignals(ResultsDb& db, long long scene_run_id);
+
 /// One `bench timing` point: a plain or median row of table `timings`.
 struct TimingPoint {
   std::string method;         ///< method id

@@ -20,6 +20,7 @@
 
 #include "framework/report/report.hpp"
 #include "framework/results/database.hpp"
+#include "framework/results/reader.hpp"
 #include "tests/report/report_test_support.hpp"
 
 namespace wb {
@@ -325,7 +326,7 @@ TEST_F(PlotsTest, EachSignalIsOneFigureWithOneCurvePerScenario) {
     ASSERT_EQ(blocks.size(), 2U) << stem;
     for (const auto& [scenario, run] : run_of) {
       ASSERT_EQ(blocks.count(scenario), 1U) << stem << " has no curve " << scenario;
-      const auto stored = r.RunSignals(run);
+      const auto stored = ReadRunSignals(r, run);
       ASSERT_EQ(stored.size(), 2U);
       const auto& points = stored[index].points;
       const auto& rows = blocks.at(scenario);

@@ -402,7 +402,7 @@ TEST_F(DatabaseTest, StoresTheSignalsOfASceneRunOnceInTheirOrder) {
   CellRecord other = Cell("cell-2", 2.0);
   other.method.config_key = "method-2";
   db.CommitCell(other, -1, -1);
-  const std::vector<StoredSignal> signals = db.RunSignals(1);
+  const std::vector<StoredSignal> signals = ReadRunSignals(db, 1);
   ASSERT_EQ(signals.size(), 2U);
   EXPECT_EQ(signals[0].info.name, "speed");  // the scene's order, not the names'
   EXPECT_EQ(signals[0].info.unit, "m/s");
@@ -415,7 +415,7 @@ TEST_F(DatabaseTest, StoresTheSignalsOfASceneRunOnceInTheirOrder) {
   EXPECT_TRUE(std::isnan(signals[1].points[2].second));  // stored as NULL
   EXPECT_EQ(Rows(db, "SELECT COUNT(*) FROM run_series_signals"),
             (std::vector<std::vector<std::string>>{{"6"}}));
-  EXPECT_TRUE(db.RunSignals(2).empty());  // no such run
+  EXPECT_TRUE(ReadRunSignals(db, 2).empty());  // no such run
 }
 
 TEST_F(DatabaseTest, AVersion2FileIsReadAsItIsMergedAndMigrated) {
@@ -427,7 +427,7 @@ TEST_F(DatabaseTest, AVersion2FileIsReadAsItIsMergedAndMigrated) {
   {
     ResultsDb old(Db("v2.db"), ResultsDb::Mode::kReadOnly);  // read as it is, not migrated
     EXPECT_EQ(old.SchemaVersion(), 2);
-    EXPECT_TRUE(old.RunSignals(1).empty());
+    EXPECT_TRUE(ReadRunSignals(old, 1).empty());
     EXPECT_EQ(Rows(old, "SELECT COUNT(*) FROM cells"),
               (std::vector<std::vector<std::string>>{{"1"}}));
   }
@@ -437,7 +437,7 @@ TEST_F(DatabaseTest, AVersion2FileIsReadAsItIsMergedAndMigrated) {
     EXPECT_EQ(out.MergeFrom(Db("v2.db")), 1);
     EXPECT_EQ(Rows(out, "SELECT COUNT(*) FROM run_series"),
               (std::vector<std::vector<std::string>>{{"3"}}));
-    EXPECT_TRUE(out.RunSignals(1).empty());
+    EXPECT_TRUE(ReadRunSignals(out, 1).empty());
   }
   // Opened for writing: migrated to version 3 in place, its rows kept, signals stored anew.
   ResultsDb db(Db("v2.db"), ResultsDb::Mode::kReadWrite);
@@ -454,7 +454,7 @@ TEST_F(DatabaseTest, AVersion2FileIsReadAsItIsMergedAndMigrated) {
   const std::int64_t stage = db.NewStage();
   db.StageRunSeries(stage, {row});
   db.CommitCell(cell, -1, stage);
-  const auto signals = db.RunSignals(2);
+  const auto signals = ReadRunSignals(db, 2);
   ASSERT_EQ(signals.size(), 1U);
   EXPECT_EQ(signals[0].points, (std::vector<std::pair<double, double>>{{0.0, 4.0}}));
 }
@@ -468,8 +468,8 @@ TEST_F(DatabaseTest, MergeCopiesTheSignalsOfNewSceneRuns) {
   EXPECT_EQ(out.MergeFrom(Db("shard.db")), 1);
   EXPECT_EQ(out.MergeFrom(Db("shard.db")), 0);
   ResultsDb shard(Db("shard.db"), ResultsDb::Mode::kReadOnly);
-  const auto merged = out.RunSignals(1);
-  const auto original = shard.RunSignals(1);
+  const auto merged = ReadRunSignals(out, 1);
+  const auto original = ReadRunSignals(shard, 1);
   ASSERT_EQ(merged.size(), 2U);
   ASSERT_EQ(merged.size(), original.size());
   for (std::size_t k = 0; k < merged.size(); ++k) {

@@ -16,6 +16,7 @@
 
 #include "framework/experiment/experiment.hpp"
 #include "framework/results/database.hpp"
+#include "framework/results/reader.hpp"
 #include "framework/runner/aggregate.hpp"
 #include "tests/runner/fake_plugins.hpp"
 
@@ -397,7 +398,7 @@ every = 3
     long long id = -1;
     db.Query("SELECT scene_run_id FROM scene_runs WHERE run_key = '" + run.run_key + "'",
              [&](const auto&, const std::vector<DbValue>& v) { id = std::get<long long>(v[0]); });
-    const std::vector<StoredSignal> stored = db.RunSignals(id);
+    const std::vector<StoredSignal> stored = ReadRunSignals(db, id);
     ASSERT_EQ(stored.size(), scene->info().signals.size());
     for (std::size_t k = 0; k < stored.size(); ++k) {
       EXPECT_EQ(stored[k].info.name, scene->info().signals[k].name);

@@ -13,6 +13,7 @@
 #include "framework/catalog.hpp"
 #include "framework/experiment/experiment.hpp"
 #include "framework/results/database.hpp"
+#include "framework/results/reader.hpp"
 #include "framework/runner/runner.hpp"
 #include "framework/scene.hpp"
 
@@ -50,7 +51,9 @@ every = 2
   RunOptions options;
   options.jobs = 1;
   options.progress = ProgressStyle::kNone;
-  RunExperiment(plan, BuiltinMethods(), BuiltinScenes(), db_path, options);
+  const RunResult result = RunExperiment(plan, BuiltinMethods(), BuiltinScenes(), db_path, options);
+  ASSERT_EQ(result.outcome.cells_computed, 2);
+  ASSERT_EQ(result.outcome.cells_failed, 0);
 
   ASSERT_EQ(plan.runs.size(), 1U);
   const SceneRunPlan& run = plan.runs.front();
@@ -63,7 +66,7 @@ every = 2
   });
   ASSERT_GE(recorded.size(), 5U);  // 10 samples, every 2nd stored
   ResultsDb db(db_path, ResultsDb::Mode::kReadOnly);
-  const std::vector<StoredSignal> stored = db.RunSignals(1);
+  const std::vector<StoredSignal> stored = ReadRunSignals(db, 1);
   const auto& infos = scene->info().signals;
   ASSERT_EQ(stored.size(), infos.size());
   for (std::size_t k = 0; k < infos.size(); ++k) {
