@@ -128,6 +128,11 @@ void LoadShares(const Positions& r, const Wrenches& h, const MeasureSettings& se
 
 void ComputeMeasures(const Problem& p, const Decomposition& d, const MeasureSettings& settings,
                      SampleMeasures* out) {
+  const Eigen::Index n = p.n();
+  if (out->alpha_f.size() != n || out->alpha_t.size() != n || out->beta.size() != n ||
+      out->beta_lin.size() != n || out->beta_rot.size() != n) {
+    out->Resize(n);  // allocates; a caller in a loop sizes `out` once
+  }
   const Disagreement nullspace = ComputeDisagreement(p.r, d.h_I);
   out->F_I_nullspace = nullspace.F_I;
   out->T_I_nullspace = nullspace.T_I;

@@ -92,7 +92,8 @@ struct SampleMeasures {
 
 /// Computes all measures of `d` for problem `p`. Load shares depend on h only (Donner2018 Sec.
 /// IV-A relates applied forces to the CoM); energy shares use h and the object twist (Appendix
-/// A: h, not h_M) and are NaN when the problem has no twist. Allocation-free once `out` is sized.
+/// A: h, not h_M) and are NaN when the problem has no twist. Sizes `out` when its vectors do not
+/// have p.n() entries (which allocates); allocation-free once `out` is sized.
 void ComputeMeasures(const Problem& p, const Decomposition& d, const MeasureSettings& settings,
                      SampleMeasures* out);
 

@@ -125,6 +125,29 @@ TEST(MeasuresTest, EnergySharesAndInternalFlow) {
   EXPECT_TRUE(std::isnan(m.energy_flow_internal));
 }
 
+// An output whose vectors have the wrong size (a fresh SampleMeasures, or one sized for another
+// n) is sized by ComputeMeasures rather than written out of bounds, and gives the same measures
+// as a pre-sized one.
+TEST(MeasuresTest, ComputeMeasuresSizesItsOutput) {
+  Problem p = DonnerFig2(3, -1);
+  p.has_twist = true;
+  p.linear_velocity = Vector3d(1, 0, 0);
+  const Decomposition d = WithInternal(p, Wrenches::Zero(6, 2));
+  SampleMeasures sized;
+  sized.Resize(2);
+  ComputeMeasures(p, d, MeasureSettings{}, &sized);
+  for (const Eigen::Index n0 : {Eigen::Index{0}, Eigen::Index{5}}) {
+    SampleMeasures m;
+    m.Resize(n0);
+    ComputeMeasures(p, d, MeasureSettings{}, &m);
+    ASSERT_EQ(m.alpha_f.size(), 2);
+    ASSERT_EQ(m.beta_rot.size(), 2);
+    EXPECT_DOUBLE_EQ(m.alpha_f(1), sized.alpha_f(1));
+    EXPECT_DOUBLE_EQ(m.beta(0), sized.beta(0));
+    EXPECT_DOUBLE_EQ(m.energy_flow_internal, sized.energy_flow_internal);
+  }
+}
+
 // A method's own disagreement replaces eq. 28 of h_I in F_I, T_I; eq. 28 of h_I stays
 // available as the null-space reading. Fig. 2(1c): the G† split has F_I = 1 N by eq. 28.
 TEST(MeasuresTest, OwnDisagreementIsTheMethodsFiAndTi) {
