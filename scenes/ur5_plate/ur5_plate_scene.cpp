@@ -258,12 +258,15 @@ std::int64_t Ur5PlateScene::Record(std::uint64_t seed, const SampleSink& sink) {
       Eigen::Matrix<double, 6 * kN, 6> Gs;
       if (mode == 1) {
         const Eigen::Matrix<double, 6 * kN, 6> MGt = M * G.transpose();
-        Gs = MGt * (G * MGt).inverse();
+        const Eigen::Matrix<double, 6, 6> inv = (G * MGt).inverse();
+        Gs.noalias() = MGt * inv;
       } else if (mode == 2) {
-        Gs = G.transpose() * (G * G.transpose()).inverse();
+        const Eigen::Matrix<double, 6, 6> inv = (G * G.transpose()).inverse();
+        Gs.noalias() = G.transpose() * inv;
       } else {
         const Eigen::Matrix<double, 6 * kN, 6> WGt = W * G.transpose();
-        Gs = WGt * (G * WGt).inverse();
+        const Eigen::Matrix<double, 6, 6> inv = (G * WGt).inverse();
+        Gs.noalias() = WGt * inv;
       }
 
       // u [Verginis eq. 15], u_A = 0; M Ġᵀ v_o = M b.
@@ -273,7 +276,10 @@ std::int64_t Ur5PlateScene::Record(std::uint64_t seed, const SampleSink& sink) {
       h_int_d.setZero();
       if (p.internal_demand_N > 0) {
         // [Verginis eq. 18]: h_int,d ∈ null(G) by projection, u_int,d = (I − G* G) h_int,d.
-        const Eigen::Matrix<double, 6 * kN, 6> Gp = G.transpose() * (G * G.transpose()).inverse();
+        // The 6 × 6 inverse evaluated first (GCC 12 at -O1 warns falsely on the fused product).
+        const Eigen::Matrix<double, 6, 6> GGt_inv = (G * G.transpose()).inverse();
+        Eigen::Matrix<double, 6 * kN, 6> Gp;
+        Gp.noalias() = G.transpose() * GGt_inv;
         const Vector24d z = demand.At(t);
         h_int_d = z - Gp * (G * z);
         u += h_int_d - Gs * (G * h_int_d);
