@@ -53,9 +53,12 @@ if(NOT WB_LANES_MULTIVERSION)
   target_compile_definitions(wb_core INTERFACE $<INSTALL_INTERFACE:WB_LANES_BASELINE_ONLY>)
   string(APPEND WB_PC_CFLAGS " -DWB_LANES_BASELINE_ONLY")
 endif()
-# Instrumented libraries need the sanitizer runtimes in whatever links them.
+# Instrumented libraries need the sanitizer runtimes in whatever links them, and the same Eigen
+# allocator as the libraries (see cmake/Warnings.cmake).
 if(WB_SANITIZE)
   target_link_options(wb_core INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+  target_compile_definitions(wb_core INTERFACE $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
+  string(APPEND WB_PC_CFLAGS " -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
 endif()
 
 install(TARGETS ${WB_INSTALL_TARGETS} EXPORT WrenchBenchTargets
