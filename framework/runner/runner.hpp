@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The runner (ARCHITECTURE.md "runner"): for each scene run it records the scene once and
-/// feeds the recorded samples, in batches, to every method still missing for that run (each
-/// method instance warm-started along time series), computes the measures and the errors
+/// The runner (ARCHITECTURE.md "How a sample flows"): for each scene run it records the scene
+/// once and feeds the recorded samples, in batches, to every method still missing for that run
+/// (each method instance warm-started along time series), computes the measures and the errors
 /// against the ground truth, and commits each (scene run, method) cell in one transaction.
 /// Cells already stored are skipped (resume), `force` recomputes them; `shard i/N` computes
 /// every N-th cell. The catalogues are arguments so tests inject fake methods and scenes.

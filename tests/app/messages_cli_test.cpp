@@ -247,11 +247,44 @@ TEST_F(MessagesCliTest, NoReferencesOutsideTheRepository) {
   for (std::size_t at; (at = texts.find(WB_BENCH_PATH)) != std::string::npos;) {
     texts.erase(at, std::string(WB_BENCH_PATH).size());
   }
-  for (const char* outside : {"SPEC", "ARCHITECTURE", "§", "/work/"}) {
+  // The repository's own map may be named; it must then be there.
+  ASSERT_TRUE(std::filesystem::is_regular_file(Source("ARCHITECTURE.md")));
+  for (std::size_t at; (at = texts.find("ARCHITECTURE.md")) != std::string::npos;) {
+    texts.erase(at, std::string("ARCHITECTURE.md").size());
+  }
+  for (const char* outside : {"SPEC", "ARCHITECTURE", "§", "/work/", "../shared"}) {
     EXPECT_EQ(texts.find(outside), std::string::npos)
         << "'" << outside
         << "' in: " << texts.substr(texts.find(outside) < 200 ? 0 : texts.find(outside) - 200, 400);
   }
+}
+
+// Source comments cite sections of the repository's ARCHITECTURE.md as `ARCHITECTURE.md
+// "Heading"`: each cited heading exists there, so the pointer leads somewhere.
+TEST(ArchitectureMap, EveryCitedSectionExists) {
+  const std::string map = ReadFile(std::string(WB_SOURCE_DIR) + "/ARCHITECTURE.md");
+  ASSERT_FALSE(map.empty());
+  int citations = 0;
+  for (const char* top : {"framework", "methods", "scenes", "tests", "python", "examples"}) {
+    const std::filesystem::path root = std::filesystem::path(WB_SOURCE_DIR) / top;
+    if (!std::filesystem::is_directory(root)) continue;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".hpp" && ext != ".cpp")) continue;
+      std::string text = ReadFile(entry.path());
+      // A citation may wrap onto the next comment line.
+      for (std::size_t at; (at = text.find("\n/// ")) != std::string::npos;) text.replace(at, 5, " ");
+      const std::string mark = "ARCHITECTURE.md \"";
+      for (std::size_t at = text.find(mark); at != std::string::npos; at = text.find(mark, at + 1)) {
+        const std::size_t begin = at + mark.size();
+        const std::string heading = text.substr(begin, text.find('"', begin) - begin);
+        ++citations;
+        EXPECT_NE(map.find("\n## " + heading + "\n"), std::string::npos)
+            << entry.path() << " cites ARCHITECTURE.md \"" << heading << "\"";
+      }
+    }
+  }
+  EXPECT_GT(citations, 0) << "no citation found: the scan is broken";
 }
 
 }  // namespace
