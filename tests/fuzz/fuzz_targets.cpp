@@ -16,6 +16,7 @@
 #include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
 #include "framework/experiment/experiment.hpp"
+#include "framework/params.hpp"
 #include "framework/jsonl/problem_json.hpp"
 #include "framework/recording/csv_table.hpp"
 #include "framework/recording/recording.hpp"
@@ -44,6 +45,19 @@ void CheckOk(const std::string& id, const Problem& p, const Decomposition& d) {
   if (err > 1e-6 * scale * static_cast<double>(p.n())) {
     Fail(id + ": ok but G h_M != G h, error " + std::to_string(err));
   }
+}
+
+// The parameters each method is fuzzed with: its defaults, except schmidts, whose eight Ipopt
+// starts of up to 500 iterations take up to 3 s (Release) on a hostile problem; one start of at
+// most 40 iterations runs the same code (setup, Ipopt callbacks, polish, every status path) at
+// a rate that lets a campaign reach 10^6 inputs.
+ParamValues FuzzParams(const std::string& id) {
+  ParamValues values;
+  if (id == "schmidts") {
+    values["starts"] = ParseCommandLineValue("1");
+    values["max_iterations"] = ParseCommandLineValue("40");
+  }
+  return values;
 }
 
 const RecordingDescription& FixedDescription() {
@@ -85,7 +99,7 @@ int DecomposeJson(const std::uint8_t* data, std::size_t size) {
   if (line.problem.n() > 64) return 0;  // keep each input fast
   for (const auto& entry : BuiltinMethods()) {
     if (!entry.available || entry.needs_params || !entry.info.capabilities.time_series) continue;
-    auto method = entry.create({}, {});
+    auto method = entry.create(FuzzParams(entry.info.id), {});
     Decomposition d;
     if (method->Decompose(line.problem, &d) == Status::kOk) {
       CheckOk(entry.info.id, line.problem, d);
@@ -235,7 +249,7 @@ int AnalyzeRecording(const std::uint8_t* data, std::size_t size) {
     if (p.n() > 64) break;
     for (const auto& entry : BuiltinMethods()) {
       if (!entry.available || entry.needs_params || !entry.info.capabilities.time_series) continue;
-      auto method = entry.create({}, {});
+      auto method = entry.create(FuzzParams(entry.info.id), {});
       Decomposition d;
       if (method->Decompose(p, &d) == Status::kOk) {
         CheckOk(entry.info.id, p, d);
