@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "framework/core/skew.hpp"
+#include "methods/ipopt_lock.hpp"
 
 namespace wb {
 namespace {
@@ -309,7 +310,10 @@ struct IpoptBackend::Impl {
 };
 
 IpoptBackend::IpoptBackend() : impl_(std::make_unique<Impl>()) {}
-IpoptBackend::~IpoptBackend() = default;
+IpoptBackend::~IpoptBackend() {
+  const std::lock_guard<std::mutex> lock(IpoptMutex());  // MUMPS frees its state here
+  impl_.reset();
+}
 
 IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
                                        const IpoptBackendSettings& settings, Wrenches* h_M) {
@@ -417,6 +421,7 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
     return result;
   }
 
+  const std::lock_guard<std::mutex> lock(IpoptMutex());
   if (Ipopt::IsNull(impl_->app)) {
     impl_->app = IpoptApplicationFactory();
     impl_->app->Options()->SetIntegerValue("print_level", 0);

@@ -12,6 +12,7 @@
 
 #include "framework/core/grasp.hpp"
 #include "framework/core/skew.hpp"
+#include "methods/ipopt_lock.hpp"
 
 namespace wb {
 namespace {
@@ -273,6 +274,8 @@ void SchmidtsMethod::DoDecompose(const Problem& p_si, Decomposition* out) {
   }
   Problem p = p_si;
   p.h /= sigma;
+  // Held until `app` (declared after it) is destroyed at the end of this function.
+  const std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
