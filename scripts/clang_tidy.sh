@@ -3,6 +3,8 @@
 # that tests/clang_tidy_baseline.tsv does not already list.
 #   scripts/clang_tidy.sh                 files changed since main's merge base (or HEAD~1 on main)
 #   scripts/clang_tidy.sh --last-commit   files the last commit changed (a merge: all it brought)
+#   scripts/clang_tidy.sh --since-baseline  files changed since the commit that last wrote the
+#                                         baseline (what CI runs: scripts/test.sh)
 #   scripts/clang_tidy.sh --all           every .cpp under framework/ methods/ scenes/ tests/
 #   scripts/clang_tidy.sh FILE...         the named files
 # Options (before the files):
@@ -26,9 +28,10 @@ while [ "$#" -gt 0 ]; do
   case "$1" in
     --all) mode=all; shift ;;
     --last-commit) mode=last; shift ;;
+    --since-baseline) mode=since; shift ;;
     --write-baseline) write=1; shift ;;
     --strict) strict=1; shift ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "clang_tidy: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) mode=files; files+=("$1"); shift ;;
   esac
@@ -49,6 +52,13 @@ case "$mode" in
       mapfile -t files < <(git diff --name-only --diff-filter=AMR HEAD~1 HEAD -- "${sources[@]}")
     else
       mapfile -t files < <(git ls-files "${sources[@]}")
+    fi ;;
+  since)
+    base=$(git log -1 --format=%H -- "$baseline" 2>/dev/null || true)
+    if [ -z "$base" ]; then
+      mapfile -t files < <(git ls-files "${sources[@]}")
+    else
+      mapfile -t files < <(git diff --name-only --diff-filter=AMR "$base" HEAD -- "${sources[@]}")
     fi ;;
   changed)
     base=$(git merge-base HEAD main 2>/dev/null || true)

@@ -13,6 +13,7 @@ PACKAGES=(
   chromium  # html_report_test opens the HTML report in headless Chromium
   slurmctld slurmd slurm-client munge  # slurm_array_test runs scripts/slurm on a private cluster
   nettle-dev  # SHA-256 of the files an external method's command names (its cell key)
+  clang-tidy  # scripts/clang_tidy.sh: the static checks of .clang-tidy, run by scripts/test.sh
 )
 
 missing=()
