@@ -49,10 +49,6 @@ endforeach()
 target_compile_features(wb_core PUBLIC cxx_std_20)
 target_compile_definitions(wb_core INTERFACE $<INSTALL_INTERFACE:EIGEN_RUNTIME_NO_MALLOC>)
 set(WB_PC_CFLAGS "-DEIGEN_RUNTIME_NO_MALLOC")
-if(NOT WB_LANES_MULTIVERSION)
-  target_compile_definitions(wb_core INTERFACE $<INSTALL_INTERFACE:WB_LANES_BASELINE_ONLY>)
-  string(APPEND WB_PC_CFLAGS " -DWB_LANES_BASELINE_ONLY")
-endif()
 # Instrumented libraries need the sanitizer runtimes in whatever links them, and the same Eigen
 # allocator as the libraries (see cmake/Warnings.cmake).
 if(WB_SANITIZE)
@@ -69,12 +65,14 @@ install(TARGETS bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Public headers: core, the plug-in interfaces, every method and scene header. scenes/bullet
 # and scenes/ur5_plate/ur5_bullet.hpp are internal (they include Bullet's headers, which no
-# public header does).
+# public header does), and so is every methods/**/detail folder (a method's internals, e.g. the
+# ipm's packed kernels, whose layout depends on WB_LANES_MULTIVERSION).
 install(DIRECTORY framework/core DESTINATION ${WB_INSTALL_INCLUDEDIR}/framework
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES framework/catalog.hpp framework/method.hpp framework/params.hpp framework/scene.hpp
         DESTINATION ${WB_INSTALL_INCLUDEDIR}/framework)
-install(DIRECTORY methods DESTINATION ${WB_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY methods DESTINATION ${WB_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
+        PATTERN detail EXCLUDE)
 install(DIRECTORY scenes DESTINATION ${WB_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp"
         PATTERN bullet EXCLUDE PATTERN ur5_bullet.hpp EXCLUDE)
 
