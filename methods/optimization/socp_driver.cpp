@@ -99,31 +99,155 @@ bool DualResidualDrifted(double last_dres, double step, double dres,
 }
 }  // namespace
 
-WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bool refine_always) {
-  SocpResult best;
-  best.status = SocpStatus::kNumericalError;
-  best.primal_residual = best.dual_residual = best.duality_gap =
-      std::numeric_limits<double>::infinity();
-  double best_merit = std::numeric_limits<double>::infinity();
-  bool best_acceptable = false;
-  // On a stall, falls back to the best iterate when it is acceptable.
-  auto finish = [&](SocpResult res) {
-    if (res.status == SocpStatus::kOptimal) return res;
-    if (best.primal_residual <= settings.acceptable_feasibility &&
-        best.dual_residual <= settings.acceptable_feasibility &&
-        best.duality_gap <= settings.acceptable_gap) {
-      y_ = memory_.best_y;
-      for (Lanes& ln : lanes_) {
-        ln.iter.x = ln.memory.best_x;
-        ln.iter.s = ln.memory.best_s;
-        ln.iter.z = ln.memory.best_z;
-      }
-      best.iterations = res.iterations;
-      best.status = SocpStatus::kOptimal;
-      return best;
+[[gnu::always_inline]] inline double Solver::TrackBest(const SocpResult& res,
+                                                       const SocpIpmSettings& settings,
+                                                       BestIterate* best) {
+  // Acceptable iterates (see SocpIpmSettings) rank before all others, then by the largest
+  // ratio to the targets.
+  const bool acceptable = res.primal_residual <= settings.acceptable_feasibility &&
+                          res.dual_residual <= settings.acceptable_feasibility &&
+                          res.duality_gap <= settings.acceptable_gap;
+  const double merit = std::max({res.primal_residual / settings.feasibility_tolerance,
+                                 res.dual_residual / settings.feasibility_tolerance,
+                                 res.duality_gap / settings.gap_tolerance});
+  if ((acceptable && !best->acceptable) ||
+      (acceptable == best->acceptable && merit < best->merit)) {
+    best->acceptable = acceptable;
+    best->merit = merit;
+    best->result = res;
+    memory_.best_y = y_;
+    for (Lanes& ln : lanes_) {
+      ln.memory.best_x = ln.iter.x;
+      ln.memory.best_s = ln.iter.s;
+      ln.memory.best_z = ln.iter.z;
     }
-    return res;
-  };
+  }
+  return merit;
+}
+
+[[gnu::always_inline]] inline SocpResult Solver::Finish(const SocpResult& res,
+                                                        const SocpIpmSettings& settings,
+                                                        BestIterate* best) {
+  if (res.status == SocpStatus::kOptimal) return res;
+  SocpResult& b = best->result;
+  if (b.primal_residual <= settings.acceptable_feasibility &&
+      b.dual_residual <= settings.acceptable_feasibility &&
+      b.duality_gap <= settings.acceptable_gap) {
+    y_ = memory_.best_y;
+    for (Lanes& ln : lanes_) {
+      ln.iter.x = ln.memory.best_x;
+      ln.iter.s = ln.memory.best_s;
+      ln.iter.z = ln.memory.best_z;
+    }
+    b.iterations = res.iterations;
+    b.status = SocpStatus::kOptimal;
+    return b;
+  }
+  return res;
+}
+
+[[gnu::always_inline]] inline double Solver::Predictor(double gap, Vector6d* dy) {
+  // Affine scaling: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ, i.e. W⁻¹ds + W dz = −λ. Leaves the affine
+  // step's ds_a, dz_a for the corrector.
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int q = 0; q < kVars; ++q) ln.work.bx.v[q] = -ln.work.r_x.v[q];
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+      Pack w_lambda[4];
+      ApplyW(ln.factor.beta[k], ln.factor.v.c[k], ln.factor.lambda.c[k], w_lambda);
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        ln.work.bz.c[k][c] = (w_lambda[c] - ln.work.r_z.c[k][c]) * ln.data.present[k];
+      }
+    }
+  }
+  // The affine direction only sets the centring parameter: no refinement.
+  SolveKkt(-r_y_, dy, 0);
+  const double alpha = SlackStepAndMaxStep(1.0);
+  Pack gap_aff = Splat(0.0);
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+      Pack sa[4], za[4];
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        sa[c] = ln.iter.s.c[k][c] + alpha * ln.work.ds.c[k][c];
+        za[c] = ln.iter.z.c[k][c] + alpha * ln.work.dz.c[k][c];
+      }
+      gap_aff += ln.data.present[k] * Dot4(sa, za);
+      // W⁻¹ ds_a = −λ − W dz_a: the complementarity row of the affine system.
+      ApplyW(ln.factor.beta[k], ln.factor.v.c[k], ln.work.dz.c[k], ln.work.dz_a.c[k]);
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c)
+        ln.work.ds_a.c[k][c] = -ln.factor.lambda.c[k][c] - ln.work.dz_a.c[k][c];
+    }
+  }
+  const double ratio = std::clamp(lanes::Sum(gap_aff) / gap, 0.0, 1.0);
+  return ratio * ratio * ratio;  // Mehrotra's centring heuristic
+}
+
+[[gnu::always_inline]] inline void Solver::Corrector(double centring, int refinement_steps,
+                                                     Vector6d* dy) {
+  // λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e, with centring = σ μ.
+  const Pack centre = Splat(centring);
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+      // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
+      // rs = λ ⋄ target − λ with target = σ μ e − ds_a ∘ dz_a.
+      const Pack* da = ln.work.ds_a.c[k];
+      const Pack* za = ln.work.dz_a.c[k];
+      const Pack* lm = ln.factor.lambda.c[k];
+      Pack target[4];
+      target[0] = centre - Dot4(da, za);
+#pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) target[c] = -(da[0] * za[c] + za[0] * da[c]);
+      const Pack det = lm[0] * lm[0] - (lm[1] * lm[1] + lm[2] * lm[2] + lm[3] * lm[3]);
+      Pack rs[4];
+      const Pack u0 =
+          (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] + lm[3] * target[3])) / det;
+      rs[0] = u0 - lm[0];
+      const Pack inv_l0 = 1.0 / lm[0];  // one division for the three components
+#pragma GCC unroll 16
+      for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) * inv_l0 - lm[c];
+      Pack w_rs[4];
+      ApplyW(ln.factor.beta[k], ln.factor.v.c[k], rs, w_rs);
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        ln.work.bz.c[k][c] = (-ln.work.r_z.c[k][c] - w_rs[c]) * ln.data.present[k];
+      }
+    }
+  }
+  SolveKkt(-r_y_, dy, refinement_steps);
+}
+
+[[gnu::always_inline]] inline void Solver::TakeStep(double step, const Vector6d& dy) {
+  y_ += step * dy;
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int q = 0; q < kVars; ++q) ln.iter.x.v[q] += step * ln.work.dx.v[q];
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        ln.iter.s.c[k][c] += step * ln.work.ds.c[k][c];
+        ln.iter.z.c[k][c] += step * ln.work.dz.c[k][c];
+      }
+    }
+  }
+}
+
+WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bool refine_always) {
+  BestIterate best;
+  best.result.status = SocpStatus::kNumericalError;
+  best.result.primal_residual = best.result.dual_residual = best.result.duality_gap =
+      std::numeric_limits<double>::infinity();
+  best.merit = std::numeric_limits<double>::infinity();
   SocpResult res;
   // Refinement of the corrector solve: always with `refine_always`, from the first iteration
   // whose dual residual did not contract with the step (see DualResidualDrifted) and once the
@@ -142,147 +266,42 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bo
     res.cost = pcost;
     if (!std::isfinite(pres) || !std::isfinite(dres) || !std::isfinite(res.duality_gap)) {
       res.status = SocpStatus::kNumericalError;
-      return finish(res);
+      return Finish(res, settings, &best);
     }
     if (pres <= settings.feasibility_tolerance && dres <= settings.feasibility_tolerance &&
         res.duality_gap <= settings.gap_tolerance) {
       res.status = SocpStatus::kOptimal;
       return res;
     }
-    // The best iterate: acceptable ones (see SocpIpmSettings) rank before all others, then
-    // by the largest ratio to the targets.
-    const bool acceptable = pres <= settings.acceptable_feasibility &&
-                            dres <= settings.acceptable_feasibility &&
-                            res.duality_gap <= settings.acceptable_gap;
-    const double merit =
-        std::max({pres / settings.feasibility_tolerance, dres / settings.feasibility_tolerance,
-                  res.duality_gap / settings.gap_tolerance});
-    if ((acceptable && !best_acceptable) || (acceptable == best_acceptable && merit < best_merit)) {
-      best_acceptable = acceptable;
-      best_merit = merit;
-      best = res;
-      memory_.best_y = y_;
-      for (Lanes& ln : lanes_) {
-        ln.memory.best_x = ln.iter.x;
-        ln.memory.best_s = ln.iter.s;
-        ln.memory.best_z = ln.iter.z;
-      }
-    }
+    const double merit = TrackBest(res, settings, &best);
     // Round-off floor: once an acceptable iterate exists, a step that does not improve on it
     // means the directions are dominated by rounding error (the KKT system grows
     // ill-conditioned as s ∘ z → 0); further steps only degrade the iterate.
-    if (best_acceptable && merit > best_merit) {
+    if ((best.acceptable && merit > best.merit) || it >= settings.max_iterations) {
       res.status = SocpStatus::kMaxIterations;
-      return finish(res);
-    }
-    if (it >= settings.max_iterations) {
-      res.status = SocpStatus::kMaxIterations;
-      return finish(res);
+      return Finish(res, settings, &best);
     }
     if (!ComputeScaling() || !Factor()) {
       res.status = SocpStatus::kNumericalError;
-      return finish(res);
+      return Finish(res, settings, &best);
     }
     const double mu = gap / data_.degree;
-
-    // Predictor (affine scaling): λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ, i.e. W⁻¹ds + W dz = −λ.
-    for (Lanes& ln : lanes_) {
-#pragma GCC unroll 16
-      for (int q = 0; q < kVars; ++q) ln.work.bx.v[q] = -ln.work.r_x.v[q];
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.data.any[k]) continue;
-        Pack w_lambda[4];
-        ApplyW(ln.factor.beta[k], ln.factor.v.c[k], ln.factor.lambda.c[k], w_lambda);
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) {
-          ln.work.bz.c[k][c] = (w_lambda[c] - ln.work.r_z.c[k][c]) * ln.data.present[k];
-        }
-      }
-    }
-    // The affine direction only sets the centring parameter: no refinement.
     Vector6d dy;
-    SolveKkt(-r_y_, &dy, 0);
-    const double alpha = SlackStepAndMaxStep(1.0);
-    Pack gap_aff = Splat(0.0);
-    for (Lanes& ln : lanes_) {
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.data.any[k]) continue;
-        Pack sa[4], za[4];
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) {
-          sa[c] = ln.iter.s.c[k][c] + alpha * ln.work.ds.c[k][c];
-          za[c] = ln.iter.z.c[k][c] + alpha * ln.work.dz.c[k][c];
-        }
-        gap_aff += ln.data.present[k] * Dot4(sa, za);
-        // W⁻¹ ds_a = −λ − W dz_a: the complementarity row of the affine system.
-        ApplyW(ln.factor.beta[k], ln.factor.v.c[k], ln.work.dz.c[k], ln.work.dz_a.c[k]);
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c)
-          ln.work.ds_a.c[k][c] = -ln.factor.lambda.c[k][c] - ln.work.dz_a.c[k][c];
-      }
-    }
-    const double ratio = std::clamp(lanes::Sum(gap_aff) / gap, 0.0, 1.0);
-    const double sigma = ratio * ratio * ratio;  // Mehrotra's centring heuristic
-    const Pack centre = Splat(sigma * mu);
-
-    // Corrector: λ ∘ (W⁻¹ds + W dz) = −λ ∘ λ − (W⁻¹ds_a) ∘ (W dz_a) + σ μ e.
-    for (Lanes& ln : lanes_) {
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.data.any[k]) continue;
-        // λ ⋄ (−λ ∘ λ) = −λ, so only the second-order and centring terms need the solve:
-        // rs = λ ⋄ target − λ with target = σ μ e − ds_a ∘ dz_a.
-        const Pack* da = ln.work.ds_a.c[k];
-        const Pack* za = ln.work.dz_a.c[k];
-        const Pack* lm = ln.factor.lambda.c[k];
-        Pack target[4];
-        target[0] = centre - Dot4(da, za);
-#pragma GCC unroll 16
-        for (int c = 1; c < 4; ++c) target[c] = -(da[0] * za[c] + za[0] * da[c]);
-        const Pack det = lm[0] * lm[0] - (lm[1] * lm[1] + lm[2] * lm[2] + lm[3] * lm[3]);
-        Pack rs[4];
-        const Pack u0 =
-            (lm[0] * target[0] - (lm[1] * target[1] + lm[2] * target[2] + lm[3] * target[3])) / det;
-        rs[0] = u0 - lm[0];
-        const Pack inv_l0 = 1.0 / lm[0];  // one division for the three components
-#pragma GCC unroll 16
-        for (int c = 1; c < 4; ++c) rs[c] = (target[c] - u0 * lm[c]) * inv_l0 - lm[c];
-        Pack w_rs[4];
-        ApplyW(ln.factor.beta[k], ln.factor.v.c[k], rs, w_rs);
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) {
-          ln.work.bz.c[k][c] = (-ln.work.r_z.c[k][c] - w_rs[c]) * ln.data.present[k];
-        }
-      }
-    }
+    const double sigma = Predictor(gap, &dy);
     // Rounding error in the direction matters near the optimum, where the scaled KKT system
     // grows ill-conditioned, and wherever it has made the dual residual drift; elsewhere the
     // next iteration absorbs it.
     const bool refine = refine_all || res.duality_gap < 1e-6;
-    SolveKkt(-r_y_, &dy, refine ? settings.refinement_steps : 0);
+    Corrector(sigma * mu, refine ? settings.refinement_steps : 0, &dy);
+    // Step length: 0.99 of the way to the boundary of the cones, at most a full step.
     double step = SlackStepAndMaxStep(1.0 / 0.99);
     step *= 0.99;
     if (!(step > 1e-14)) {
       res.status = SocpStatus::kNumericalError;
-      return finish(res);
+      return Finish(res, settings, &best);
     }
     last_step = step;
-    y_ += step * dy;
-    for (Lanes& ln : lanes_) {
-#pragma GCC unroll 16
-      for (int q = 0; q < kVars; ++q) ln.iter.x.v[q] += step * ln.work.dx.v[q];
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.data.any[k]) continue;
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) {
-          ln.iter.s.c[k][c] += step * ln.work.ds.c[k][c];
-          ln.iter.z.c[k][c] += step * ln.work.dz.c[k][c];
-        }
-      }
-    }
+    TakeStep(step, dy);
   }
 }
 

@@ -60,93 +60,102 @@ WB_LANES_MULTIVERSION bool Solver::ComputeScaling() {
   return true;
 }
 
-WB_LANES_MULTIVERSION bool Solver::Factor() {
-  // H = Σ_k G_kᵀ W_k⁻² G_k per block with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with
-  // map M and m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the head; an epigraph variable u adds
-  // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
-  // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the head (positive definite: ‖m‖² ≤ w̄₀² − 1).
-  // Absent variables get a unit diagonal (they appear nowhere, so their step is zero).
+namespace {
+// The head block of the Newton matrix of each block of `ln` (lower triangle into h), with its
+// epigraph variables eliminated (their couplings and inverse pivots into ln.factor).
+[[gnu::always_inline]] inline void BlockHessian(Lanes& ln, Pack* h) {
   const Pack one = Splat(1.0), zero = Splat(0.0);
-  Pack schur[21];
-  for (Pack& x : schur) x = zero;
-  for (Lanes& ln : lanes_) {
-    Pack h[6] = {one - ln.data.keep[0], zero, one - ln.data.keep[1], zero, zero,
-                 one - ln.data.keep[2]};
-    Pack gram_weight[2] = {zero, zero};  // Σ β⁻² of the cones on each map
+  h[0] = one - ln.data.keep[0];
+  h[1] = zero;
+  h[2] = one - ln.data.keep[1];
+  h[3] = zero;
+  h[4] = zero;
+  h[5] = one - ln.data.keep[2];
+  Pack gram_weight[2] = {zero, zero};  // Σ β⁻² of the cones on each map
 #pragma GCC unroll 16
-    for (int k = 0; k < kSlots; ++k) {
-      const int e = kEpigraphOf[k];
-      if (!ln.data.any[k]) {
-        // An unused epigraph variable stays at zero: no coupling, zero inverse.
-        if (e >= 0) {
-          for (int r = 0; r < 3; ++r) ln.factor.coupling[e][r] = zero;
-          ln.factor.inv_h_uu[e] = zero;
-        }
-        continue;
-      }
-      const int j = kMapOf[k];
-      const Pack* wb = ln.factor.wbar.c[k];
-      Pack m[3];
-#pragma GCC unroll 16
-      for (int r = 0; r < 3; ++r) {
-        m[r] = ln.data.identity[j] ? wb[1 + r]
-                                   : ln.data.map[j][0][r] * wb[1] + ln.data.map[j][1][r] * wb[2] +
-                                         ln.data.map[j][2][r] * wb[3];
-      }
-      const Pack ib2 = ln.factor.inv_beta[k] * ln.factor.inv_beta[k] * ln.data.present[k];
-      gram_weight[j] += ib2;
-      Pack weight = 2.0 * ib2;
+  for (int k = 0; k < kSlots; ++k) {
+    const int e = kEpigraphOf[k];
+    if (!ln.data.any[k]) {
+      // An unused epigraph variable stays at zero: no coupling, zero inverse.
       if (e >= 0) {
-        const Pack inv_huu = 1.0 / (2.0 * wb[0] * wb[0] - 1.0);
-        weight = -2.0 * ib2 * inv_huu;
-        const Pack c = -2.0 * wb[0] * inv_huu;
-#pragma GCC unroll 16
-        for (int r = 0; r < 3; ++r) ln.factor.coupling[e][r] = c * m[r];          // H_zu / H_uu
-        ln.factor.inv_h_uu[e] = ln.factor.beta[k] * ln.factor.beta[k] * inv_huu;  // 1 / H_uu
+        for (int r = 0; r < 3; ++r) ln.factor.coupling[e][r] = zero;
+        ln.factor.inv_h_uu[e] = zero;
       }
-#pragma GCC unroll 16
-      for (int c = 0; c < 3; ++c) {
-        const Pack wm = weight * m[c];
-        for (int r = c; r < 3; ++r) h[Lower(r, c)] += wm * m[r];
-      }
+      continue;
     }
-    for (int j = 0; j < 2; ++j) {
-      if (!ln.data.map_used[j]) continue;
-      if (ln.data.identity[j]) {
-        h[0] += gram_weight[j];
-        h[2] += gram_weight[j];
-        h[5] += gram_weight[j];
-        continue;
-      }
+    const int j = kMapOf[k];
+    const Pack* wb = ln.factor.wbar.c[k];
+    Pack m[3];
 #pragma GCC unroll 16
-      for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.data.gram[j][q];
+    for (int r = 0; r < 3; ++r) {
+      m[r] = ln.data.identity[j] ? wb[1 + r]
+                                 : ln.data.map[j][0][r] * wb[1] + ln.data.map[j][1][r] * wb[2] +
+                                       ln.data.map[j][2][r] * wb[3];
     }
-    if (!FactorLanes3(h, ln.factor.l, ln.factor.inv_d)) return false;
-    // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the heads only, so the
-    // 3 × 3 Schur complement is the head block of H⁻¹).
-    Pack zr[6][3];
-    const Pack* l = ln.factor.l;
-    const Pack* id = ln.factor.inv_d;
+    const Pack ib2 = ln.factor.inv_beta[k] * ln.factor.inv_beta[k] * ln.data.present[k];
+    gram_weight[j] += ib2;
+    Pack weight = 2.0 * ib2;
+    if (e >= 0) {
+      const Pack inv_huu = 1.0 / (2.0 * wb[0] * wb[0] - 1.0);
+      weight = -2.0 * ib2 * inv_huu;
+      const Pack c = -2.0 * wb[0] * inv_huu;
 #pragma GCC unroll 16
-    for (int r = 0; r < 6; ++r) {
-      const Pack* a = ln.data.a[r];
-      Pack* z = zr[r];
-      z[0] = a[0] * id[0];
-      z[1] = (a[1] - l[1] * z[0]) * id[1];
-      z[2] = (a[2] - l[3] * z[0] - l[4] * z[1]) * id[2];
-      Pack* w = ln.factor.a_hinv[r];
-      w[2] = z[2] * id[2];
-      w[1] = (z[1] - l[4] * w[2]) * id[1];
-      w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
+      for (int r = 0; r < 3; ++r) ln.factor.coupling[e][r] = c * m[r];          // H_zu / H_uu
+      ln.factor.inv_h_uu[e] = ln.factor.beta[k] * ln.factor.beta[k] * inv_huu;  // 1 / H_uu
     }
 #pragma GCC unroll 16
-    for (int r = 0; r < 6; ++r) {
-#pragma GCC unroll 16
-      for (int c = 0; c <= r; ++c) {
-        schur[Lower(r, c)] += zr[r][0] * zr[c][0] + zr[r][1] * zr[c][1] + zr[r][2] * zr[c][2];
-      }
+    for (int c = 0; c < 3; ++c) {
+      const Pack wm = weight * m[c];
+      for (int r = c; r < 3; ++r) h[Lower(r, c)] += wm * m[r];
     }
   }
+  for (int j = 0; j < 2; ++j) {
+    if (!ln.data.map_used[j]) continue;
+    if (ln.data.identity[j]) {
+      h[0] += gram_weight[j];
+      h[2] += gram_weight[j];
+      h[5] += gram_weight[j];
+      continue;
+    }
+#pragma GCC unroll 16
+    for (int q = 0; q < 6; ++q) h[q] += gram_weight[j] * ln.data.gram[j][q];
+  }
+}
+
+// Sets A H⁻¹ of the pack (ln.factor.a_hinv) and adds A H⁻¹ Aᵀ to the lower triangle `schur`.
+[[gnu::always_inline]] inline void AddSchurRows(Lanes& ln, Pack* schur) {
+  // With Z = A L⁻ᵀ: A H⁻¹ Aᵀ = Z Zᵀ and A H⁻¹ = Z L⁻¹ (A acts on the heads only, so the
+  // 3 × 3 Schur complement is the head block of H⁻¹).
+  Pack zr[6][3];
+  const Pack* l = ln.factor.l;
+  const Pack* id = ln.factor.inv_d;
+#pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) {
+    const Pack* a = ln.data.a[r];
+    Pack* z = zr[r];
+    z[0] = a[0] * id[0];
+    z[1] = (a[1] - l[1] * z[0]) * id[1];
+    z[2] = (a[2] - l[3] * z[0] - l[4] * z[1]) * id[2];
+    Pack* w = ln.factor.a_hinv[r];
+    w[2] = z[2] * id[2];
+    w[1] = (z[1] - l[4] * w[2]) * id[1];
+    w[0] = (z[0] - l[1] * w[1] - l[3] * w[2]) * id[0];
+  }
+#pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) {
+#pragma GCC unroll 16
+    for (int c = 0; c <= r; ++c) {
+      schur[Lower(r, c)] += zr[r][0] * zr[c][0] + zr[r][1] * zr[c][1] + zr[r][2] * zr[c][2];
+    }
+  }
+}
+
+// Sums the lanes of the 21 packed entries into the 6 × 6 Schur matrix and factors it, retried
+// once with 1e-14 of its largest diagonal entry added to its diagonal.
+[[gnu::always_inline]] inline bool FactorSchur(const Pack* schur, const Vector6d& row_mask,
+                                               Matrix6d* schur_matrix,
+                                               SmallCholesky<6>* schur_llt) {
+  Matrix6d& matrix = *schur_matrix;
   // The lane sums of the 21 entries, four at a time.
   const Pack zero_pack = Splat(0.0);
   double schur_sum[24];
@@ -161,16 +170,35 @@ WB_LANES_MULTIVERSION bool Solver::Factor() {
   for (int r = 0; r < 6; ++r) {
 #pragma GCC unroll 16
     for (int c = 0; c <= r; ++c) {
-      schur_(r, c) = schur_sum[Lower(r, c)];
-      schur_(c, r) = schur_(r, c);
+      matrix(r, c) = schur_sum[Lower(r, c)];
+      matrix(c, r) = matrix(r, c);
     }
   }
-  schur_.diagonal() += data_.row_mask;
-  if (!schur_llt_.Compute(schur_)) {
-    schur_.diagonal().array() += 1e-14 * schur_.diagonal().maxCoeff();
-    if (!schur_llt_.Compute(schur_)) return false;
+  matrix.diagonal() += row_mask;
+  if (!schur_llt->Compute(matrix)) {
+    matrix.diagonal().array() += 1e-14 * matrix.diagonal().maxCoeff();
+    if (!schur_llt->Compute(matrix)) return false;
   }
   return true;
+}
+}  // namespace
+
+WB_LANES_MULTIVERSION bool Solver::Factor() {
+  // H = Σ_k G_kᵀ W_k⁻² G_k per block with W_k⁻² = β_k⁻² (2 J w̄_k w̄_kᵀ J − J). For cone k with
+  // map M and m = Mᵀ w̄_k,1 this is β⁻² (2 m mᵀ + MᵀM) on the head; an epigraph variable u adds
+  // H_zu = −2 β⁻² w̄₀ m and H_uu = β⁻² (2 w̄₀² − 1). Eliminating u leaves
+  // β⁻² (MᵀM − 2 m mᵀ / (2 w̄₀² − 1)) on the head (positive definite: ‖m‖² ≤ w̄₀² − 1).
+  // Absent variables get a unit diagonal (they appear nowhere, so their step is zero).
+  const Pack zero = Splat(0.0);
+  Pack schur[21];
+  for (Pack& x : schur) x = zero;
+  for (Lanes& ln : lanes_) {
+    Pack h[6];
+    BlockHessian(ln, h);
+    if (!FactorLanes3(h, ln.factor.l, ln.factor.inv_d)) return false;
+    AddSchurRows(ln, schur);
+  }
+  return FactorSchur(schur, data_.row_mask, &schur_, &schur_llt_);
 }
 
 WB_LANES_MULTIVERSION void Solver::SolveReduced(bool correction, const Vector6d& by, Vector6d* dy) {
@@ -238,6 +266,59 @@ WB_LANES_MULTIVERSION void Solver::SolveReduced(bool correction, const Vector6d&
   }
 }
 
+namespace {
+// Residual of the dual and equality rows of the unreduced system for the direction (dx, dy,
+// dz) in the packs: the dual rows' into ln.work.ex, the equality rows' into `ey`; returns the
+// squared norm of both. The z rows hold by construction (dz = W⁻²(G dx − bz)); their computed
+// residual bz − G dx + W² dz would be the rounding of W² W⁻², which near the optimum (W²
+// ill-conditioned) exceeds the error it measures, and correcting for it only adds that noise.
+// Their errors move the iterate along the central path, not off the feasible set: ds is taken
+// from the primal equation.
+[[gnu::always_inline]] inline double RefinementResidual(std::vector<Lanes>& lanes,
+                                                        const Vector6d& row_mask,
+                                                        const Vector6d& by, const Vector6d& dy,
+                                                        Vector6d* ey_out) {
+  const Pack zero = Splat(0.0);
+  Cones neg_dz;
+  Pack dyp[6], ey[6];
+#pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) {
+    dyp[r] = Splat(dy(r));
+    ey[r] = zero;
+  }
+  Pack e2p = zero;
+  for (Lanes& ln : lanes) {
+    ln.work.ex = ln.work.bx;
+#pragma GCC unroll 16
+    for (int c = 0; c < 3; ++c) {
+      ln.work.ex.v[c] -= ColumnTimes(ln.data.a, c, dyp);
+    }
+#pragma GCC unroll 16
+    for (int r = 0; r < 6; ++r) {
+      ey[r] += RowTimes(ln.data.a, r, ln.work.dx.v);
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) neg_dz.c[k][c] = -ln.work.dz.c[k][c];
+    }
+    AddConeTransposes(ln.data, neg_dz, &ln.work.ex);
+#pragma GCC unroll 16
+    for (int q = 0; q < kVars; ++q) {
+      const Pack e = ln.work.ex.v[q] * ln.data.keep[q];
+      e2p += e * e;
+    }
+  }
+  const Pack sums[2] = {lanes::Sum4(ey[0], ey[1], ey[2], ey[3]),
+                        lanes::Sum4(ey[4], ey[5], e2p, zero)};
+  Vector6d& eyv = *ey_out;
+#pragma GCC unroll 16
+  for (int r = 0; r < 6; ++r) eyv(r) = by(r) - sums[r / 4][r % 4];
+  return eyv.cwiseProduct(Vector6d::Ones() - row_mask).squaredNorm() + sums[1][2];
+}
+}  // namespace
+
 WB_LANES_MULTIVERSION void Solver::SolveKkt(const Vector6d& by, Vector6d* dy,
                                             int refinement_steps) {
   SolveReduced(false, by, dy);
@@ -256,50 +337,9 @@ WB_LANES_MULTIVERSION void Solver::SolveKkt(const Vector6d& by, Vector6d* dy,
   }
   const double rhs2 = std::max(by.squaredNorm() + lanes::Sum(acc), 1e-300);
   double prev_e2 = 0.0;
-  Cones neg_dz;
   for (int step = 0; step < refinement_steps; ++step) {
-    // Residual of the dual and equality rows of the unreduced system. The z rows hold by
-    // construction (dz = W⁻²(G dx − bz)); their computed residual bz − G dx + W² dz would be
-    // the rounding of W² W⁻², which near the optimum (W² ill-conditioned) exceeds the error it
-    // measures, and correcting for it only adds that noise. Their errors move the iterate
-    // along the central path, not off the feasible set: ds is taken from the primal equation.
-    Pack dyp[6], ey[6];
-#pragma GCC unroll 16
-    for (int r = 0; r < 6; ++r) {
-      dyp[r] = Splat((*dy)(r));
-      ey[r] = zero;
-    }
-    Pack e2p = zero;
-    for (Lanes& ln : lanes_) {
-      ln.work.ex = ln.work.bx;
-#pragma GCC unroll 16
-      for (int c = 0; c < 3; ++c) {
-        ln.work.ex.v[c] -= ColumnTimes(ln.data.a, c, dyp);
-      }
-#pragma GCC unroll 16
-      for (int r = 0; r < 6; ++r) {
-        ey[r] += RowTimes(ln.data.a, r, ln.work.dx.v);
-      }
-#pragma GCC unroll 16
-      for (int k = 0; k < kSlots; ++k) {
-        if (!ln.data.any[k]) continue;
-#pragma GCC unroll 16
-        for (int c = 0; c < 4; ++c) neg_dz.c[k][c] = -ln.work.dz.c[k][c];
-      }
-      AddConeTransposes(ln.data, neg_dz, &ln.work.ex);
-#pragma GCC unroll 16
-      for (int q = 0; q < kVars; ++q) {
-        const Pack e = ln.work.ex.v[q] * ln.data.keep[q];
-        e2p += e * e;
-      }
-    }
-    const Pack sums[2] = {lanes::Sum4(ey[0], ey[1], ey[2], ey[3]),
-                          lanes::Sum4(ey[4], ey[5], e2p, zero)};
     Vector6d eyv;
-#pragma GCC unroll 16
-    for (int r = 0; r < 6; ++r) eyv(r) = by(r) - sums[r / 4][r % 4];
-    const double e2 =
-        eyv.cwiseProduct(Vector6d::Ones() - data_.row_mask).squaredNorm() + sums[1][2];
+    const double e2 = RefinementResidual(lanes_, data_.row_mask, by, *dy, &eyv);
     // Stop when converged to round-off (relative residual 1e-13) or no longer contracting.
     if (e2 <= 1e-26 * rhs2 || (step > 0 && e2 > 0.25 * prev_e2)) break;
     prev_e2 = e2;
