@@ -10,14 +10,10 @@
 #include <vector>
 
 #include "framework/core/skew.hpp"
+#include "methods/optimization/plausible_problem.hpp"
 
 namespace wb {
 namespace {
-
-// Same notion of "exactly zero" as the ipm backend (see socp_ipm.cpp): below 1e-13 of the
-// wrench scale a ball is a point and becomes an equality.
-constexpr double kZeroNorm = 1e-13;
-constexpr double kRankTolerance = 1e-12;
 
 using Ipopt::Index;
 using Ipopt::Number;
@@ -315,11 +311,7 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
                                        const IpoptBackendSettings& settings, Wrenches* h_M) {
   IpoptBackendResult result;
   const Eigen::Index n = r.cols();
-  double sigma = 0.0;  // wrench scale, as in the ipm backend
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Vector3d f = h.col(i).head<3>();
-    sigma = std::max({sigma, f.norm(), h.col(i).tail<3>().norm(), r.col(i).cross(f).norm()});
-  }
+  const double sigma = WrenchScale(r, h);
   h_M->setZero(6, n);
   if (!(sigma > 0.0)) {
     result.success = true;
@@ -327,8 +319,8 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
   }
 
   Ipopt::SmartPtr<DonnerNlp> nlp = new DonnerNlp();
-  nlp->w = settings.w;
-  nlp->s = settings.s;
+  nlp->w = settings.cost.w;
+  nlp->s = settings.cost.s;
   nlp->eff.resize(static_cast<size_t>(n));
   int offset = 0;
   Vector6d b = Vector6d::Zero();
@@ -341,9 +333,10 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
     e.a = h.col(i).head<3>() / sigma;
     e.c = h.col(i).tail<3>() / sigma;
     e.bhat = rhat.cross(e.a);
-    const bool f_fixed = e.a.norm() <= kZeroNorm;
-    const bool line = !f_fixed && e.rn > 0.0 && e.bhat.norm() <= kZeroNorm;
-    const bool t_fixed = e.c.norm() <= kZeroNorm;
+    // Unlike the ipm, collapsed force or torque sums (SumCollapses) are not fixed here: their
+    // balls stay constraints of the NLP.
+    const EffectorCase ec = ClassifyEffector(e.a, e.c, e.rn, e.bhat, false, false);
+    const bool f_fixed = ec.f_fixed, line = ec.line, t_fixed = ec.t_fixed;
     if (!f_fixed) {
       if (line) {
         e.basis_f.col(0) = rhat;
@@ -354,9 +347,9 @@ IpoptBackendResult IpoptBackend::Solve(const Positions& r, const Wrenches& h,
       }
     }
     e.k_t = t_fixed ? 0 : 3;
-    e.has_b2 = !f_fixed && !line && e.rn > 0.0;
-    e.has_k2 = settings.s != 0 && settings.w > 0.0 && e.has_b2;
-    e.has_k3 = settings.w > 0.0 && !t_fixed;
+    e.has_b2 = ec.has_b2;
+    e.has_k2 = settings.cost.s != 0 && settings.cost.w > 0.0 && e.has_b2;
+    e.has_k3 = settings.cost.w > 0.0 && !t_fixed;
     e.offset = offset;
     offset += e.k_f + e.k_t;
     const Vector3d a_proj = e.basis_f * (e.basis_f.transpose() * e.a);

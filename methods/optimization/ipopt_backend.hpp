@@ -14,14 +14,14 @@
 #include <memory>
 #include <string>
 
+#include "framework/core/measures.hpp"
 #include "framework/core/types.hpp"
 
 namespace wb {
 
 /// Settings of the Ipopt backend.
 struct IpoptBackendSettings {
-  int s = 0;                ///< [Donner2018 eq. 17]
-  double w = 0.5;           ///< [Donner2018 eq. 17]
+  CostWeights cost;         ///< s and w of the cost [Donner2018 eq. 17]
   double smoothing = 1e-9;  ///< ε relative to the wrench scale
   double tolerance = 1e-11;  ///< Ipopt `tol` and `constr_viol_tol` (scaled units)
   int max_iterations = 1000;  ///< Ipopt `max_iter`

@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "framework/core/error.hpp"
-#include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
+#include "methods/optimization/plausible_problem.hpp"
 
 namespace wb {
 
@@ -104,11 +104,7 @@ void OptMethod::DoPrepare(Eigen::Index n) { ipm_.Prepare(n); }
 
 void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
   const Eigen::Index n = p.n();
-  double sigma = 0.0;  // the largest applied norm, the scale of every tolerance
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Vector3d f = p.h.col(i).head<3>();
-    sigma = std::max({sigma, f.norm(), p.h.col(i).tail<3>().norm(), p.r.col(i).cross(f).norm()});
-  }
+  const double sigma = WrenchScale(p.r, p.h);  // the scale of every tolerance
   if (!std::isfinite(sigma)) {
     out->Fail(Status::kFailed, "applied wrench too large to represent (overflow)");
     return;
@@ -138,9 +134,7 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
   }
 
   // Independent certificate in SI units: (18) and (19)–(21) hold to the tolerance.
-  const Vector6d eq_residual = ObjectWrench(p.r, out->h_M) - ObjectWrench(p.r, p.h);
-  const double violation = PlausibilityViolation(p.r, p.h, out->h_M);
-  const double worst = std::max(eq_residual.cwiseAbs().maxCoeff(), violation);
+  const double worst = CertificateViolation(p.r, p.h, out->h_M);
   if (used_ipopt) out->primal_residual = sigma > 0.0 ? worst / sigma : worst;
   if (!(worst <= params_.certificate_tolerance * sigma)) {
     out->Fail(Status::kFailed, "solution violates (18)-(21) beyond certificate_tolerance");
@@ -149,8 +143,7 @@ void OptMethod::DoDecompose(const Problem& p, Decomposition* out) {
 
 bool OptMethod::SolveWithIpm(const Problem& p, Decomposition* out) {
   SocpIpmSettings settings;
-  settings.s = params_.s;
-  settings.w = params_.w;
+  settings.cost = params_.Weights();
   settings.max_iterations = params_.max_iterations;
   settings.feasibility_tolerance = params_.feasibility_tolerance;
   settings.gap_tolerance = params_.gap_tolerance;
@@ -175,8 +168,7 @@ bool OptMethod::SolveWithIpm(const Problem& p, Decomposition* out) {
 
 bool OptMethod::SolveWithIpopt(const Problem& p, Decomposition* out) {
   IpoptBackendSettings settings;
-  settings.s = params_.s;
-  settings.w = params_.w;
+  settings.cost = params_.Weights();
   settings.smoothing = params_.ipopt_smoothing;
   settings.tolerance = params_.ipopt_tolerance;
   const IpoptBackendResult res = ipopt_->Solve(p.r, p.h, settings, &out->h_M);

@@ -53,6 +53,8 @@ class OptMethod final : public Method {
     double certificate_tolerance = 1e-8;   ///< relative violation of (18)–(21) accepted as ok
     /// Lists the fields.
     void Visit(ParamVisitor& v);
+    /// s and w as the cost weights both backends take.
+    CostWeights Weights() const { return CostWeights{s, w}; }
   };
   /// Static info for the catalogue (default backend `ipm`).
   static MethodInfo StaticInfo();

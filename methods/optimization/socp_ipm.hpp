@@ -41,6 +41,7 @@
 
 #include <memory>
 
+#include "framework/core/measures.hpp"
 #include "framework/core/types.hpp"
 
 namespace wb {
@@ -51,8 +52,7 @@ class Solver;
 
 /// Settings of the interior-point solver.
 struct SocpIpmSettings {
-  int s = 0;                ///< includes ‖S(r_i) f_M,i‖ in the cost [Donner2018 eq. 17]
-  double w = 0.5;           ///< force/torque weighting in [0, 1) [Donner2018 eq. 17]
+  CostWeights cost;         ///< s and w of the cost [Donner2018 eq. 17]
   int max_iterations = 60;  ///< iteration limit of one (cold or warm) run
   double feasibility_tolerance = 1e-10;  ///< relative primal and dual residual at exit
   double gap_tolerance = 1e-13;          ///< relative duality gap at exit

@@ -10,42 +10,13 @@
 #include "framework/core/skew.hpp"
 #include "methods/optimization/detail/socp_kernels.hpp"
 #include "methods/optimization/detail/socp_solver.hpp"
+#include "methods/optimization/plausible_problem.hpp"
 
 // The lane helpers take and return packs by value; they are always inlined, so the note that a
 // 32-byte vector argument's ABI depends on AVX does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace wb::socp {
-
-namespace {
-// A norm below this fraction of the wrench scale σ counts as exactly zero: its ball is a point
-// and becomes an equality. The restriction is always inside the true feasible set (0 and the
-// projection of x onto a line through 0 lie on the ball ‖x_M − x/2‖ ≤ ‖x‖/2), so it never
-// produces an implausible h_M; it only moves the optimum by O(1e-13 σ).
-constexpr double kZeroNorm = 1e-13;
-// Singular values of the grasp equalities below this fraction of the largest are directions
-// that G does not constrain for the free variables (e.g. all forces fixed). The SVD of the
-// 6 × 6 triangular factor resolves singular values down to ~1e-16 σ_max, so 1e-12 separates
-// structural zeros from genuine (if small) ones reliably.
-constexpr double kRankTolerance = 1e-12;
-
-// True when every column y_i of `v` (3 × n) is a nonnegative multiple of d = Σ y_i/‖Σ y_i‖ up
-// to a perpendicular component of kZeroNorm σ, and Σ y_i ≠ 0 relative to σ.
-bool SumCollapses(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& v,
-                  double sigma) {
-  const Vector3d total = v.rowwise().sum();
-  const double tn = total.norm();
-  if (!(tn > kZeroNorm * sigma)) return false;
-  const Vector3d d = total / tn;
-  for (Eigen::Index i = 0; i < v.cols(); ++i) {
-    const Vector3d y = v.col(i);
-    const double along = d.dot(y);
-    if ((y - along * d).norm() > kZeroNorm * sigma) return false;
-    if (along < -kZeroNorm * sigma) return false;
-  }
-  return true;
-}
-}  // namespace
 
 void Solver::Prepare(Eigen::Index n) {
   // Constructed in place (value-initialised: the packs start at zero).
@@ -75,13 +46,8 @@ void Solver::Prepare(Eigen::Index n) {
   const double rn = ri.norm();
   const Vector3d rhat = rn > 0.0 ? Vector3d(ri / rn) : Vector3d::Zero();
   const Vector3d bhat = rhat.cross(a);
-  // (19) is the point f_M,i = f_i.
-  const bool f_fixed = a.norm() <= kZeroNorm || forces_collapsed;
-  // (20) is S(r_i) f_M,i = S(r_i) f_i: f_M,i = f_⊥ + r̂ z with f_⊥ = f_i − r̂ r̂ᵀ f_i.
-  const bool line = !f_fixed && rn > 0.0 && bhat.norm() <= kZeroNorm;
-  // (21) is the point t_M,i = t_i.
-  const bool t_fixed = c.norm() <= kZeroNorm || torques_collapsed;
-  const bool has_b2 = !f_fixed && !line && rn > 0.0;
+  const EffectorCase ec = ClassifyEffector(a, c, rn, bhat, forces_collapsed, torques_collapsed);
+  const bool f_fixed = ec.f_fixed, line = ec.line, t_fixed = ec.t_fixed, has_b2 = ec.has_b2;
   // Fixed parts: f_M,i = off_f + B_f z_f, t_M,i = off_t + B_t t. Keeping the applied value
   // (rather than 0) for a point ball keeps (18) exact and every ball satisfied exactly.
   bl.off_f = f_fixed ? a : (line ? Vector3d(a - rhat * rhat.dot(a)) : Vector3d::Zero());
@@ -180,35 +146,23 @@ void Solver::Prepare(Eigen::Index n) {
 
 WB_LANES_MULTIVERSION bool Solver::Setup(const Positions& r, const Wrenches& h,
                                          const SocpIpmSettings& settings) {
-  // Wrench scale σ: J is positively homogeneous and (18)–(21) scale with h, so solving for
-  // h/σ and multiplying back is exact; it keeps 1e-9 N and 1e6 N problems at unit scale.
-  double sigma = 0.0;
-  for (Eigen::Index i = 0; i < data_.n; ++i) {
-    const Vector3d f = h.col(i).head<3>();
-    sigma = std::max({sigma, f.norm(), h.col(i).tail<3>().norm(), r.col(i).cross(f).norm()});
-  }
+  const double sigma = WrenchScale(r, h);
   if (!(sigma > 0.0) || !std::isfinite(sigma)) return false;
   data_.scale = sigma;
 
-  const double w = settings.w;
+  const double w = settings.cost.w;
   data_.degree = 0;
   data_.free_variables = 0;
   Vector6d b_raw = Vector6d::Zero();
   Matrix6d gram = Matrix6d::Zero();  // A Aᵀ of the grasp equalities
   data_.h_norm = 1.0;
   data_.c_norm = 0.0;
-  // Collapsed force and torque sums. The first three rows of (18) are Σ f_M,i = f_o, and on
-  // ball (19) d·f_M,i ≤ (d·f_i + ‖f_i‖)/2 for any unit d, with equality only at f_M,i = f_i
-  // when f_i is a nonnegative multiple of d. So when every applied force is a nonnegative
-  // multiple of d = f_o/‖f_o‖ (up to a component of kZeroNorm σ), f_M,i = f_i is the only
-  // feasible choice and the feasible set has an empty interior in those variables; they are
-  // fixed instead of handing the solver cones that touch the equalities only at their
-  // boundary. Likewise for the torques once the forces are fixed (rows 4–6 of (18) reduce to
-  // Σ t_M,i = Σ t_i and (21) is the same ball). [Donner2018 eq. 18, 19, 21]
+  // Collapsed force and torque sums (see SumCollapses) are fixed instead of handing the solver
+  // cones that touch the equalities only at their boundary. [Donner2018 eq. 18, 19, 21]
   const bool forces_collapsed = SumCollapses(h.topRows<3>(), sigma);
   const bool torques_collapsed = forces_collapsed && SumCollapses(h.bottomRows<3>(), sigma);
   for (Eigen::Index i = 0; i < data_.n; ++i) {
-    SetupEffector(i, r, h, w, settings.s, forces_collapsed, torques_collapsed, &b_raw, &gram);
+    SetupEffector(i, r, h, w, settings.cost.s, forces_collapsed, torques_collapsed, &b_raw, &gram);
   }
   data_.c_norm = std::max(1.0, std::sqrt(data_.c_norm));
   if (!OrthonormalizeByCholesky(gram)) OrthonormalizeBySvd();
