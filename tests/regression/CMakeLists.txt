@@ -18,3 +18,17 @@ endif()
 # Writes samples of a built-in scene as the problem lines of scene_problems.txt.
 add_executable(opt_scene_export opt_scene_export.cpp)
 target_link_libraries(opt_scene_export PRIVATE wb_scenes)
+# Digests of every built-in scene's samples (scene_digest.cpp): a change to a scene that is
+# meant to keep its behaviour must keep every digest. It takes about a second. The baseline is
+# recorded by a Release build; other optimisation levels and the sanitizer build may contract or
+# reorder floating-point operations differently (Bullet and Eigen are compiled into the scenes),
+# so the comparison is made in Release only. After an intended change of a scene's samples,
+# regenerate with `scene_digest --write tests/regression/scene_digests.txt`.
+add_executable(scene_digest scene_digest.cpp)
+target_link_libraries(scene_digest PRIVATE wb_scenes)
+if(NOT WB_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_test(NAME scene_digest_regression
+           COMMAND scene_digest --baseline ${CMAKE_CURRENT_SOURCE_DIR}/scene_digests.txt)
+  set_tests_properties(scene_digest_regression PROPERTIES LABELS regression
+                       TIMEOUT ${WB_TEST_TIMEOUT_S})
+endif()
