@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/core/problem.hpp"
@@ -134,6 +135,31 @@ class Scene {
 
  private:
   SceneInfo info_;
+};
+
+/// A scene configured by a parameter struct P (with `void Visit(ParamVisitor&)` and, when the
+/// scene has scenarios, a `std::string scenario` field): holds the parameters and answers the
+/// parameter half of the Scene interface, so that a scene class declares only its catalogue
+/// info, its validating constructor and Record.
+template <class P>
+class ParamScene : public Scene {
+ public:
+  using Params = P;  ///< the scene's parameter struct (`MakeSceneEntry` binds values onto it)
+
+  /// Constructs with static info and the parameters.
+  ParamScene(SceneInfo info, const P& params) : Scene(std::move(info)), params_(params) {}
+
+  std::string scenario() const override {
+    if constexpr (requires { params_.scenario; }) {
+      return params_.scenario;
+    } else {
+      return {};
+    }
+  }
+  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
+
+ protected:
+  P params_;  ///< the effective parameters
 };
 
 /// One scene catalogue row.

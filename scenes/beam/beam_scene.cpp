@@ -9,6 +9,7 @@
 
 #include "framework/core/skew.hpp"
 #include "scenes/bullet/bullet_world.hpp"
+#include "scenes/common/fixed_step.hpp"
 #include "scenes/common/profiles.hpp"
 #include "scenes/common/truth.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 constexpr double kAmbiguity = 5e-5;
 }  // namespace
 
-void BeamScene::Params::Visit(ParamVisitor& v) {
+void BeamParams::Visit(ParamVisitor& v) {
   v.Real("duration_s", &duration_s, "simulated time T (phases scale with it)", "s", 0.1, 3600.0);
   v.Real("dt_s", &dt_s, "physics step", "s", 1e-5, 0.01);
   v.Real("sample_period_s", &sample_period_s, "time between samples (multiple of dt_s)", "s", 1e-5,
@@ -71,71 +72,68 @@ SceneInfo BeamScene::StaticInfo() {
   return info;
 }
 
-BeamScene::BeamScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+BeamScene::BeamScene(const Params& params) : ParamScene(StaticInfo(), params) {
   IssueCollector issues;
-  const double ratio = params_.sample_period_s / params_.dt_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
-    issues.Add("sample_period_s", "must be a positive multiple of dt_s");
-  }
+  CheckSamplePeriod(params_, &issues);
   if (params_.duration_s < params_.sample_period_s) {
     issues.Add("duration_s", "must be at least sample_period_s");
   }
   issues.ThrowIfAny();
 }
 
-std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
-  (void)seed;  // no randomness
-  const Params& p = params_;
-  const double T = p.duration_s, dt = p.dt_s;
-  const auto steps = static_cast<std::int64_t>(std::llround(T / dt));
-  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
+namespace {
 
-  bullet::WorldSettings ws;
-  ws.dt_s = dt;
-  bullet::World world(ws);
-  bullet::BodySpec beam_spec;
-  beam_spec.mass_kg = p.mass_kg;
-  beam_spec.principal_inertia_kgm2 = Vector3d::Constant(p.J_oz_kgm2);
-  beam_spec.planar = true;
-  const Matrix3d R0 =
-      Eigen::AngleAxisd(p.initial_heading_rad, Vector3d::UnitZ()).toRotationMatrix();
-  beam_spec.rotation = R0;
-  btRigidBody* beam = world.AddBody(beam_spec);
+/// One recording of the beam scene: the Bullet world, the beam and its two effectors.
+class BeamSimulation {
+ public:
+  /// Builds the world and sets the sample's fixed part (positions, inertias).
+  BeamSimulation(const BeamParams& p, Sample* sample) : p_(p), world_(Settings(p)) {
+    bullet::BodySpec beam_spec;
+    beam_spec.mass_kg = p.mass_kg;
+    beam_spec.principal_inertia_kgm2 = Vector3d::Constant(p.J_oz_kgm2);
+    beam_spec.planar = true;
+    const Matrix3d R0 =
+        Eigen::AngleAxisd(p.initial_heading_rad, Vector3d::UnitZ()).toRotationMatrix();
+    beam_spec.rotation = R0;
+    beam_ = world_.AddBody(beam_spec);
 
-  const Vector3d r[2] = {Vector3d(-0.5 * p.length_m, 0, 0), Vector3d(0.5 * p.length_m, 0, 0)};
-  btRigidBody* eff[2];
-  btTypedConstraint* sensor[2];
-  bullet::CouplingMask mask;
-  mask.linear[2] = false;
-  mask.angular[0] = mask.angular[1] = false;
-  for (int i = 0; i < 2; ++i) {
-    bullet::BodySpec s;
-    s.mass_kg = p.effector_mass_kg;
-    s.principal_inertia_kgm2 = Vector3d::Constant(p.effector_inertia_kgm2);
-    s.position_m = R0 * r[i];
-    s.rotation = R0;
-    s.planar = true;
-    eff[i] = world.AddBody(s);
-    sensor[i] = bullet::AttachEffector(&world, beam, eff[i], r[i], mask);
+    r_[0] = Vector3d(-0.5 * p.length_m, 0, 0);
+    r_[1] = Vector3d(0.5 * p.length_m, 0, 0);
+    bullet::CouplingMask mask;
+    mask.linear[2] = false;
+    mask.angular[0] = mask.angular[1] = false;
+    for (int i = 0; i < 2; ++i) {
+      bullet::BodySpec s;
+      s.mass_kg = p.effector_mass_kg;
+      s.principal_inertia_kgm2 = Vector3d::Constant(p.effector_inertia_kgm2);
+      s.position_m = R0 * r_[i];
+      s.rotation = R0;
+      s.planar = true;
+      eff_[i] = world_.AddBody(s);
+      sensor_[i] = bullet::AttachEffector(&world_, beam_, eff_[i], r_[i], mask);
+    }
+
+    Problem& prob = sample->problem;
+    prob.Resize(2);
+    prob.r.col(0) = r_[0];
+    prob.r.col(1) = r_[1];
+    prob.mass = Eigen::Vector2d::Constant(p.effector_mass_kg);
+    prob.rotational_inertia.resize(3, 6);
+    prob.rotational_inertia.leftCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
+    prob.rotational_inertia.rightCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
+    prob.commanded_acceleration.setZero(6, 2);
+    prob.has_twist = true;
   }
 
-  Sample sample;
-  Problem& prob = sample.problem;
-  prob.Resize(2);
-  prob.r.col(0) = r[0];
-  prob.r.col(1) = r[1];
-  prob.mass = Eigen::Vector2d::Constant(p.effector_mass_kg);
-  prob.rotational_inertia.resize(3, 6);
-  prob.rotational_inertia.leftCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
-  prob.rotational_inertia.rightCols<3>() = p.effector_inertia_kgm2 * Matrix3d::Identity();
-  prob.commanded_acceleration.setZero(6, 2);
-  prob.has_twist = true;
-
-  std::int64_t delivered = 0;
-  for (std::int64_t k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const bullet::BodyState st = bullet::ReadState(*beam);
+  /// The controller at t: inverse dynamics + impedance for h_o, G_M^+ with the load share, the
+  /// injected disagreement, and the effectors' commands with inertia feedforward.
+  void Control(const FixedStep& step, Sample* sampled) {
+    (void)sampled;  // the commanded accelerations are kept in commanded_acceleration_
+    const BeamParams& p = p_;
+    const double T = p.duration_s, t = step.time_s;
+    const bullet::BodyState st = bullet::ReadState(*beam_);
     const Matrix3d& R = st.rotation;
+    R_ = R;
     const double yaw = std::atan2(R(1, 0), R(0, 0));
     const Vector3d v_w = R * st.linear_velocity;
     const double w = st.angular_velocity.z();
@@ -153,18 +151,66 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
     Vector6d h_o;
     h_o << R.transpose() * f_w, 0, 0, t_z;
 
+    const Wrenches h = Distribute(t, h_o);
+
+    // Effector commands with inertia feedforward (the object's predicted acceleration carried to
+    // each grasp point, inertial, in {o}) and the commanded accelerations [Erhart2016 eq. 6, 53]:
+    // what each effector body would do if it were free, M_i⁻¹ × its actuation.
+    const Vector3d omega(0, 0, w);
+    const Vector3d a_o = (h_o.head<3>() - p.d_p_Ns_per_m * st.linear_velocity) / p.mass_kg;
+    const Vector3d alpha_v(0, 0, (t_z - p.d_omega_Nms * w) / p.J_oz_kgm2);
+    for (int i = 0; i < 2; ++i) {
+      const Vector3d a_i = a_o + alpha_v.cross(r_[i]) + omega.cross(omega.cross(r_[i]));
+      commanded_acceleration_.col(i) << a_i + h.col(i).head<3>() / p.effector_mass_kg,
+          alpha_v + h.col(i).tail<3>() / p.effector_inertia_kgm2;
+      eff_[i]->applyCentralForce(
+          bullet::ToBt(R * (Vector3d(h.col(i).head<3>()) + p.effector_mass_kg * a_i)));
+      eff_[i]->applyTorque(
+          bullet::ToBt(R * (Vector3d(h.col(i).tail<3>()) + p.effector_inertia_kgm2 * alpha_v)));
+    }
+    beam_->applyCentralForce(bullet::ToBt(-p.d_p_Ns_per_m * v_w));
+    beam_->applyTorque(btVector3(0, 0, -p.d_omega_Nms * w));
+  }
+
+  /// One physics step.
+  void Step() { world_.Step(); }
+
+  /// The sensed wrenches (in the frame of the control step), twist, pose and truth.
+  void Read(Sample* sample) {
+    Problem& prob = sample->problem;
+    const bullet::BodyState after = bullet::ReadState(*beam_);
+    prob.commanded_acceleration = commanded_acceleration_;
+    for (int i = 0; i < 2; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor_[i], R_, r_[i]);
+    prob.linear_velocity = after.linear_velocity;
+    prob.angular_velocity = after.angular_velocity;
+    SetObjectPose(after.position_m, after.rotation, sample);
+    SetTruth(sample);
+  }
+
+ private:
+  static bullet::WorldSettings Settings(const BeamParams& p) {
+    bullet::WorldSettings ws;
+    ws.dt_s = p.dt_s;
+    return ws;
+  }
+
+  /// The effectors' wrenches on the beam in {o}: G_M^+ h_o, the load share along Ker(G) and the
+  /// injected squeeze and opposing torques.
+  Wrenches Distribute(double t, const Vector6d& h_o) const {
+    const BeamParams& p = p_;
+    const double T = p.duration_s;
     // G_M^+ [Donner2018 eq. 30–33; Erhart2015 eq. 11 with the force–torque block
     // m_i* S(r_i)ᵀ (J_o*)⁻¹, the corrected order].
     const double m_star = p.m_star_min_kg + (SmoothStep(t, 0.1 * T, 0.1 * T, 1.0).value) *
                                                 (p.m_star_max_kg - p.m_star_min_kg);
     const double m_o_star = 2.0 * m_star;            // eq. 31
     Matrix3d J_o_star = 2.0 * Matrix3d::Identity();  // eq. 32
-    for (const auto& ri : r) J_o_star += m_star * Skew(ri) * Skew(ri).transpose();
+    for (const auto& ri : r_) J_o_star += m_star * Skew(ri) * Skew(ri).transpose();
     const Vector3d J_inv_t = J_o_star.ldlt().solve(Vector3d(h_o.tail<3>()));
     Wrenches h(6, 2);
     for (int i = 0; i < 2; ++i) {
       h.col(i).head<3>() =
-          m_star / m_o_star * h_o.head<3>() + m_star * Skew(r[i]).transpose() * J_inv_t;
+          m_star / m_o_star * h_o.head<3>() + m_star * Skew(r_[i]).transpose() * J_inv_t;
       h.col(i).tail<3>() = J_inv_t;  // J_i* = I
     }
     // Load share along Ker(G) [Donner2018 eq. 34].
@@ -181,63 +227,54 @@ std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
       h(5, 0) += p.opposing_torque_Nm;
       h(5, 1) -= p.opposing_torque_Nm;
     }
+    return h;
+  }
 
-    // Effector commands with inertia feedforward (the object's predicted acceleration carried to
-    // each grasp point, inertial, in {o}) and the commanded accelerations [Erhart2016 eq. 6, 53]:
-    // what each effector body would do if it were free, M_i⁻¹ × its actuation.
-    const Vector3d omega(0, 0, w);
-    const Vector3d a_o = (h_o.head<3>() - p.d_p_Ns_per_m * st.linear_velocity) / p.mass_kg;
-    const Vector3d alpha_v(0, 0, (t_z - p.d_omega_Nms * w) / p.J_oz_kgm2);
-    for (int i = 0; i < 2; ++i) {
-      const Vector3d a_i = a_o + alpha_v.cross(r[i]) + omega.cross(omega.cross(r[i]));
-      prob.commanded_acceleration.col(i) << a_i + h.col(i).head<3>() / p.effector_mass_kg,
-          alpha_v + h.col(i).tail<3>() / p.effector_inertia_kgm2;
-      eff[i]->applyCentralForce(
-          bullet::ToBt(R * (Vector3d(h.col(i).head<3>()) + p.effector_mass_kg * a_i)));
-      eff[i]->applyTorque(
-          bullet::ToBt(R * (Vector3d(h.col(i).tail<3>()) + p.effector_inertia_kgm2 * alpha_v)));
-    }
-    beam->applyCentralForce(bullet::ToBt(-p.d_p_Ns_per_m * v_w));
-    beam->applyTorque(btVector3(0, 0, -p.d_omega_Nms * w));
-
-    world.Step();
-    if ((k + 1) % every != 0) continue;
-
-    const bullet::BodyState after = bullet::ReadState(*beam);
-    sample.time_s = static_cast<double>(k + 1) * dt;
-    for (int i = 0; i < 2; ++i) prob.h.col(i) = bullet::SensedWrench(*sensor[i], R, r[i]);
-    prob.linear_velocity = after.linear_velocity;
-    prob.angular_velocity = after.angular_velocity;
-    SetObjectPose(after.position_m, after.rotation, &sample);
-
-    // Truth (see header): eq. 8 on f_x and eq. 8 on the pure torques t_z, valid when the
-    // y-forces share a sign (i) or all z-torque contributions share a sign (ii); NaN otherwise.
+  /// Truth (see header): eq. 8 on f_x and eq. 8 on the pure torques t_z, valid when the
+  /// y-forces share a sign (i) or all z-torque contributions share a sign (ii); NaN otherwise.
+  void SetTruth(Sample* sample) const {
+    const Problem& prob = sample->problem;
     const double fy1 = prob.h(1, 0), fy2 = prob.h(1, 1);
-    const double c[4] = {r[0].x() * fy1, r[1].x() * fy2, prob.h(5, 0), prob.h(5, 1)};
+    const double c[4] = {r_[0].x() * fy1, r_[1].x() * fy2, prob.h(5, 0), prob.h(5, 1)};
     // (i), or (i) up to an ambiguity of at most kAmbiguity of the wrench scale (see header).
     const double scale = std::max(prob.h.col(0).norm(), prob.h.col(1).norm());
-    const double ambiguity = p.length_m * std::min(std::abs(fy1), std::abs(fy2));
+    const double ambiguity = p_.length_m * std::min(std::abs(fy1), std::abs(fy2));
     const bool same_fy = fy1 * fy2 >= 0.0 || ambiguity <= kAmbiguity * scale;
     const bool same_torque = (c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[3] >= 0) ||  // (ii)
                              (c[0] <= 0 && c[1] <= 0 && c[2] <= 0 && c[3] <= 0);
     if (same_fy || same_torque) {
-      sample.h_I_truth.setZero(6, 2);
+      sample->h_I_truth.setZero(6, 2);
       double fI1 = 0.0, fI2 = 0.0, tI1 = 0.0, tI2 = 0.0;
       OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
       OneDimensionalInternal(prob.h(5, 0), prob.h(5, 1), &tI1, &tI2);
-      sample.h_I_truth(0, 0) = fI1;
-      sample.h_I_truth(0, 1) = fI2;
-      sample.h_I_truth(5, 0) = tI1;
-      sample.h_I_truth(5, 1) = tI2;
-      SetTruthFromInternal(&sample);
+      sample->h_I_truth(0, 0) = fI1;
+      sample->h_I_truth(0, 1) = fI2;
+      sample->h_I_truth(5, 0) = tI1;
+      sample->h_I_truth(5, 1) = tI2;
+      SetTruthFromInternal(sample);
     } else {
-      sample.h_I_truth.resize(6, 0);
-      sample.F_I_truth = sample.T_I_truth = std::numeric_limits<double>::quiet_NaN();
+      sample->h_I_truth.resize(6, 0);
+      sample->F_I_truth = sample->T_I_truth = std::numeric_limits<double>::quiet_NaN();
     }
-    ++delivered;
-    if (!sink(sample)) break;
   }
-  return delivered;
+
+  const BeamParams& p_;
+  bullet::World world_;
+  btRigidBody* beam_ = nullptr;
+  Vector3d r_[2];
+  btRigidBody* eff_[2] = {nullptr, nullptr};
+  btTypedConstraint* sensor_[2] = {nullptr, nullptr};
+  Matrix3d R_ = Matrix3d::Identity();  ///< the beam's rotation at the last control step
+  Wrenches commanded_acceleration_ = Wrenches::Zero(6, 2);
+};
+
+}  // namespace
+
+std::int64_t BeamScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  (void)seed;  // no randomness
+  Sample sample;
+  BeamSimulation simulation(params_, &sample);
+  return RecordFixedStep(FixedStepGrid::Of(params_), simulation, &sample, sink);
 }
 
 }  // namespace wb

@@ -71,48 +71,44 @@
 
 namespace wb {
 
+/// Parameters of the beam scene (units in the names).
+struct BeamParams {
+  double duration_s = 10.0;                ///< simulated time T [s]
+  double dt_s = 0.001;                     ///< physics step [s]
+  double sample_period_s = 0.01;           ///< time between samples [s]
+  double length_m = 2.0;                   ///< beam length l [m]
+  double mass_kg = 1.0;                    ///< m_o [kg]
+  double J_oz_kgm2 = 1.0;                  ///< yaw inertia [kg m²]
+  double d_p_Ns_per_m = 1.0;               ///< translational viscous friction [N s/m]
+  double d_omega_Nms = 1.0;                ///< rotational viscous friction [N m s]
+  double effector_mass_kg = 0.5;           ///< apparent mass of each effector [kg]
+  double effector_inertia_kgm2 = 0.05;     ///< apparent yaw inertia of each effector [kg m²]
+  double stiffness_N_per_m = 50.0;         ///< K [N/m]
+  double damping_Ns_per_m = 20.0;          ///< D [N s/m]
+  double rot_stiffness_Nm_per_rad = 50.0;  ///< K_θ [N m/rad]
+  double rot_damping_Nms_per_rad = 20.0;   ///< D_θ [N m s/rad]
+  double initial_heading_rad = -1.5707963267948966;  ///< heading at t = 0 [rad]
+  double rotation_rad = 1.5707963267948966;          ///< heading change [rad]
+  double distance_m = 2.0;                           ///< translation along world x [m]
+  double m_star_min_kg = 1.0;                        ///< virtual mass m* at the start [kg]
+  double m_star_max_kg = 4.0;                        ///< virtual mass m* after the ramp [kg]
+  double alpha_peak = 0.8;                           ///< peak desired load share α^d_fx,1
+  double squeeze_N = 0.0;                            ///< injected squeeze along the beam axis [N]
+  double opposing_torque_Nm = 0.0;                   ///< injected opposing pure torques [N m]
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The beam scene (id "beam").
-class BeamScene final : public Scene {
+class BeamScene final : public ParamScene<BeamParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    double duration_s = 10.0;                ///< simulated time T [s]
-    double dt_s = 0.001;                     ///< physics step [s]
-    double sample_period_s = 0.01;           ///< time between samples [s]
-    double length_m = 2.0;                   ///< beam length l [m]
-    double mass_kg = 1.0;                    ///< m_o [kg]
-    double J_oz_kgm2 = 1.0;                  ///< yaw inertia [kg m²]
-    double d_p_Ns_per_m = 1.0;               ///< translational viscous friction [N s/m]
-    double d_omega_Nms = 1.0;                ///< rotational viscous friction [N m s]
-    double effector_mass_kg = 0.5;           ///< apparent mass of each effector [kg]
-    double effector_inertia_kgm2 = 0.05;     ///< apparent yaw inertia of each effector [kg m²]
-    double stiffness_N_per_m = 50.0;         ///< K [N/m]
-    double damping_Ns_per_m = 20.0;          ///< D [N s/m]
-    double rot_stiffness_Nm_per_rad = 50.0;  ///< K_θ [N m/rad]
-    double rot_damping_Nms_per_rad = 20.0;   ///< D_θ [N m s/rad]
-    double initial_heading_rad = -1.5707963267948966;  ///< heading at t = 0 [rad]
-    double rotation_rad = 1.5707963267948966;          ///< heading change [rad]
-    double distance_m = 2.0;                           ///< translation along world x [m]
-    double m_star_min_kg = 1.0;                        ///< virtual mass m* at the start [kg]
-    double m_star_max_kg = 4.0;                        ///< virtual mass m* after the ramp [kg]
-    double alpha_peak = 0.8;                           ///< peak desired load share α^d_fx,1
-    double squeeze_N = 0.0;                            ///< injected squeeze along the beam axis [N]
-    double opposing_torque_Nm = 0.0;                   ///< injected opposing pure torques [N m]
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Validates the parameters (throws InputError).
   explicit BeamScene(const Params& params);
 
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb

@@ -91,35 +91,35 @@
 
 namespace wb {
 
+/// Parameters of the grasp scene (units in the names).
+struct GraspParams {
+  std::string scenario = "symmetric";  ///< finger layout
+  int fingers = 3;                     ///< number of fingers n (symmetric; asymmetric: 3)
+  double duration_s = 2.0;             ///< simulated time T [s]
+  double dt_s = 0.001;                 ///< physics step [s]
+  double sample_period_s = 0.01;       ///< time between samples [s]
+  double object_mass_kg = 0.3;         ///< m_o [kg]
+  double object_radius_m = 0.04;       ///< cylinder radius [m]
+  double object_half_height_m = 0.05;  ///< cylinder half height [m]
+  double finger_mass_kg = 0.02;        ///< finger mass [kg]
+  double finger_radius_m = 0.01;       ///< finger sphere radius [m]
+  double friction = 1.0;               ///< Coulomb friction coefficient
+  double grip_N = 5.0;                 ///< mean grip per finger (Σ g_i = 3 grip_N) [N]
+  double contact_height_m = 0.01;      ///< contacts above the CoM plane [m]
+  double lift_m = 0.05;                ///< lift height [m]
+  double turn_rad = 0.5;               ///< turn about the vertical axis (symmetric) [rad]
+  std::string load_rule = "min_norm";  ///< load distribution: min_norm, weighted, leader
+  double weight_contrast = 0.5;        ///< weighted: κ of the shares (1 + κ cos 2θ_i)/n
+  double leader_share = 0.35;          ///< leader: share β of finger 0
+  std::string sensor = "contact";      ///< readings: contact impulses or commanded forces
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The grasp scene (id "grasp", scenarios "symmetric", "asymmetric").
-class GraspScene final : public Scene {
+class GraspScene final : public ParamScene<GraspParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    std::string scenario = "symmetric";  ///< finger layout
-    int fingers = 3;                     ///< number of fingers n (symmetric; asymmetric: 3)
-    double duration_s = 2.0;             ///< simulated time T [s]
-    double dt_s = 0.001;                 ///< physics step [s]
-    double sample_period_s = 0.01;       ///< time between samples [s]
-    double object_mass_kg = 0.3;         ///< m_o [kg]
-    double object_radius_m = 0.04;       ///< cylinder radius [m]
-    double object_half_height_m = 0.05;  ///< cylinder half height [m]
-    double finger_mass_kg = 0.02;        ///< finger mass [kg]
-    double finger_radius_m = 0.01;       ///< finger sphere radius [m]
-    double friction = 1.0;               ///< Coulomb friction coefficient
-    double grip_N = 5.0;                 ///< mean grip per finger (Σ g_i = 3 grip_N) [N]
-    double contact_height_m = 0.01;      ///< contacts above the CoM plane [m]
-    double lift_m = 0.05;                ///< lift height [m]
-    double turn_rad = 0.5;               ///< turn about the vertical axis (symmetric) [rad]
-    std::string load_rule = "min_norm";  ///< load distribution: min_norm, weighted, leader
-    double weight_contrast = 0.5;        ///< weighted: κ of the shares (1 + κ cos 2θ_i)/n
-    double leader_share = 0.35;          ///< leader: share β of finger 0
-    std::string sensor = "contact";      ///< readings: contact impulses or commanded forces
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// The rule's nominal load weights w_i (Σ w_i = 1; symmetric: Σ w_i m_i = 0), one per
@@ -128,12 +128,7 @@ class GraspScene final : public Scene {
   /// Validates the parameters (throws InputError).
   explicit GraspScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb

@@ -5,15 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "scenes/bullet/bullet_world.hpp"
+#include "scenes/common/fixed_step.hpp"
 #include "scenes/common/profiles.hpp"
 #include "scenes/common/truth.hpp"
 
 namespace wb {
 
-void WalkerScene::Params::Visit(ParamVisitor& v) {
+void WalkerParams::Visit(ParamVisitor& v) {
   v.Choice("scenario", &scenario, "turning: agents agree (truth 0); obstacle: the walker brakes",
            "turning|obstacle");
   v.Real("duration_s", &duration_s, "simulated time", "s", 1e-3, 3600.0);
@@ -79,13 +81,9 @@ SceneInfo WalkerScene::StaticInfo() {
   return info;
 }
 
-WalkerScene::WalkerScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+WalkerScene::WalkerScene(const Params& params) : ParamScene(StaticInfo(), params) {
   IssueCollector issues;
-  const double ratio = params_.sample_period_s / params_.dt_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
-    issues.Add("sample_period_s", "must be a positive multiple of dt_s",
-               "e.g. dt_s = 0.001, sample_period_s = 0.01");
-  }
+  CheckSamplePeriod(params_, &issues, "e.g. dt_s = 0.001, sample_period_s = 0.01");
   if (params_.duration_s < params_.sample_period_s) {
     issues.Add("duration_s", "must be at least sample_period_s");
   }
@@ -103,116 +101,94 @@ double UnwrappedYaw(const Matrix3d& R, double previous) {
   return previous + std::remainder(yaw - previous, 2.0 * std::numbers::pi);
 }
 
-}  // namespace
+/// One recording of the walker scene: the Bullet world with the walker, the human's handle, the
+/// drive and the wheel's nonholonomic constraint.
+class WalkerSimulation {
+ public:
+  /// Builds the world and sets the sample's fixed part (positions, inertias).
+  WalkerSimulation(const WalkerParams& p, Sample* sample)
+      : p_(p), obstacle_(p.scenario == "obstacle"), world_(Settings(p)) {
+    // The walker: {o} is its body frame at the CoM.
+    bullet::BodySpec walker_spec;
+    walker_spec.mass_kg = p.mass_kg;
+    // J_ox, J_oy do not matter in the plane; J_oz as in [Donner2018 Fig. 9].
+    walker_spec.principal_inertia_kgm2 = Vector3d(p.J_oz_kgm2, p.J_oz_kgm2, p.J_oz_kgm2);
+    walker_spec.planar = true;
+    walker_ = world_.AddBody(walker_spec);
 
-std::int64_t WalkerScene::Record(std::uint64_t seed, const SampleSink& sink) {
-  (void)seed;  // no randomness
-  const Params& p = params_;
-  const bool obstacle = p.scenario == "obstacle";
-  const double dt = p.dt_s;
-  const auto steps = static_cast<std::int64_t>(std::llround(p.duration_s / dt));
-  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
+    bullet::BodySpec handle_spec;
+    handle_spec.mass_kg = p.human_mass_kg;
+    handle_spec.principal_inertia_kgm2 = Vector3d::Constant(kHandleInertia);
+    handle_spec.position_m = r1_;
+    handle_spec.planar = true;
+    handle_ = world_.AddBody(handle_spec);
 
-  bullet::WorldSettings ws;
-  ws.dt_s = dt;
-  bullet::World world(ws);
+    bullet::BodySpec drive_spec;
+    drive_spec.mass_kg = p.drive_mass_kg;
+    drive_spec.principal_inertia_kgm2 = Vector3d::Constant(p.drive_inertia_kgm2);
+    drive_spec.position_m = r2_;
+    drive_spec.planar = true;
+    drive_ = world_.AddBody(drive_spec);
 
-  // The walker: {o} is its body frame at the CoM.
-  bullet::BodySpec walker_spec;
-  walker_spec.mass_kg = p.mass_kg;
-  // J_ox, J_oy do not matter in the plane; J_oz as in [Donner2018 Fig. 9].
-  walker_spec.principal_inertia_kgm2 = Vector3d(p.J_oz_kgm2, p.J_oz_kgm2, p.J_oz_kgm2);
-  walker_spec.planar = true;
-  btRigidBody* walker = world.AddBody(walker_spec);
+    // Human: in-plane force only. Drive: yaw torque only (turning) or force x, y and yaw torque.
+    bullet::CouplingMask human_mask;
+    human_mask.linear[2] = false;
+    human_mask.angular[0] = human_mask.angular[1] = human_mask.angular[2] = false;
+    bullet::CouplingMask drive_mask;
+    drive_mask.linear[0] = drive_mask.linear[1] = obstacle_;
+    drive_mask.linear[2] = false;
+    drive_mask.angular[0] = drive_mask.angular[1] = false;
+    human_sensor_ = bullet::AttachEffector(&world_, walker_, handle_, r1_, human_mask);
+    drive_sensor_ = bullet::AttachEffector(&world_, walker_, drive_, r2_, drive_mask);
 
-  const Vector3d r1(-0.5 * p.length_m, 0.0, 0.0);  // [Donner2018 Fig. 9]
-  const Vector3d r2 = Vector3d::Zero();
-  constexpr double kHandleInertia = 1e-2;  // [kg m²]; the handle transmits no torque
+    auto wheel_owner = std::make_unique<bullet::NonholonomicWheel>(*walker_, Vector3d::UnitY());
+    wheel_ = wheel_owner.get();
+    world_.AddConstraint(std::move(wheel_owner), /*feedback=*/false);
 
-  bullet::BodySpec handle_spec;
-  handle_spec.mass_kg = p.human_mass_kg;
-  handle_spec.principal_inertia_kgm2 = Vector3d::Constant(kHandleInertia);
-  handle_spec.position_m = r1;
-  handle_spec.planar = true;
-  btRigidBody* handle = world.AddBody(handle_spec);
+    Problem& prob = sample->problem;
+    prob.Resize(2);
+    prob.r.col(0) = r1_;
+    prob.r.col(1) = r2_;
+    prob.mass = Eigen::Vector2d(p.human_mass_kg, p.drive_mass_kg);
+    prob.rotational_inertia.resize(3, 6);
+    prob.rotational_inertia.leftCols<3>() = kHandleInertia * Matrix3d::Identity();
+    prob.rotational_inertia.rightCols<3>() = p.drive_inertia_kgm2 * Matrix3d::Identity();
+    prob.commanded_acceleration.setZero(6, 2);
+    prob.has_twist = true;
+  }
 
-  bullet::BodySpec drive_spec;
-  drive_spec.mass_kg = p.drive_mass_kg;
-  drive_spec.principal_inertia_kgm2 = Vector3d::Constant(p.drive_inertia_kgm2);
-  drive_spec.position_m = r2;
-  drive_spec.planar = true;
-  btRigidBody* drive = world.AddBody(drive_spec);
-
-  // Human: in-plane force only. Drive: yaw torque only (turning) or force x, y and yaw torque.
-  bullet::CouplingMask human_mask;
-  human_mask.linear[2] = false;
-  human_mask.angular[0] = human_mask.angular[1] = human_mask.angular[2] = false;
-  bullet::CouplingMask drive_mask;
-  drive_mask.linear[0] = drive_mask.linear[1] = obstacle;
-  drive_mask.linear[2] = false;
-  drive_mask.angular[0] = drive_mask.angular[1] = false;
-  btTypedConstraint* human_sensor = bullet::AttachEffector(&world, walker, handle, r1, human_mask);
-  btTypedConstraint* drive_sensor = bullet::AttachEffector(&world, walker, drive, r2, drive_mask);
-
-  auto wheel_owner = std::make_unique<bullet::NonholonomicWheel>(*walker, Vector3d::UnitY());
-  bullet::NonholonomicWheel* wheel = wheel_owner.get();
-  world.AddConstraint(std::move(wheel_owner), /*feedback=*/false);
-
-  // Desired trajectories.
-  auto desired_arc = [&](double t) {
-    if (obstacle) return SmoothStep(t, 0.0, p.move_duration_s, p.goal_x_m);
-    // Speed profile v^d; the arc length is its integral.
-    const Profile v = SmoothStep(t, 0.0, p.ramp_s, p.speed_m_per_s) -
-                      SmoothStep(t, p.duration_s - p.ramp_s, p.ramp_s, p.speed_m_per_s);
-    return Profile{v.integral, v.value, v.rate, 0.0};
-  };
-  auto desired_heading = [&](double t) {
-    if (obstacle) return Profile{};
-    return SmoothStep(t, p.turn_start_s, p.turn_duration_s, p.turn_angle_rad);
-  };
-
-  Sample sample;
-  Problem& prob = sample.problem;
-  prob.Resize(2);
-  prob.r.col(0) = r1;
-  prob.r.col(1) = r2;
-  prob.mass = Eigen::Vector2d(p.human_mass_kg, p.drive_mass_kg);
-  prob.rotational_inertia.resize(3, 6);
-  prob.rotational_inertia.leftCols<3>() = kHandleInertia * Matrix3d::Identity();
-  prob.rotational_inertia.rightCols<3>() = p.drive_inertia_kgm2 * Matrix3d::Identity();
-  prob.commanded_acceleration.setZero(6, 2);
-  prob.has_twist = true;
-
-  double arc = 0.0;  // odometer s [m]
-  double yaw = 0.0;
-  std::int64_t delivered = 0;
-  for (std::int64_t k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    const bullet::BodyState st = bullet::ReadState(*walker);
-    yaw = UnwrappedYaw(st.rotation, yaw);
+  /// The controller at t [Donner2018 Sec. V-A-1]: inverse dynamics + impedance on the desired
+  /// trajectory, the allocation to the human and the drive, and their commands with inertia
+  /// feedforward.
+  void Control(const FixedStep& step, Sample* sampled) {
+    (void)sampled;  // the commanded accelerations are kept in commanded_acceleration_
+    const WalkerParams& p = p_;
+    const double t = step.time_s;
+    const bullet::BodyState st = bullet::ReadState(*walker_);
+    yaw_ = UnwrappedYaw(st.rotation, yaw_);
     const double v = st.linear_velocity.x();
     const double w = st.angular_velocity.z();
-    const double s = obstacle ? st.position_m.x() : arc;
+    const double s = obstacle_ ? st.position_m.x() : arc_;
 
     // Inverse dynamics + impedance on the desired trajectory [Donner2018 Sec. V-A-1].
-    const Profile sd = desired_arc(t);
-    const Profile th = desired_heading(t);
-    const double K = obstacle ? p.obstacle_stiffness_N_per_m : p.stiffness_N_per_m;
-    const double D = obstacle ? p.obstacle_damping_Ns_per_m : p.damping_Ns_per_m;
+    const Profile sd = DesiredArc(t);
+    const Profile th = DesiredHeading(t);
+    const double K = obstacle_ ? p.obstacle_stiffness_N_per_m : p.stiffness_N_per_m;
+    const double D = obstacle_ ? p.obstacle_damping_Ns_per_m : p.damping_Ns_per_m;
     const double f_ox =
         p.mass_kg * sd.accel + p.d_p_Ns_per_m * v + D * (sd.rate - v) + K * (sd.value - s);
     const double t_oz = p.J_oz_kgm2 * th.accel + p.d_omega_Nms * w +
                         p.rot_damping_Nms_per_rad * (th.rate - w) +
-                        p.rot_stiffness_Nm_per_rad * (th.value - yaw);
+                        p.rot_stiffness_Nm_per_rad * (th.value - yaw_);
     const Vector3d f_o(f_ox, 0.0, 0.0);
     const Vector3d t_o(0.0, 0.0, t_oz);
 
     // Allocation: h_G†1 = G_1⁻¹ h_o at the human point, all pure torque to the walker. In
     // `obstacle` the human only pushes (f_1x ≥ 0): braking is the walker's.
-    const Vector3d f1 = obstacle ? Vector3d(std::max(f_ox, 0.0), 0.0, 0.0) : f_o;
-    const Vector3d t2 = t_o - r1.cross(f1);
+    const Vector3d f1 = obstacle_ ? Vector3d(std::max(f_ox, 0.0), 0.0, 0.0) : f_o;
+    const Vector3d t2 = t_o - r1_.cross(f1);
     Vector3d f2 = Vector3d::Zero();
-    if (obstacle) {
+    if (obstacle_) {
       // [Donner2018 Sec. V-A-1] f_obs,2x, active while approaching (Ċ_obs = −ṗ_ox < 0).
       const double C = std::max(p.obstacle_x_m - 0.5 * p.length_m - st.position_m.x(), 1e-3);
       if (C < p.C_max_m && v > 0.0) {
@@ -226,51 +202,106 @@ std::int64_t WalkerScene::Record(std::uint64_t seed, const SampleSink& sink) {
     const double alpha = (t_oz - p.d_omega_Nms * w) / p.J_oz_kgm2;
     const Vector3d a_o(a_x, w * v, 0.0);  // centripetal part carried by the wheel
     const Vector3d omega(0.0, 0.0, w), alpha_v(0.0, 0.0, alpha);
-    const Vector3d a1 = a_o + alpha_v.cross(r1) + omega.cross(omega.cross(r1));
+    const Vector3d a1 = a_o + alpha_v.cross(r1_) + omega.cross(omega.cross(r1_));
     const Vector3d a2 = a_o;
 
     // Each effector feeds its own inertia forward so that it transmits its share.
     const Matrix3d& R = st.rotation;
-    handle->applyCentralForce(bullet::ToBt(R * (f1 + p.human_mass_kg * a1)));
-    drive->applyTorque(bullet::ToBt(R * (t2 + p.drive_inertia_kgm2 * alpha_v)));
-    if (obstacle) drive->applyCentralForce(bullet::ToBt(R * (f2 + p.drive_mass_kg * a2)));
+    R_ = R;
+    handle_->applyCentralForce(bullet::ToBt(R * (f1 + p.human_mass_kg * a1)));
+    drive_->applyTorque(bullet::ToBt(R * (t2 + p.drive_inertia_kgm2 * alpha_v)));
+    if (obstacle_) drive_->applyCentralForce(bullet::ToBt(R * (f2 + p.drive_mass_kg * a2)));
 
     // Commanded accelerations [Erhart2016 eq. 6, 53]: what each effector body would do if it were
     // free, M_i⁻¹ × its actuation. Directions the coupling leaves free transmit nothing and
     // follow the object (the handle's rotation; the drive's translation in `turning`).
-    prob.commanded_acceleration.col(0) << a1 + f1 / p.human_mass_kg, alpha_v;
-    prob.commanded_acceleration.col(1) << a2 + f2 / p.drive_mass_kg,  // f2 = 0 in `turning`
+    commanded_acceleration_.col(0) << a1 + f1 / p.human_mass_kg, alpha_v;
+    commanded_acceleration_.col(1) << a2 + f2 / p.drive_mass_kg,  // f2 = 0 in `turning`
         alpha_v + t2 / p.drive_inertia_kgm2;
     // Viscous friction [Donner2018 Fig. 9].
-    walker->applyCentralForce(bullet::ToBt(R * (-p.d_p_Ns_per_m * st.linear_velocity)));
-    walker->applyTorque(btVector3(0.0, 0.0, -p.d_omega_Nms * w));
-    wheel->SetPredictedAngularVelocity(R * Vector3d(0.0, 0.0, w + alpha * dt));
+    walker_->applyCentralForce(bullet::ToBt(R * (-p.d_p_Ns_per_m * st.linear_velocity)));
+    walker_->applyTorque(btVector3(0.0, 0.0, -p.d_omega_Nms * w));
+    wheel_->SetPredictedAngularVelocity(R * Vector3d(0.0, 0.0, w + alpha * p.dt_s));
+  }
 
-    world.Step();
-    arc += bullet::ReadState(*walker).linear_velocity.x() * dt;
+  /// One physics step, and the odometer.
+  void Step() {
+    world_.Step();
+    arc_ += bullet::ReadState(*walker_).linear_velocity.x() * p_.dt_s;
+  }
 
-    if ((k + 1) % every != 0) continue;
-    const bullet::BodyState after = bullet::ReadState(*walker);
-    sample.time_s = static_cast<double>(k + 1) * dt;
-    prob.h.col(0) = bullet::SensedWrench(*human_sensor, st.rotation, r1);
-    prob.h.col(1) = bullet::SensedWrench(*drive_sensor, st.rotation, r2);
+  /// The sensed wrenches (in the frame of the control step), twist, pose and truth: zero in
+  /// `turning`, Donner2018 eq. 8 on the collinear forces in `obstacle`.
+  void Read(Sample* sample) {
+    Problem& prob = sample->problem;
+    const bullet::BodyState after = bullet::ReadState(*walker_);
+    prob.commanded_acceleration = commanded_acceleration_;
+    prob.h.col(0) = bullet::SensedWrench(*human_sensor_, R_, r1_);
+    prob.h.col(1) = bullet::SensedWrench(*drive_sensor_, R_, r2_);
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
-    SetObjectPose(after.position_m, after.rotation, &sample);
-    if (obstacle) {
+    SetObjectPose(after.position_m, after.rotation, sample);
+    if (obstacle_) {
       double fI1 = 0.0, fI2 = 0.0;
       OneDimensionalInternal(prob.h(0, 0), prob.h(0, 1), &fI1, &fI2);  // [Donner2018 eq. 8]
-      sample.h_I_truth.setZero(6, 2);
-      sample.h_I_truth(0, 0) = fI1;
-      sample.h_I_truth(0, 1) = fI2;
-      SetTruthFromInternal(&sample);
+      sample->h_I_truth.setZero(6, 2);
+      sample->h_I_truth(0, 0) = fI1;
+      sample->h_I_truth(0, 1) = fI2;
+      SetTruthFromInternal(sample);
     } else {
-      SetZeroTruth(&sample);
+      SetZeroTruth(sample);
     }
-    ++delivered;
-    if (!sink(sample)) break;
   }
-  return delivered;
+
+ private:
+  static constexpr double kHandleInertia = 1e-2;  // [kg m²]; the handle transmits no torque
+
+  static bullet::WorldSettings Settings(const WalkerParams& p) {
+    bullet::WorldSettings ws;
+    ws.dt_s = p.dt_s;
+    return ws;
+  }
+
+  /// The desired arc length s^d(t) (obstacle: the planned move; turning: the integral of the
+  /// speed profile v^d).
+  Profile DesiredArc(double t) const {
+    const WalkerParams& p = p_;
+    if (obstacle_) return SmoothStep(t, 0.0, p.move_duration_s, p.goal_x_m);
+    const Profile v = SmoothStep(t, 0.0, p.ramp_s, p.speed_m_per_s) -
+                      SmoothStep(t, p.duration_s - p.ramp_s, p.ramp_s, p.speed_m_per_s);
+    return Profile{v.integral, v.value, v.rate, 0.0};
+  }
+
+  /// The desired heading θ^d(t) (obstacle: none).
+  Profile DesiredHeading(double t) const {
+    if (obstacle_) return Profile{};
+    return SmoothStep(t, p_.turn_start_s, p_.turn_duration_s, p_.turn_angle_rad);
+  }
+
+  const WalkerParams& p_;
+  const bool obstacle_;
+  bullet::World world_;
+  const Vector3d r1_ = Vector3d(-0.5 * p_.length_m, 0.0, 0.0);  // [Donner2018 Fig. 9]
+  const Vector3d r2_ = Vector3d::Zero();
+  btRigidBody* walker_ = nullptr;
+  btRigidBody* handle_ = nullptr;
+  btRigidBody* drive_ = nullptr;
+  btTypedConstraint* human_sensor_ = nullptr;
+  btTypedConstraint* drive_sensor_ = nullptr;
+  bullet::NonholonomicWheel* wheel_ = nullptr;
+  double arc_ = 0.0;                   ///< odometer s [m]
+  double yaw_ = 0.0;                   ///< unwrapped heading [rad]
+  Matrix3d R_ = Matrix3d::Identity();  ///< the walker's rotation at the last control step
+  Wrenches commanded_acceleration_ = Wrenches::Zero(6, 2);
+};
+
+}  // namespace
+
+std::int64_t WalkerScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  (void)seed;  // no randomness
+  Sample sample;
+  WalkerSimulation simulation(params_, &sample);
+  return RecordFixedStep(FixedStepGrid::Of(params_), simulation, &sample, sink);
 }
 
 }  // namespace wb

@@ -83,55 +83,50 @@
 
 namespace wb {
 
+/// Parameters of the walker scene (units in the names).
+struct WalkerParams {
+  std::string scenario = "turning";  ///< "turning" or "obstacle"
+  double duration_s = 10.0;          ///< simulated time [s]
+  double dt_s = 0.001;               ///< physics step [s]
+  double sample_period_s = 0.01;     ///< time between recorded samples [s]
+  double length_m = 1.0;             ///< walker side l [m]
+  double mass_kg = 25.0;             ///< m_o [kg]
+  double J_oz_kgm2 = 4.17;           ///< yaw inertia [kg m²]
+  double d_p_Ns_per_m = 1.0;         ///< translational viscous friction [N s/m]
+  double d_omega_Nms = 100.0;        ///< rotational viscous friction [N m s]
+  double human_mass_kg = 2.0;        ///< apparent mass of the human's hand at the handle [kg]
+  double drive_mass_kg = 5.0;        ///< apparent mass of the drive [kg]
+  double drive_inertia_kgm2 = 0.5;   ///< apparent yaw inertia of the drive [kg m²]
+  double stiffness_N_per_m = 100.0;  ///< K, translational impedance stiffness [N/m]
+  double damping_Ns_per_m = 100.0;   ///< D, translational impedance damping [N s/m]
+  double rot_stiffness_Nm_per_rad = 100.0;     ///< K_θ [N m/rad]
+  double rot_damping_Nms_per_rad = 40.0;       ///< D_θ [N m s/rad]
+  double speed_m_per_s = 0.5;                  ///< turning: cruise speed [m/s]
+  double ramp_s = 2.0;                         ///< turning: speed ramp duration [s]
+  double turn_angle_rad = 1.5707963267948966;  ///< turning: heading change [rad]
+  double turn_start_s = 2.0;                   ///< turning: start of the turn [s]
+  double turn_duration_s = 5.0;                ///< turning: duration of the turn [s]
+  double goal_x_m = 3.0;                       ///< obstacle: the human's goal [m]
+  double move_duration_s = 4.0;                ///< obstacle: duration of the planned move [s]
+  double obstacle_x_m = 3.0;                   ///< obstacle: obstacle surface position [m]
+  double C_max_m = 2.0;                        ///< obstacle: activation distance [m]
+  double obstacle_gain_Nm2s = 50.0;            ///< obstacle: gain k of f_obs,2x [N m² s]
+  double obstacle_stiffness_N_per_m = 0.0;     ///< obstacle: the human's stiffness [N/m]
+  double obstacle_damping_Ns_per_m = 20.0;     ///< obstacle: the human's damping [N s/m]
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The walker scene (id "walker", scenarios "turning", "obstacle").
-class WalkerScene final : public Scene {
+class WalkerScene final : public ParamScene<WalkerParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    std::string scenario = "turning";  ///< "turning" or "obstacle"
-    double duration_s = 10.0;          ///< simulated time [s]
-    double dt_s = 0.001;               ///< physics step [s]
-    double sample_period_s = 0.01;     ///< time between recorded samples [s]
-    double length_m = 1.0;             ///< walker side l [m]
-    double mass_kg = 25.0;             ///< m_o [kg]
-    double J_oz_kgm2 = 4.17;           ///< yaw inertia [kg m²]
-    double d_p_Ns_per_m = 1.0;         ///< translational viscous friction [N s/m]
-    double d_omega_Nms = 100.0;        ///< rotational viscous friction [N m s]
-    double human_mass_kg = 2.0;        ///< apparent mass of the human's hand at the handle [kg]
-    double drive_mass_kg = 5.0;        ///< apparent mass of the drive [kg]
-    double drive_inertia_kgm2 = 0.5;   ///< apparent yaw inertia of the drive [kg m²]
-    double stiffness_N_per_m = 100.0;  ///< K, translational impedance stiffness [N/m]
-    double damping_Ns_per_m = 100.0;   ///< D, translational impedance damping [N s/m]
-    double rot_stiffness_Nm_per_rad = 100.0;     ///< K_θ [N m/rad]
-    double rot_damping_Nms_per_rad = 40.0;       ///< D_θ [N m s/rad]
-    double speed_m_per_s = 0.5;                  ///< turning: cruise speed [m/s]
-    double ramp_s = 2.0;                         ///< turning: speed ramp duration [s]
-    double turn_angle_rad = 1.5707963267948966;  ///< turning: heading change [rad]
-    double turn_start_s = 2.0;                   ///< turning: start of the turn [s]
-    double turn_duration_s = 5.0;                ///< turning: duration of the turn [s]
-    double goal_x_m = 3.0;                       ///< obstacle: the human's goal [m]
-    double move_duration_s = 4.0;                ///< obstacle: duration of the planned move [s]
-    double obstacle_x_m = 3.0;                   ///< obstacle: obstacle surface position [m]
-    double C_max_m = 2.0;                        ///< obstacle: activation distance [m]
-    double obstacle_gain_Nm2s = 50.0;            ///< obstacle: gain k of f_obs,2x [N m² s]
-    double obstacle_stiffness_N_per_m = 0.0;     ///< obstacle: the human's stiffness [N/m]
-    double obstacle_damping_Ns_per_m = 20.0;     ///< obstacle: the human's damping [N s/m]
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Validates the parameters (throws InputError).
   explicit WalkerScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb
