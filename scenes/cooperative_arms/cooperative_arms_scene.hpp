@@ -55,37 +55,32 @@
 
 namespace wb {
 
+/// Parameters of the cooperative-arms scene (units in the names).
+struct CooperativeArmsParams {
+  std::string scenario = "g1";    ///< load distribution G*_1, G*_2 or G*_3
+  double duration_s = 20.0;       ///< simulated time [s]
+  double dt_s = 0.001;            ///< physics step [s]
+  double sample_period_s = 0.01;  ///< time between samples [s]
+  double plate_mass_kg = 0.5;     ///< object mass [kg]
+  std::vector<double> effector_mass_kg = {3.0, 3.5, 4.0, 4.5};          ///< m_i [kg]
+  std::vector<double> effector_inertia_kgm2 = {0.1, 0.12, 0.14, 0.16};  ///< j_i [kg m²]
+  double kp_per_s2 = 60.0;                                              ///< K_p [1/s²]
+  double kr_per_s2 = 0.06;                                              ///< k_R [1/s²]
+  double kv_scale_per_s = 7.0;  ///< K_v = scale · diag(1, 1, 1, 5, 5, 5) [1/s]
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The cooperative-arms scene (id "cooperative_arms", scenarios "g1", "g2", "g3").
-class CooperativeArmsScene final : public Scene {
+class CooperativeArmsScene final : public ParamScene<CooperativeArmsParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    std::string scenario = "g1";    ///< load distribution G*_1, G*_2 or G*_3
-    double duration_s = 20.0;       ///< simulated time [s]
-    double dt_s = 0.001;            ///< physics step [s]
-    double sample_period_s = 0.01;  ///< time between samples [s]
-    double plate_mass_kg = 0.5;     ///< object mass [kg]
-    std::vector<double> effector_mass_kg = {3.0, 3.5, 4.0, 4.5};          ///< m_i [kg]
-    std::vector<double> effector_inertia_kgm2 = {0.1, 0.12, 0.14, 0.16};  ///< j_i [kg m²]
-    double kp_per_s2 = 60.0;                                              ///< K_p [1/s²]
-    double kr_per_s2 = 0.06;                                              ///< k_R [1/s²]
-    double kv_scale_per_s = 7.0;  ///< K_v = scale · diag(1, 1, 1, 5, 5, 5) [1/s]
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Validates the parameters (throws InputError).
   explicit CooperativeArmsScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb

@@ -50,7 +50,7 @@ class SeriesBank {
 
 }  // namespace
 
-void RandomScene::Params::Visit(ParamVisitor& v) {
+void RandomParams::Visit(ParamVisitor& v) {
   v.Choice("scenario", &scenario,
            "general: random wrenches, truth undefined; aligned: forces along one common "
            "direction, no torques, truth 0; internal: wrenches in Ker(G), truth h_I = h",
@@ -86,7 +86,7 @@ SceneInfo RandomScene::StaticInfo() {
   return info;
 }
 
-RandomScene::RandomScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+RandomScene::RandomScene(const Params& params) : ParamScene(StaticInfo(), params) {
   IssueCollector issues;
   if (params_.effectors_max < params_.effectors_min) {
     issues.Add("effectors_max", "must be at least effectors_min");
@@ -120,8 +120,7 @@ std::int64_t RandomScene::Record(std::uint64_t seed, const SampleSink& sink) {
 
   // Series layout: wrenches 6n, 6n unused (kept so that every other series keeps its draws),
   // twist 6, aligned: c_i n, d 3.
-  const std::size_t kWrench = 0, kTwist = 12 * un, kLoad = 12 * un + 6,
-                    kDir = 13 * un + 6;
+  const std::size_t kWrench = 0, kTwist = 12 * un, kLoad = 12 * un + 6, kDir = 13 * un + 6;
   const SeriesBank series(rng, static_cast<int>(13 * un + 9), p.frequency_max_Hz);
   Vector3d d0;
   do {

@@ -43,36 +43,31 @@
 
 namespace wb {
 
+/// Parameters of the random scene (units in the names).
+struct RandomParams {
+  std::string scenario = "general";  ///< "general", "aligned" or "internal"
+  double duration_s = 1.0;           ///< length of the series [s]
+  double dt_s = 0.01;                ///< time between samples [s]
+  int effectors_min = 2;             ///< smallest n drawn
+  int effectors_max = 6;             ///< largest n drawn
+  double size_m = 1.0;               ///< side of the cube holding the effector positions [m]
+  double force_N = 10.0;             ///< force amplitude [N]
+  double torque_Nm = 1.0;            ///< torque amplitude [N m]
+  double frequency_max_Hz = 1.0;     ///< highest frequency of the series [Hz]
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The random scene (id "random", scenarios "general", "aligned", "internal").
-class RandomScene final : public Scene {
+class RandomScene final : public ParamScene<RandomParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    std::string scenario = "general";  ///< "general", "aligned" or "internal"
-    double duration_s = 1.0;           ///< length of the series [s]
-    double dt_s = 0.01;                ///< time between samples [s]
-    int effectors_min = 2;             ///< smallest n drawn
-    int effectors_max = 6;             ///< largest n drawn
-    double size_m = 1.0;               ///< side of the cube holding the effector positions [m]
-    double force_N = 10.0;             ///< force amplitude [N]
-    double torque_Nm = 1.0;            ///< torque amplitude [N m]
-    double frequency_max_Hz = 1.0;     ///< highest frequency of the series [Hz]
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Validates the parameters (throws InputError).
   explicit RandomScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb

@@ -96,7 +96,7 @@ std::vector<Sample> Build(const std::string& scenario) {
 
 }  // namespace
 
-void SnapshotsScene::Params::Visit(ParamVisitor& v) {
+void SnapshotsParams::Visit(ParamVisitor& v) {
   v.Choice("scenario", &scenario,
            "all: every example; donner_fig2: Fig. 2 cases (1)-(3); walker_turning: the turning "
            "pattern; erhart2015: Sec. IV load distributions, squeezes, opposing torques",
@@ -119,7 +119,7 @@ SceneInfo SnapshotsScene::StaticInfo() {
   return info;
 }
 
-SnapshotsScene::SnapshotsScene(const Params& params) : Scene(StaticInfo()), params_(params) {}
+SnapshotsScene::SnapshotsScene(const Params& params) : ParamScene(StaticInfo(), params) {}
 
 std::int64_t SnapshotsScene::Record(std::uint64_t seed, const SampleSink& sink) {
   (void)seed;  // no randomness

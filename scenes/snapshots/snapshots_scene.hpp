@@ -35,29 +35,24 @@
 
 namespace wb {
 
+/// Parameters of the snapshots scene.
+struct SnapshotsParams {
+  std::string scenario = "all";  ///< which group of examples to emit
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The snapshots scene (id "snapshots", scenarios "all", "donner_fig2", "walker_turning",
 /// "erhart2015").
-class SnapshotsScene final : public Scene {
+class SnapshotsScene final : public ParamScene<SnapshotsParams> {
  public:
-  /// Parameters.
-  struct Params {
-    std::string scenario = "all";  ///< which group of examples to emit
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Stores the parameters.
   explicit SnapshotsScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb

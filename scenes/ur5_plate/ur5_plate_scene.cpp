@@ -9,6 +9,7 @@
 #include <random>
 
 #include "framework/core/grasp.hpp"
+#include "scenes/common/fixed_step.hpp"
 #include "scenes/common/truth.hpp"
 #include "scenes/ur5_plate/ur5_bullet.hpp"
 #include "scenes/ur5_plate/ur5_model.hpp"
@@ -70,7 +71,7 @@ Matrix6d BlockRotate(const Matrix3d& R, const Matrix6d& M) {
 
 }  // namespace
 
-void Ur5PlateScene::Params::Visit(ParamVisitor& v) {
+void Ur5PlateParams::Visit(ParamVisitor& v) {
   v.Choice("scenario", &scenario,
            "load distribution: g1 = M G^T (G M G^T)^-1 with the arms' task-space inertias M_i(q), "
            "g2 = G^T (G G^T)^-1, g3 = W G^T (G W G^T)^-1 with swap weights",
@@ -130,239 +131,292 @@ SceneInfo Ur5PlateScene::StaticInfo() {
   return info;
 }
 
-Ur5PlateScene::Ur5PlateScene(const Params& params) : Scene(StaticInfo()), params_(params) {
+Ur5PlateScene::Ur5PlateScene(const Params& params) : ParamScene(StaticInfo(), params) {
   IssueCollector issues;
-  const double ratio = params_.sample_period_s / params_.dt_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || ratio < 0.5) {
-    issues.Add("sample_period_s", "must be a positive multiple of dt_s");
-  }
-  const double control = params_.control_period_s / params_.dt_s;
-  if (params_.control_period_s > 0 &&
-      (std::abs(control - std::round(control)) > 1e-9 * control || control < 0.5)) {
+  CheckSamplePeriod(params_, &issues);
+  if (params_.control_period_s > 0 && !IsPositiveMultiple(params_.control_period_s, params_.dt_s)) {
     issues.Add("control_period_s", "must be 0 or a positive multiple of dt_s");
   }
   issues.ThrowIfAny();
 }
 
-std::int64_t Ur5PlateScene::Record(std::uint64_t seed, const SampleSink& sink) {
-  const Params& p = params_;
-  const double dt = p.dt_s;
-  const auto steps = static_cast<std::int64_t>(std::llround(p.duration_s / dt));
-  const auto every = static_cast<std::int64_t>(std::llround(p.sample_period_s / dt));
-  const std::int64_t control_every =
-      p.control_period_s > 0 ? std::max<std::int64_t>(1, std::llround(p.control_period_s / dt)) : 1;
-  const Vector3d gravity(0, 0, -kG);
+namespace {
 
-  // Plate [Verginis Sec. IV]: box inertia about the CoM.
-  const double a = 0.3, c = 0.02, m_o = p.plate_mass_kg;
-  const Vector3d J_o(m_o / 12 * (a * a + c * c), m_o / 12 * (a * a + c * c), m_o / 12 * 2 * a * a);
-  ur5::ArmWorld world(dt, gravity, p.solver_iterations);
-  btRigidBody* plate = world.AddBody(m_o, J_o, Matrix3d::Identity(), ur5plate::InitialPosition());
+/// One recording of the four-UR5 plate scene: the Bullet multibody world with the plate and the
+/// four arms welded to it, the KDL arm model and the controller's state.
+class Ur5PlateSimulation {
+ public:
+  /// Builds the world (plate, arms at their inverse-kinematics start, welds) and sets the
+  /// sample's fixed part.
+  Ur5PlateSimulation(const Ur5PlateParams& p, std::uint64_t seed, Sample* sample)
+      : p_(p),
+        control_every_(p.control_period_s > 0
+                           ? std::max<std::int64_t>(1, std::llround(p.control_period_s / p.dt_s))
+                           : 1),
+        mode_(p.scenario == "g1" ? 1 : (p.scenario == "g2" ? 2 : 3)),
+        clamp_(p.torque_limits == "ur5"),
+        J_o_(PlateInertia(p.plate_mass_kg)),
+        world_(p.dt_s, Vector3d(0, 0, -kG), p.solver_iterations),
+        // Bases turn about world z only: base gravity = world gravity.
+        model_(Vector3d(0, 0, -kG)),
+        layout_(ur5plate::MakeLayout(model_, p.base_distance_m, p.base_height_m)),
+        demand_(seed, p.internal_demand_N) {
+    // Plate [Verginis Sec. IV]: box inertia about the CoM.
+    plate_ =
+        world_.AddBody(p.plate_mass_kg, J_o_, Matrix3d::Identity(), ur5plate::InitialPosition());
+    // Arms: base poses and initial joint angles (inverse kinematics at x_o(0)).
+    for (int i = 0; i < kN; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      arm_[ui] = world_.AddArm(layout_.R_base[ui], layout_.p_base[ui], layout_.q0[ui]);
+      weld_[ui] = world_.Weld(arm_[ui], plate_, layout_.r_o.col(i));
+    }
 
-  // Arms: base poses and initial joint angles (inverse kinematics at x_o(0)).
-  const ur5::Model model(gravity);  // bases turn about world z only: base gravity = world gravity
-  const ur5plate::Layout layout = ur5plate::MakeLayout(model, p.base_distance_m, p.base_height_m);
-  const Positions& r_o = layout.r_o;
-  std::array<int, kN> arm{}, weld{};
-  for (int i = 0; i < kN; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    arm[ui] = world.AddArm(layout.R_base[ui], layout.p_base[ui], layout.q0[ui]);
-    weld[ui] = world.Weld(arm[ui], plate, r_o.col(i));
+    Problem& prob = sample->problem;
+    prob.Resize(kN);
+    prob.r = layout_.r_o;
+    prob.mass.resize(kN);
+    prob.rotational_inertia.resize(3, 3 * kN);
+    prob.commanded_acceleration.setZero(6, kN);
+    prob.has_twist = true;
+    sample->signals.assign(kSignalCount, 0.0);
+
+    kv_ << 1, 1, 1, 5, 5, 5;
+    kv_ *= p.kv_scale_per_s;
+    for (int i = 0; i < kN; ++i) {
+      W_.block<3, 3>(6 * i, 6 * i + 3).setIdentity();
+      W_.block<3, 3>(6 * i + 3, 6 * i).setIdentity();
+    }
   }
 
-  Sample sample;
-  Problem& prob = sample.problem;
-  prob.Resize(kN);
-  prob.r = r_o;
-  prob.mass.resize(kN);
-  prob.rotational_inertia.resize(3, 3 * kN);
-  prob.commanded_acceleration.setZero(6, kN);
-  prob.has_twist = true;
-  sample.signals.assign(kSignalCount, 0.0);
-
-  const int mode = p.scenario == "g1" ? 1 : (p.scenario == "g2" ? 2 : 3);
-  const bool clamp = p.torque_limits == "ur5";
-  Vector6d kv;
-  kv << 1, 1, 1, 5, 5, 5;
-  kv *= p.kv_scale_per_s;
-  const RandomDemand demand(seed, p.internal_demand_N);
-  Matrix24d W = Matrix24d::Zero();
-  for (int i = 0; i < kN; ++i) {
-    W.block<3, 3>(6 * i, 6 * i + 3).setIdentity();
-    W.block<3, 3>(6 * i + 3, 6 * i).setIdentity();
-  }
-
-  std::array<ur5::Kinematics, kN> kin;
-  std::array<JointVector, kN> tau_held{};
-  Vector24d u = Vector24d::Zero(), h_int_d = Vector24d::Zero(), b = Vector24d::Zero();
-  Matrix24d M = Matrix24d::Zero();
-  Eigen::Matrix<double, 6, 6 * kN> G = Eigen::Matrix<double, 6, 6 * kN>::Zero();
-  double tau_sq = 0.0, e_o = 0.0;
-  Vector3d e_p = Vector3d::Zero();
-  Vector6d e_v = Vector6d::Zero();
-  Matrix3d R_control = Matrix3d::Identity();
-  std::int64_t delivered = 0;
-  for (std::int64_t k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (k % control_every != 0) {
+  /// The controller at t_k: every control_every-th step a new update (Update), else the held
+  /// torques. Before a sampled step also the quantities the sample takes from the controller's
+  /// last update (ControllerSample).
+  void Control(const FixedStep& step, Sample* sampled) {
+    if (step.index % control_every_ != 0) {
       for (int i = 0; i < kN; ++i) {
-        world.SetTorques(arm[static_cast<std::size_t>(i)], tau_held[static_cast<std::size_t>(i)]);
+        world_.SetTorques(arm_[static_cast<std::size_t>(i)],
+                          tau_held_[static_cast<std::size_t>(i)]);
       }
     } else {
-      const btTransform& tf = plate->getWorldTransform();
-      const Matrix3d R = bullet::ToEigen(tf.getBasis());
-      const Vector3d p_o = bullet::ToEigen(tf.getOrigin());
-      const Vector3d v_lin = bullet::ToEigen(plate->getLinearVelocity());
-      const Vector3d w = bullet::ToEigen(plate->getAngularVelocity());
-
-      // Errors and α_d = v̇_d − K_v e_v − K_x e_x [Verginis Sec. III, eq. 14–15].
-      const ur5plate::Desired d = ur5plate::DesiredMotion(t);
-      e_p = p_o - d.p;
-      e_o = 0.5 * (Matrix3d::Identity() - d.R.transpose() * R).trace();
-      const Vector3d e_R = Vee(d.R.transpose() * R - R.transpose() * d.R);
-      e_v << v_lin - d.v, w - d.w;
-      R_control = R;
-      Vector6d alpha_d;
-      alpha_d.head<3>() = d.a - kv.head<3>().cwiseProduct(e_v.head<3>()) - p.kp_per_s2 * e_p;
-      alpha_d.tail<3>() = d.w_dot - kv.tail<3>().cwiseProduct(e_v.tail<3>()) -
-                          p.kr_per_s2 / (2 * (2 - e_o) * (2 - e_o)) * (R * e_R);
-
-      // Grasp matrix in world axes and object terms.
-      Positions r_w(3, kN);
-      for (int i = 0; i < kN; ++i) r_w.col(i) = R * r_o.col(i);
-      G = GraspMatrix(r_w);
-      const Matrix3d J_w = R * J_o.asDiagonal() * R.transpose();
-      Matrix6d M_o = Matrix6d::Zero();
-      M_o.topLeftCorner<3, 3>() = m_o * Matrix3d::Identity();
-      M_o.bottomRightCorner<3, 3>() = J_w;
-      Vector6d w_o;  // g_o + C_o v_o
-      w_o << 0, 0, m_o * kG, w.cross(J_w * w);
-
-      // Arm models in world axes: J_i, J̇_i q̇_i, M_i(q).
-      M.setZero();
-      std::array<JointVector, kN> qd{};
-      for (int i = 0; i < kN; ++i) {
-        const auto ui = static_cast<std::size_t>(i);
-        qd[ui] = world.qd(arm[ui]);
-        ur5::Kinematics& ki = kin[ui];
-        model.Compute(world.q(arm[ui]), qd[ui], &ki);
-        const Matrix3d& Rb = layout.R_base[ui];
-        ki.J.topRows<3>() = Rb * ki.J.topRows<3>().eval();
-        ki.J.bottomRows<3>() = Rb * ki.J.bottomRows<3>().eval();
-        ki.jdot_qdot.head<3>() = Rb * ki.jdot_qdot.head<3>().eval();
-        ki.jdot_qdot.tail<3>() = Rb * ki.jdot_qdot.tail<3>().eval();
-        M.block<6, 6>(6 * i, 6 * i) = ur5::TaskSpaceInertia(ki);
-      }
-
-      // Load distribution G* (24 × 6).
-      Eigen::Matrix<double, 6 * kN, 6> Gs;
-      if (mode == 1) {
-        const Eigen::Matrix<double, 6 * kN, 6> MGt = M * G.transpose();
-        const Eigen::Matrix<double, 6, 6> inv = (G * MGt).inverse();
-        Gs.noalias() = MGt * inv;
-      } else if (mode == 2) {
-        const Eigen::Matrix<double, 6, 6> inv = (G * G.transpose()).inverse();
-        Gs.noalias() = G.transpose() * inv;
-      } else {
-        const Eigen::Matrix<double, 6 * kN, 6> WGt = W * G.transpose();
-        const Eigen::Matrix<double, 6, 6> inv = (G * WGt).inverse();
-        Gs.noalias() = WGt * inv;
-      }
-
-      // u [Verginis eq. 15], u_A = 0; M Ġᵀ v_o = M b.
-      b.setZero();
-      for (int i = 0; i < kN; ++i) b.segment<3>(6 * i) = w.cross(w.cross(r_w.col(i)));
-      u = M * b + Gs * w_o + (M * G.transpose() + Gs * M_o) * alpha_d;
-      h_int_d.setZero();
-      if (p.internal_demand_N > 0) {
-        // [Verginis eq. 18]: h_int,d ∈ null(G) by projection, u_int,d = (I − G* G) h_int,d.
-        // The 6 × 6 inverse evaluated first (GCC 12 at -O1 warns falsely on the fused product).
-        const Eigen::Matrix<double, 6, 6> GGt_inv = (G * G.transpose()).inverse();
-        Eigen::Matrix<double, 6 * kN, 6> Gp;
-        Gp.noalias() = G.transpose() * GGt_inv;
-        const Vector24d z = demand.At(t);
-        h_int_d = z - Gp * (G * z);
-        u += h_int_d - Gs * (G * h_int_d);
-      }
-
-      // Joint torques τ_i = J_iᵀ (u_i − M_i J̇_i q̇_i) + c_i + g_q,i.
-      tau_sq = 0.0;
-      for (int i = 0; i < kN; ++i) {
-        const auto ui = static_cast<std::size_t>(i);
-        const ur5::Kinematics& ki = kin[ui];
-        JointVector tau =
-            ki.J.transpose() * (u.segment<6>(6 * i) - M.block<6, 6>(6 * i, 6 * i) * ki.jdot_qdot) +
-            ki.coriolis + ki.gravity;
-        if (clamp) tau = tau.cwiseMax(-ur5::TorqueLimits()).cwiseMin(ur5::TorqueLimits());
-        tau_sq += tau.squaredNorm();
-        world.SetTorques(arm[ui], tau);
-        tau_held[ui] = tau;
-      }
+      Update(step.time_s);
     }
+    const btTransform& tf_now = plate_->getWorldTransform();
+    R_now_ = bullet::ToEigen(tf_now.getBasis());
+    if (sampled != nullptr) ControllerSample(sampled);
+  }
 
-    const bool record = (k + 1) % every == 0;
-    Vector24d h_int = Vector24d::Zero();
-    const btTransform& tf_now = plate->getWorldTransform();
-    const Matrix3d R = bullet::ToEigen(tf_now.getBasis());
-    if (record) {
-      // Eq. 11 and the commanded accelerations belong to the controller's last update (its
-      // state, its u); the sensors read the current step.
-      // [Verginis eq. 11]: h_int = −Aᵀ (A M⁻¹ Aᵀ)⁻¹ A (α − b), rows of A spanning null(G)ᵀ,
-      // α = M⁻¹ u the arms' unconstrained accelerations (see the header).
-      const Eigen::MatrixXd A = Eigen::FullPivLU<Eigen::MatrixXd>(G).kernel().transpose();
-      Matrix24d M_inv = Matrix24d::Zero();
-      for (int i = 0; i < kN; ++i) {
-        M_inv.block<6, 6>(6 * i, 6 * i) = M.block<6, 6>(6 * i, 6 * i).inverse();
-      }
-      const Vector24d alpha = M_inv * u;
-      const Eigen::MatrixXd AMA = A * M_inv * A.transpose();
-      h_int = -A.transpose() * AMA.ldlt().solve(A * (alpha - b));
-      for (int i = 0; i < kN; ++i) {
-        prob.commanded_acceleration.col(i) << R_control.transpose() * alpha.segment<3>(6 * i),
-            R_control.transpose() * alpha.segment<3>(6 * i + 3);
-        const Matrix6d M_i_o = BlockRotate(R_control.transpose(), M.block<6, 6>(6 * i, 6 * i));
-        prob.mass(i) = M_i_o.topLeftCorner<3, 3>().trace() / 3;
-        prob.rotational_inertia.block<3, 3>(0, 3 * i) = M_i_o.bottomRightCorner<3, 3>();
-      }
-      sample.signals[kTau] = std::sqrt(tau_sq);
-      sample.signals[kEp] = e_p.norm();
-      sample.signals[kEo] = e_o;
-      sample.signals[kEv] = e_v.norm();
-      sample.signals[kHint] = h_int.norm();
-      // Eq. 11 gives the constraint wrench on the arms (M v̇ = u − C v − g + h_int); the
-      // proof of Corollary 2 drops its sign, so eq. 18 makes the arms' internal wrench on the
-      // object, −h_int, equal to h_int,d. Deviation: e_int = −h_int − h_int,d (with the printed
-      // e_int = h_int − h_int,d, G*_1 would read 2‖h_int,d‖).
-      sample.signals[kEint] = (-h_int - h_int_d).norm();
-    }
+  /// One physics step.
+  void Step() { world_.Step(); }
 
-    world.Step();
-    if (!record) continue;
-
-    sample.time_s = static_cast<double>(k + 1) * dt;
-    const bullet::BodyState after = bullet::ReadState(*plate);
+  /// The weld wrenches (in the frame of the control step), the weld drift, twist, pose and
+  /// eq. 11's reference; the truth stays NaN.
+  void Read(Sample* sample) {
+    Problem& prob = sample->problem;
+    const Matrix3d& R = R_now_;
+    const bullet::BodyState after = bullet::ReadState(*plate_);
     double drift = 0.0;
     for (int i = 0; i < kN; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      const Vector6d h_w = world.WeldWrenchOnBody(weld[ui]);
+      const Vector6d h_w = world_.WeldWrenchOnBody(weld_[ui]);
       prob.h.col(i) << R.transpose() * h_w.head<3>(), R.transpose() * h_w.tail<3>();
-      drift = std::max(drift, world.WeldPositionError(weld[ui]));
+      drift = std::max(drift, world_.WeldPositionError(weld_[ui]));
     }
-    sample.signals[kDrift] = drift;
+    sample->signals[kDrift] = drift;
     prob.linear_velocity = after.linear_velocity;
     prob.angular_velocity = after.angular_velocity;
-    SetObjectPose(after.position_m, after.rotation, &sample);
-    sample.h_I_reference.resize(6, kN);
+    SetObjectPose(after.position_m, after.rotation, sample);
+    sample->h_I_reference.resize(6, kN);
     for (int i = 0; i < kN; ++i) {
       // The arms' internal wrench on the object is −h_int (reaction), in {o}.
-      sample.h_I_reference.col(i) << -(R_control.transpose() * h_int.segment<3>(6 * i)),
-          -(R_control.transpose() * h_int.segment<3>(6 * i + 3));
+      sample->h_I_reference.col(i) << -(R_control_.transpose() * h_int_.segment<3>(6 * i)),
+          -(R_control_.transpose() * h_int_.segment<3>(6 * i + 3));
     }
-    SetReferenceFromInternal(&sample);  // the truth stays NaN: no independent truth is known
-    ++delivered;
-    if (!sink(sample)) break;
+    SetReferenceFromInternal(sample);  // the truth stays NaN: no independent truth is known
   }
-  return delivered;
+
+ private:
+  /// The plate's principal inertias (0.3 × 0.3 × 0.02 m box) [kg m²].
+  static Vector3d PlateInertia(double m_o) {
+    const double a = 0.3, c = 0.02;
+    return {m_o / 12 * (a * a + c * c), m_o / 12 * (a * a + c * c), m_o / 12 * 2 * a * a};
+  }
+
+  /// One controller update at t [Verginis Sec. III, eq. 14–15, 18]: errors and α_d, the grasp
+  /// matrix and object terms, the arms' task-space models, G*, u (with the internal demand) and
+  /// the joint torques.
+  void Update(double t) {
+    const Ur5PlateParams& p = p_;
+    const double m_o = p.plate_mass_kg;
+    const btTransform& tf = plate_->getWorldTransform();
+    const Matrix3d R = bullet::ToEigen(tf.getBasis());
+    const Vector3d p_o = bullet::ToEigen(tf.getOrigin());
+    const Vector3d v_lin = bullet::ToEigen(plate_->getLinearVelocity());
+    const Vector3d w = bullet::ToEigen(plate_->getAngularVelocity());
+
+    // Errors and α_d = v̇_d − K_v e_v − K_x e_x [Verginis Sec. III, eq. 14–15].
+    const ur5plate::Desired d = ur5plate::DesiredMotion(t);
+    e_p_ = p_o - d.p;
+    e_o_ = 0.5 * (Matrix3d::Identity() - d.R.transpose() * R).trace();
+    const Vector3d e_R = Vee(d.R.transpose() * R - R.transpose() * d.R);
+    e_v_ << v_lin - d.v, w - d.w;
+    R_control_ = R;
+    Vector6d alpha_d;
+    alpha_d.head<3>() = d.a - kv_.head<3>().cwiseProduct(e_v_.head<3>()) - p.kp_per_s2 * e_p_;
+    alpha_d.tail<3>() = d.w_dot - kv_.tail<3>().cwiseProduct(e_v_.tail<3>()) -
+                        p.kr_per_s2 / (2 * (2 - e_o_) * (2 - e_o_)) * (R * e_R);
+
+    // Grasp matrix in world axes and object terms.
+    Positions r_w(3, kN);
+    for (int i = 0; i < kN; ++i) r_w.col(i) = R * layout_.r_o.col(i);
+    G_ = GraspMatrix(r_w);
+    const Matrix3d J_w = R * J_o_.asDiagonal() * R.transpose();
+    Matrix6d M_o = Matrix6d::Zero();
+    M_o.topLeftCorner<3, 3>() = m_o * Matrix3d::Identity();
+    M_o.bottomRightCorner<3, 3>() = J_w;
+    Vector6d w_o;  // g_o + C_o v_o
+    w_o << 0, 0, m_o * kG, w.cross(J_w * w);
+
+    UpdateArmModels();
+    const Eigen::Matrix<double, 6 * kN, 6> Gs = LoadDistribution();
+
+    // u [Verginis eq. 15], u_A = 0; M Ġᵀ v_o = M b.
+    b_.setZero();
+    for (int i = 0; i < kN; ++i) b_.segment<3>(6 * i) = w.cross(w.cross(r_w.col(i)));
+    u_ = M_ * b_ + Gs * w_o + (M_ * G_.transpose() + Gs * M_o) * alpha_d;
+    h_int_d_.setZero();
+    if (p.internal_demand_N > 0) {
+      // [Verginis eq. 18]: h_int,d ∈ null(G) by projection, u_int,d = (I − G* G) h_int,d.
+      // The 6 × 6 inverse evaluated first (GCC 12 at -O1 warns falsely on the fused product).
+      const Eigen::Matrix<double, 6, 6> GGt_inv = (G_ * G_.transpose()).inverse();
+      Eigen::Matrix<double, 6 * kN, 6> Gp;
+      Gp.noalias() = G_.transpose() * GGt_inv;
+      const Vector24d z = demand_.At(t);
+      h_int_d_ = z - Gp * (G_ * z);
+      u_ += h_int_d_ - Gs * (G_ * h_int_d_);
+    }
+    ApplyJointTorques();
+  }
+
+  /// Arm models in world axes: J_i, J̇_i q̇_i, M_i(q).
+  void UpdateArmModels() {
+    M_.setZero();
+    for (int i = 0; i < kN; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const JointVector qd = world_.qd(arm_[ui]);
+      ur5::Kinematics& ki = kin_[ui];
+      model_.Compute(world_.q(arm_[ui]), qd, &ki);
+      const Matrix3d& Rb = layout_.R_base[ui];
+      ki.J.topRows<3>() = Rb * ki.J.topRows<3>().eval();
+      ki.J.bottomRows<3>() = Rb * ki.J.bottomRows<3>().eval();
+      ki.jdot_qdot.head<3>() = Rb * ki.jdot_qdot.head<3>().eval();
+      ki.jdot_qdot.tail<3>() = Rb * ki.jdot_qdot.tail<3>().eval();
+      M_.block<6, 6>(6 * i, 6 * i) = ur5::TaskSpaceInertia(ki);
+    }
+  }
+
+  /// The load distribution G* (24 × 6) of the scenario: g1 M Gᵀ (G M Gᵀ)⁻¹ with the arms'
+  /// task-space inertias, g2 Gᵀ (G Gᵀ)⁻¹, g3 W Gᵀ (G W Gᵀ)⁻¹ with the swap weights.
+  Eigen::Matrix<double, 6 * kN, 6> LoadDistribution() const {
+    Eigen::Matrix<double, 6 * kN, 6> Gs;
+    if (mode_ == 1) {
+      const Eigen::Matrix<double, 6 * kN, 6> MGt = M_ * G_.transpose();
+      const Eigen::Matrix<double, 6, 6> inv = (G_ * MGt).inverse();
+      Gs.noalias() = MGt * inv;
+    } else if (mode_ == 2) {
+      const Eigen::Matrix<double, 6, 6> inv = (G_ * G_.transpose()).inverse();
+      Gs.noalias() = G_.transpose() * inv;
+    } else {
+      const Eigen::Matrix<double, 6 * kN, 6> WGt = W_ * G_.transpose();
+      const Eigen::Matrix<double, 6, 6> inv = (G_ * WGt).inverse();
+      Gs.noalias() = WGt * inv;
+    }
+    return Gs;
+  }
+
+  /// Joint torques τ_i = J_iᵀ (u_i − M_i J̇_i q̇_i) + c_i + g_q,i (clamped to the UR5's limits
+  /// when asked), applied and held.
+  void ApplyJointTorques() {
+    tau_sq_ = 0.0;
+    for (int i = 0; i < kN; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const ur5::Kinematics& ki = kin_[ui];
+      JointVector tau =
+          ki.J.transpose() * (u_.segment<6>(6 * i) - M_.block<6, 6>(6 * i, 6 * i) * ki.jdot_qdot) +
+          ki.coriolis + ki.gravity;
+      if (clamp_) tau = tau.cwiseMax(-ur5::TorqueLimits()).cwiseMin(ur5::TorqueLimits());
+      tau_sq_ += tau.squaredNorm();
+      world_.SetTorques(arm_[ui], tau);
+      tau_held_[ui] = tau;
+    }
+  }
+
+  /// What the sample takes from the controller's last update (its state, its u): eq. 11's
+  /// internal wrench, the commanded accelerations, the arms' apparent inertias and the
+  /// controller signals.
+  void ControllerSample(Sample* sample) {
+    Problem& prob = sample->problem;
+    // [Verginis eq. 11]: h_int = −Aᵀ (A M⁻¹ Aᵀ)⁻¹ A (α − b), rows of A spanning null(G)ᵀ,
+    // α = M⁻¹ u the arms' unconstrained accelerations (see the header).
+    const Eigen::MatrixXd A = Eigen::FullPivLU<Eigen::MatrixXd>(G_).kernel().transpose();
+    Matrix24d M_inv = Matrix24d::Zero();
+    for (int i = 0; i < kN; ++i) {
+      M_inv.block<6, 6>(6 * i, 6 * i) = M_.block<6, 6>(6 * i, 6 * i).inverse();
+    }
+    const Vector24d alpha = M_inv * u_;
+    const Eigen::MatrixXd AMA = A * M_inv * A.transpose();
+    h_int_ = -A.transpose() * AMA.ldlt().solve(A * (alpha - b_));
+    for (int i = 0; i < kN; ++i) {
+      prob.commanded_acceleration.col(i) << R_control_.transpose() * alpha.segment<3>(6 * i),
+          R_control_.transpose() * alpha.segment<3>(6 * i + 3);
+      const Matrix6d M_i_o = BlockRotate(R_control_.transpose(), M_.block<6, 6>(6 * i, 6 * i));
+      prob.mass(i) = M_i_o.topLeftCorner<3, 3>().trace() / 3;
+      prob.rotational_inertia.block<3, 3>(0, 3 * i) = M_i_o.bottomRightCorner<3, 3>();
+    }
+    sample->signals[kTau] = std::sqrt(tau_sq_);
+    sample->signals[kEp] = e_p_.norm();
+    sample->signals[kEo] = e_o_;
+    sample->signals[kEv] = e_v_.norm();
+    sample->signals[kHint] = h_int_.norm();
+    // Eq. 11 gives the constraint wrench on the arms (M v̇ = u − C v − g + h_int); the
+    // proof of Corollary 2 drops its sign, so eq. 18 makes the arms' internal wrench on the
+    // object, −h_int, equal to h_int,d. Deviation: e_int = −h_int − h_int,d (with the printed
+    // e_int = h_int − h_int,d, G*_1 would read 2‖h_int,d‖).
+    sample->signals[kEint] = (-h_int_ - h_int_d_).norm();
+  }
+
+  const Ur5PlateParams& p_;
+  const std::int64_t control_every_;  ///< a controller update every control_every_-th step
+  const int mode_;                    ///< load distribution G*_1, G*_2, G*_3
+  const bool clamp_;                  ///< clamp τ to the UR5's limits
+  const Vector3d J_o_;
+  ur5::ArmWorld world_;
+  const ur5::Model model_;
+  const ur5plate::Layout layout_;
+  const RandomDemand demand_;
+  btRigidBody* plate_ = nullptr;
+  std::array<int, kN> arm_{}, weld_{};
+  Vector6d kv_;                      ///< K_v
+  Matrix24d W_ = Matrix24d::Zero();  ///< g3's force–torque swap weights
+  // The controller's state, kept from its last update.
+  std::array<ur5::Kinematics, kN> kin_;
+  std::array<JointVector, kN> tau_held_{};
+  Vector24d u_ = Vector24d::Zero(), h_int_d_ = Vector24d::Zero(), b_ = Vector24d::Zero();
+  Matrix24d M_ = Matrix24d::Zero();
+  Eigen::Matrix<double, 6, 6 * kN> G_ = Eigen::Matrix<double, 6, 6 * kN>::Zero();
+  double tau_sq_ = 0.0, e_o_ = 0.0;
+  Vector3d e_p_ = Vector3d::Zero();
+  Vector6d e_v_ = Vector6d::Zero();
+  Matrix3d R_control_ = Matrix3d::Identity();  ///< the plate's rotation at the last update
+  Matrix3d R_now_ = Matrix3d::Identity();      ///< the plate's rotation before this step
+  Vector24d h_int_ = Vector24d::Zero();        ///< eq. 11's internal wrench (sampled steps)
+};
+
+}  // namespace
+
+std::int64_t Ur5PlateScene::Record(std::uint64_t seed, const SampleSink& sink) {
+  Sample sample;
+  Ur5PlateSimulation simulation(params_, seed, &sample);
+  return RecordFixedStep(FixedStepGrid::Of(params_), simulation, &sample, sink);
 }
 
 }  // namespace wb

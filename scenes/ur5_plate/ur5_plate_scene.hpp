@@ -79,42 +79,36 @@
 
 namespace wb {
 
+/// Parameters of the four-UR5 plate scene (units in the names).
+struct Ur5PlateParams {
+  std::string scenario = "g1";     ///< load distribution G*_1, G*_2 or G*_3
+  double duration_s = 20.0;        ///< simulated time [s]
+  double dt_s = 0.001;             ///< physics step [s]
+  double control_period_s = 0.0;   ///< controller update period, torques held between (0: dt_s) [s]
+  double sample_period_s = 0.01;   ///< time between samples [s]
+  double plate_mass_kg = 0.5;      ///< object mass [kg]
+  double kp_per_s2 = 60.0;         ///< K_p [1/s²]
+  double kr_per_s2 = 0.06;         ///< k_R [1/s²]
+  double kv_scale_per_s = 7.0;     ///< K_v = scale · diag(1, 1, 1, 5, 5, 5) [1/s]
+  double internal_demand_N = 0.0;  ///< amplitude of the random h_int,d of eq. 18 (0: none) [N]
+  double base_distance_m = 0.5;    ///< base distance outside the grasp point [m]
+  double base_height_m = -0.3;     ///< base height above the trajectory centre [m]
+  int solver_iterations = 100;     ///< Bullet constraint-solver iterations per step
+  std::string torque_limits = "off";  ///< "ur5": clamp τ to the UR5's maximum joint torques
+
+  /// Lists the fields.
+  void Visit(ParamVisitor& v);
+};
+
 /// The four-UR5 plate scene (id "ur5_plate", scenarios "g1", "g2", "g3").
-class Ur5PlateScene final : public Scene {
+class Ur5PlateScene final : public ParamScene<Ur5PlateParams> {
  public:
-  /// Parameters (units in the names).
-  struct Params {
-    std::string scenario = "g1";  ///< load distribution G*_1, G*_2 or G*_3
-    double duration_s = 20.0;     ///< simulated time [s]
-    double dt_s = 0.001;          ///< physics step [s]
-    double control_period_s =
-        0.0;  ///< controller update period, torques held between (0: dt_s) [s]
-    double sample_period_s = 0.01;      ///< time between samples [s]
-    double plate_mass_kg = 0.5;         ///< object mass [kg]
-    double kp_per_s2 = 60.0;            ///< K_p [1/s²]
-    double kr_per_s2 = 0.06;            ///< k_R [1/s²]
-    double kv_scale_per_s = 7.0;        ///< K_v = scale · diag(1, 1, 1, 5, 5, 5) [1/s]
-    double internal_demand_N = 0.0;     ///< amplitude of the random h_int,d of eq. 18 (0: none) [N]
-    double base_distance_m = 0.5;       ///< base distance outside the grasp point [m]
-    double base_height_m = -0.3;        ///< base height above the trajectory centre [m]
-    int solver_iterations = 100;        ///< Bullet constraint-solver iterations per step
-    std::string torque_limits = "off";  ///< "ur5": clamp τ to the UR5's maximum joint torques
-
-    /// Lists the fields.
-    void Visit(ParamVisitor& v);
-  };
-
   /// Static info for the catalogue.
   static SceneInfo StaticInfo();
   /// Validates the parameters (throws InputError).
   explicit Ur5PlateScene(const Params& params);
 
-  std::string scenario() const override { return params_.scenario; }
-  void VisitParams(ParamVisitor& visitor) override { params_.Visit(visitor); }
   std::int64_t Record(std::uint64_t seed, const SampleSink& sink) override;
-
- private:
-  Params params_;
 };
 
 }  // namespace wb
