@@ -86,14 +86,52 @@ class Worker {
     return options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed);
   }
 
+  /// Records the job's scene run once and runs every method of the job over it: creates the
+  /// methods, records and decomposes in batches, then finishes and commits one cell per method.
+  /// An interrupted recording commits nothing.
   void RunJob(const Job& job) {
     const SceneRunPlan& run = plan_.runs[job.run];
-    const MeasureSpec& ms = plan_.spec.measures;
-    const int every = plan_.spec.series.every;
+    JobState js;
+    CreateMethods(job, &js);
+    js.run_stage = Every() > 0 && !db_.HasSceneRun(run.run_key) ? db_.NewStage() : -1;
+    const std::string scene_error = RecordScene(run, &js);
+    if (Stopped()) {  // interrupted: nothing of this recording is committed
+      for (auto& st : js.states) db_.DropStage(st->stage);
+      db_.DropStage(js.run_stage);
+      return;
+    }
+    if (js.run_stage >= 0 && !js.run_rows.empty()) db_.StageRunSeries(js.run_stage, js.run_rows);
+    CommitCells(job, MakeRunRecord(run, js), scene_error, &js);
+    if (!scene_error.empty()) db_.DropStage(js.run_stage);
+  }
 
+ private:
+  /// One job's state along its recording: the methods' states, the batch of samples not yet
+  /// decomposed and the scene run's own series rows.
+  struct JobState {
     std::vector<std::unique_ptr<MethodState>> states;
+    std::int64_t run_stage = -1;  ///< stage of the scene run's series rows; -1 when not stored
+    std::vector<Sample> batch;
+    std::size_t filled = 0;       ///< samples of `batch` in use
+    std::int64_t next_index = 0;  ///< sample index of batch[0]
+    int effectors = 0;            ///< n of the first sample
+    std::vector<RunSeriesRow> run_rows;
+    /// The scene's named signals (SceneInfo::signals), stored with the run when some sample
+    /// carried values for them.
+    std::vector<RunSignalRecord> signal_infos;
+    bool any_signals = false;
+    Decomposition applied;  ///< h_M = h: the method-independent shares of the applied wrench
+    SampleMeasures shares;
+  };
+
+  int Every() const { return plan_.spec.series.every; }
+
+  /// Creates each method of the job (an error is kept in its state, the per-(scene, method)
+  /// guard) and, when series are stored, its stage.
+  void CreateMethods(const Job& job, JobState* js) {
+    const SceneRunPlan& run = plan_.runs[job.run];
     for (std::size_t j : job.methods) {
-      auto st = std::make_unique<MethodState>(ms);
+      auto st = std::make_unique<MethodState>(plan_.spec.measures);
       st->index = j;
       const MethodPlan& mp = plan_.methods[j];
       try {  // the per-(scene, method) guard
@@ -103,169 +141,175 @@ class Worker {
         st->error = true;
         st->error_message = std::string("cannot create the method: ") + e.what();
       }
-      if (every > 0) st->stage = db_.NewStage();
-      states.push_back(std::move(st));
+      if (Every() > 0) st->stage = db_.NewStage();
+      js->states.push_back(std::move(st));
     }
-    const std::int64_t run_stage = every > 0 && !db_.HasSceneRun(run.run_key) ? db_.NewStage() : -1;
+  }
 
-    std::vector<Sample> batch;
-    std::size_t filled = 0;
-    std::int64_t next_index = 0;
-    int effectors = 0;
-    std::vector<RunSeriesRow> run_rows;
-    // The scene's named signals (SceneInfo::signals), stored with the run when some sample
-    // carried values for them.
-    std::vector<RunSignalRecord> signal_infos;
-    bool any_signals = false;
-    Decomposition applied;  // h_M = h: the method-independent shares of the applied wrench
-    SampleMeasures shares;
-
-    auto process = [&] {
-      const std::int64_t first = next_index;
-      if (run_stage >= 0) {
-        for (std::size_t k = 0; k < filled; ++k) {
-          const std::int64_t index = first + static_cast<std::int64_t>(k);
-          if (index % every != 0) continue;
-          const Sample& s = batch[k];
-          const Eigen::Index n = s.problem.n();
-          applied.Resize(n);
-          applied.h_M = s.problem.h;
-          applied.h_I.setZero();
-          shares.Resize(n);
-          ComputeMeasures(s.problem, applied, ms.settings, &shares);
-          RunSeriesRow row;
-          row.sample_index = index;
-          row.time_s = s.time_s;
-          row.F_I_truth = s.F_I_truth;
-          row.T_I_truth = s.T_I_truth;
-          row.F_I_reference = s.F_I_reference;
-          row.T_I_reference = s.T_I_reference;
-          row.energy_flow_internal = shares.energy_flow_internal;
-          auto copy = [](const Eigen::VectorXd& v) {
-            return std::vector<double>(v.data(), v.data() + v.size());
-          };
-          row.alpha_f = copy(shares.alpha_f);
-          row.alpha_t = copy(shares.alpha_t);
-          row.beta = copy(shares.beta);
-          row.beta_lin = copy(shares.beta_lin);
-          row.beta_rot = copy(shares.beta_rot);
-          for (int c = 0; c < 3; ++c) {
-            row.object_position[static_cast<std::size_t>(c)] = s.object_position[c];
-          }
-          row.object_heading = s.object_heading_rad;
-          row.signals = s.signals;
-          any_signals = any_signals || !s.signals.empty();
-          row.applied.resize(static_cast<std::size_t>(n));
-          for (Eigen::Index i = 0; i < n; ++i) {
-            for (int c = 0; c < 6; ++c) {
-              row.applied[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] =
-                  s.problem.h(c, i);
-            }
-          }
-          run_rows.push_back(std::move(row));
-        }
-        if (run_rows.size() >= kStageFlushRows) {
-          db_.StageRunSeries(run_stage, run_rows);
-          run_rows.clear();
-        }
-      }
-      for (auto& st : states) {
-        if (st->error) continue;
-        const auto start = Clock::now();
-        try {  // the per-(scene, method) guard
-          for (std::size_t k = 0; k < filled; ++k) {
-            const Sample& s = batch[k];
-            const std::int64_t index = first + static_cast<std::int64_t>(k);
-            const Eigen::Index n_effectors = s.problem.n();
-            if (st->method->prepared_n() != n_effectors || st->d.h_M.cols() != n_effectors) {
-              // One-time setup for a new n (the first sample): timed apart, so that
-              // solve_ns_* are the method's per-sample work alone.
-              const auto p0 = Clock::now();
-              st->method->Prepare(n_effectors);
-              st->d.Resize(n_effectors);
-              st->acc.AddSetup(
-                  std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - p0).count());
-            }
-            const auto t0 = Clock::now();
-            st->method->Decompose(s.problem, &st->d);
-            const auto t1 = Clock::now();
-            const std::int64_t ns =
-                std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
-            const bool ok = st->d.status == Status::kOk;
-            if (ok) {
-              if (st->m.alpha_f.size() != s.problem.n()) st->m.Resize(s.problem.n());
-              ComputeMeasures(s.problem, st->d, ms.settings, &st->m);
-            } else {
-              st->AddFailure(index, StatusName(st->d.status), st->d.message);
-            }
-            st->acc.Add(s, st->d, st->m, ns);
-            if (every > 0 && index % every == 0) {
-              SeriesRow row;
-              row.sample_index = index;
-              row.time_s = s.time_s;
-              row.status = StatusName(st->d.status);
-              constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-              row.F_I = ok ? st->m.F_I : kNaN;
-              row.T_I = ok ? st->m.T_I : kNaN;
-              row.gamma = ok ? st->m.gamma : kNaN;
-              row.cost = ok ? st->m.cost_manipulation : kNaN;
-              row.plausibility_violation = ok ? st->m.plausibility_violation : kNaN;
-              row.iterations = st->d.iterations;
-              row.solve_ns = ns;
-              st->pending.push_back(row);
-            }
-          }
-        } catch (const std::exception& e) {
-          st->error = true;
-          st->error_message = std::string("method threw: ") + e.what();
-        }
-        st->wall_ns +=
-            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
-        if (st->pending.size() >= kStageFlushRows) {
-          db_.StageSeries(st->stage, st->pending);
-          st->pending.clear();
-        }
-      }
-      progress_->AddWork(static_cast<double>(filled * states.size()));
-      next_index += static_cast<std::int64_t>(filled);
-      filled = 0;
-    };
-
+  /// Creates the scene and records it, decomposing every `batch_samples` samples. Returns the
+  /// scene's error ("" when it recorded); an environment error (staging rows failed) propagates.
+  std::string RecordScene(const SceneRunPlan& run, JobState* js) {
     const std::size_t batch_size = std::max<std::size_t>(1, options_.batch_samples);
-    std::string scene_error;
     try {  // the per-(scene, method) guard, for the scene's part
       const SceneEntry* entry = FindScene(scenes_, run.scene);
       if (entry == nullptr) throw InputError("scene '" + run.scene + "' is not in the catalogue");
       std::unique_ptr<Scene> scene = entry->create(run.values, run.key_path + ".params.");
       for (const auto& signal : scene->info().signals) {
-        signal_infos.push_back(RunSignalRecord{signal.name, signal.unit, signal.description});
+        js->signal_infos.push_back(RunSignalRecord{signal.name, signal.unit, signal.description});
       }
       scene->Record(run.seed, [&](const Sample& s) {
         if (Stopped()) return false;
-        if (next_index == 0 && filled == 0) effectors = static_cast<int>(s.problem.n());
-        if (filled == batch.size()) {
-          batch.push_back(s);
+        if (js->next_index == 0 && js->filled == 0) js->effectors = static_cast<int>(s.problem.n());
+        if (js->filled == js->batch.size()) {
+          js->batch.push_back(s);
         } else {
-          batch[filled] = s;
+          js->batch[js->filled] = s;
         }
-        ++filled;
-        if (filled == batch_size) process();
+        ++js->filled;
+        if (js->filled == batch_size) ProcessBatch(js);
         return !Stopped();
       });
-      if (filled > 0 && !Stopped()) process();
+      if (js->filled > 0 && !Stopped()) ProcessBatch(js);
     } catch (const EnvironmentError&) {
       throw;  // staging rows failed (disk, permissions): stop the run, not just this cell
     } catch (const std::exception& e) {
-      scene_error = std::string("scene '") + run.scene + "' failed: " + e.what();
+      return std::string("scene '") + run.scene + "' failed: " + e.what();
     }
+    return {};
+  }
 
-    if (Stopped()) {  // interrupted: nothing of this recording is committed
-      for (auto& st : states) db_.DropStage(st->stage);
-      db_.DropStage(run_stage);
-      return;
+  /// Stages the batch's scene-run rows and runs every method over the batch.
+  void ProcessBatch(JobState* js) {
+    if (js->run_stage >= 0) StageRunRows(js);
+    for (auto& st : js->states) {
+      if (!st->error) DecomposeBatch(*js, st.get());
     }
-    if (run_stage >= 0 && !run_rows.empty()) db_.StageRunSeries(run_stage, run_rows);
+    progress_->AddWork(static_cast<double>(js->filled * js->states.size()));
+    js->next_index += static_cast<std::int64_t>(js->filled);
+    js->filled = 0;
+  }
 
+  /// The scene run's series row of every `series.every`-th sample of the batch: time, truth,
+  /// reference, pose, signals, the applied wrenches and their method-independent shares.
+  void StageRunRows(JobState* js) {
+    const int every = Every();
+    for (std::size_t k = 0; k < js->filled; ++k) {
+      const std::int64_t index = js->next_index + static_cast<std::int64_t>(k);
+      if (index % every != 0) continue;
+      const Sample& s = js->batch[k];
+      const Eigen::Index n = s.problem.n();
+      js->applied.Resize(n);
+      js->applied.h_M = s.problem.h;
+      js->applied.h_I.setZero();
+      js->shares.Resize(n);
+      ComputeMeasures(s.problem, js->applied, plan_.spec.measures.settings, &js->shares);
+      js->run_rows.push_back(MakeRunSeriesRow(s, index, js->shares));
+      js->any_signals = js->any_signals || !s.signals.empty();
+    }
+    if (js->run_rows.size() >= kStageFlushRows) {
+      db_.StageRunSeries(js->run_stage, js->run_rows);
+      js->run_rows.clear();
+    }
+  }
+
+  static RunSeriesRow MakeRunSeriesRow(const Sample& s, std::int64_t index,
+                                       const SampleMeasures& shares) {
+    RunSeriesRow row;
+    row.sample_index = index;
+    row.time_s = s.time_s;
+    row.F_I_truth = s.F_I_truth;
+    row.T_I_truth = s.T_I_truth;
+    row.F_I_reference = s.F_I_reference;
+    row.T_I_reference = s.T_I_reference;
+    row.energy_flow_internal = shares.energy_flow_internal;
+    auto copy = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
+    row.alpha_f = copy(shares.alpha_f);
+    row.alpha_t = copy(shares.alpha_t);
+    row.beta = copy(shares.beta);
+    row.beta_lin = copy(shares.beta_lin);
+    row.beta_rot = copy(shares.beta_rot);
+    for (int c = 0; c < 3; ++c) {
+      row.object_position[static_cast<std::size_t>(c)] = s.object_position[c];
+    }
+    row.object_heading = s.object_heading_rad;
+    row.signals = s.signals;
+    const Eigen::Index n = s.problem.n();
+    row.applied.resize(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (int c = 0; c < 6; ++c) {
+        row.applied[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] = s.problem.h(c, i);
+      }
+    }
+    return row;
+  }
+
+  /// One method over the batch, inside the per-(scene, method) guard: its wall time grows by
+  /// the whole batch, its pending series rows are flushed when many.
+  void DecomposeBatch(const JobState& js, MethodState* st) {
+    const auto start = Clock::now();
+    try {  // the per-(scene, method) guard
+      for (std::size_t k = 0; k < js.filled; ++k) {
+        DecomposeSample(js.batch[k], js.next_index + static_cast<std::int64_t>(k), st);
+      }
+    } catch (const std::exception& e) {
+      st->error = true;
+      st->error_message = std::string("method threw: ") + e.what();
+    }
+    st->wall_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+    if (st->pending.size() >= kStageFlushRows) {
+      db_.StageSeries(st->stage, st->pending);
+      st->pending.clear();
+    }
+  }
+
+  /// One timed decomposition of sample `index`, its measures, failure and series row.
+  void DecomposeSample(const Sample& s, std::int64_t index, MethodState* st) {
+    const MeasureSpec& ms = plan_.spec.measures;
+    const int every = Every();
+    const Eigen::Index n_effectors = s.problem.n();
+    if (st->method->prepared_n() != n_effectors || st->d.h_M.cols() != n_effectors) {
+      // One-time setup for a new n (the first sample): timed apart, so that
+      // solve_ns_* are the method's per-sample work alone.
+      const auto p0 = Clock::now();
+      st->method->Prepare(n_effectors);
+      st->d.Resize(n_effectors);
+      st->acc.AddSetup(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - p0).count());
+    }
+    const auto t0 = Clock::now();
+    st->method->Decompose(s.problem, &st->d);
+    const auto t1 = Clock::now();
+    const std::int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+    const bool ok = st->d.status == Status::kOk;
+    if (ok) {
+      if (st->m.alpha_f.size() != s.problem.n()) st->m.Resize(s.problem.n());
+      ComputeMeasures(s.problem, st->d, ms.settings, &st->m);
+    } else {
+      st->AddFailure(index, StatusName(st->d.status), st->d.message);
+    }
+    st->acc.Add(s, st->d, st->m, ns);
+    if (every > 0 && index % every == 0) {
+      SeriesRow row;
+      row.sample_index = index;
+      row.time_s = s.time_s;
+      row.status = StatusName(st->d.status);
+      constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+      row.F_I = ok ? st->m.F_I : kNaN;
+      row.T_I = ok ? st->m.T_I : kNaN;
+      row.gamma = ok ? st->m.gamma : kNaN;
+      row.cost = ok ? st->m.cost_manipulation : kNaN;
+      row.plausibility_violation = ok ? st->m.plausibility_violation : kNaN;
+      row.iterations = st->d.iterations;
+      row.solve_ns = ns;
+      st->pending.push_back(row);
+    }
+  }
+
+  /// The scene run as stored with its cells.
+  SceneRunRecord MakeRunRecord(const SceneRunPlan& run, const JobState& js) const {
     SceneRunRecord run_record;
     run_record.run_key = run.run_key;
     run_record.scene = run.scene;
@@ -274,62 +318,31 @@ class Worker {
     run_record.base_seed = static_cast<std::int64_t>(run.base_seed);
     run_record.repetition = run.repetition;
     run_record.time_series = run.time_series;
-    run_record.samples = next_index;
-    run_record.effectors = effectors;
+    run_record.samples = js.next_index;
+    run_record.effectors = js.effectors;
     run_record.code_version = plan_.code_version;
     run_record.params = run.effective;
-    if (any_signals) run_record.signals = signal_infos;
+    if (js.any_signals) run_record.signals = js.signal_infos;
+    return run_record;
+  }
 
+  /// Finishes each method (a scene error becomes every method's error) and commits its cell;
+  /// the first cell moves the scene run's rows, when the recording completed.
+  void CommitCells(const Job& job, const SceneRunRecord& run_record, const std::string& scene_error,
+                   JobState* js) {
     bool run_series_moved = false;
-    for (auto& st : states) {
-      const MethodPlan& mp = plan_.methods[st->index];
+    for (auto& st : js->states) {
       if (!scene_error.empty() && !st->error) {
         st->error = true;
         st->error_message = scene_error;
       }
-      if (!st->error) {
-        const auto start = Clock::now();
-        try {  // the per-(scene, method) guard, for what the method checks at the end
-          st->method->Finish();
-        } catch (const std::exception& e) {
-          st->error = true;
-          st->error_message = std::string("method failed at the end of the cell: ") + e.what();
-        }
-        st->wall_ns +=
-            std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
-      }
+      if (!st->error) FinishMethod(st.get());
       if (st->stage >= 0 && !st->pending.empty()) db_.StageSeries(st->stage, st->pending);
       st->pending.clear();
-      CellRecord cell;
-      cell.cell_key = plan_.cell_key(job.run, st->index);
-      cell.run = run_record;
-      cell.method.config_key = mp.config_key;
-      cell.method.method = mp.method;
-      cell.method.citation = mp.citation;
-      cell.method.params = mp.effective;
-      cell.experiment_id = experiment_id_;
-      cell.code_version = plan_.code_version;
-      cell.cost_s = ms.settings.cost.s;
-      cell.cost_w = ms.settings.cost.w;
-      cell.tolerance_abs_N = ms.tolerance_abs_N;
-      cell.tolerance_abs_Nm = ms.tolerance_abs_Nm;
-      cell.tolerance_rel = ms.tolerance_rel;
-      cell.series_every = every;
-      cell.status = st->error ? "error" : "ok";
-      cell.samples = st->acc.samples();
-      cell.wall_ns = st->wall_ns;
-      cell.aggregates = st->acc.Finish();
-      for (auto& [key, failure] : st->failures) cell.failures.push_back(failure);
-      if (st->error) {
-        cell.failures.push_back(FailureRecord{-1, "error", st->error_message, 1});
-        // An errored cell counts as a failure in the summary.
-        for (auto& [metric, value] : cell.aggregates) {
-          if (metric == "failures") value += 1.0;
-        }
-      }
+      const CellRecord cell = MakeCellRecord(job, run_record, st.get());
       // Scene-run rows are moved by the first cell that inserts the run, and only when the
       // recording completed.
-      const std::int64_t rs = !run_series_moved && scene_error.empty() ? run_stage : -1;
+      const std::int64_t rs = !run_series_moved && scene_error.empty() ? js->run_stage : -1;
       db_.CommitCell(cell, st->stage, rs);
       run_series_moved = true;
       if (st->error) failed_cells_->fetch_add(1);
@@ -337,10 +350,56 @@ class Worker {
       const std::int64_t count = committed_->fetch_add(1) + 1;
       if (options_.on_cell_committed) options_.on_cell_committed(count);
     }
-    if (!scene_error.empty()) db_.DropStage(run_stage);
   }
 
- private:
+  /// The method's end-of-cell check, inside the per-(scene, method) guard, timed with its work.
+  static void FinishMethod(MethodState* st) {
+    const auto start = Clock::now();
+    try {  // the per-(scene, method) guard, for what the method checks at the end
+      st->method->Finish();
+    } catch (const std::exception& e) {
+      st->error = true;
+      st->error_message = std::string("method failed at the end of the cell: ") + e.what();
+    }
+    st->wall_ns +=
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+  }
+
+  /// The cell of one method: its run, configuration, measure settings, status and aggregates.
+  CellRecord MakeCellRecord(const Job& job, const SceneRunRecord& run_record,
+                            MethodState* st) const {
+    const MeasureSpec& ms = plan_.spec.measures;
+    const MethodPlan& mp = plan_.methods[st->index];
+    CellRecord cell;
+    cell.cell_key = plan_.cell_key(job.run, st->index);
+    cell.run = run_record;
+    cell.method.config_key = mp.config_key;
+    cell.method.method = mp.method;
+    cell.method.citation = mp.citation;
+    cell.method.params = mp.effective;
+    cell.experiment_id = experiment_id_;
+    cell.code_version = plan_.code_version;
+    cell.cost_s = ms.settings.cost.s;
+    cell.cost_w = ms.settings.cost.w;
+    cell.tolerance_abs_N = ms.tolerance_abs_N;
+    cell.tolerance_abs_Nm = ms.tolerance_abs_Nm;
+    cell.tolerance_rel = ms.tolerance_rel;
+    cell.series_every = Every();
+    cell.status = st->error ? "error" : "ok";
+    cell.samples = st->acc.samples();
+    cell.wall_ns = st->wall_ns;
+    cell.aggregates = st->acc.Finish();
+    for (auto& [key, failure] : st->failures) cell.failures.push_back(failure);
+    if (st->error) {
+      cell.failures.push_back(FailureRecord{-1, "error", st->error_message, 1});
+      // An errored cell counts as a failure in the summary.
+      for (auto& [metric, value] : cell.aggregates) {
+        if (metric == "failures") value += 1.0;
+      }
+    }
+    return cell;
+  }
+
   const ExperimentPlan& plan_;
   const MethodCatalog& methods_;
   const SceneCatalog& scenes_;
