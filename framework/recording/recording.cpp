@@ -53,7 +53,8 @@ class DescriptionReader {
     }
   }
 
-  [[nodiscard]] bool Real(const toml::table& t, const char* key, const std::string& prefix, double* out) {
+  [[nodiscard]] bool Real(const toml::table& t, const char* key, const std::string& prefix,
+                          double* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (auto d = n->value<double>();
@@ -65,7 +66,8 @@ class DescriptionReader {
     return false;
   }
 
-  [[nodiscard]] bool Integer(const toml::table& t, const char* key, const std::string& prefix, int* out) {
+  [[nodiscard]] bool Integer(const toml::table& t, const char* key, const std::string& prefix,
+                             int* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (n->is_integer()) {
@@ -76,7 +78,8 @@ class DescriptionReader {
     return false;
   }
 
-  [[nodiscard]] bool Flag(const toml::table& t, const char* key, const std::string& prefix, bool* out) {
+  [[nodiscard]] bool Flag(const toml::table& t, const char* key, const std::string& prefix,
+                          bool* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     if (n->is_boolean()) {
@@ -89,7 +92,7 @@ class DescriptionReader {
 
   template <int N>
   [[nodiscard]] bool Vector(const toml::table& t, const char* key, const std::string& prefix,
-              Eigen::Matrix<double, N, 1>* out) {
+                            Eigen::Matrix<double, N, 1>* out) {
     const toml::node* n = t.get(key);
     if (n == nullptr) return false;
     const toml::array* a = n->as_array();
@@ -238,37 +241,44 @@ RecordingDescription ReadRecordingDescription(const std::string& path) {
   return ParseRecordingDescription(buffer.str(), path);
 }
 
-ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescription& desc) {
-  IssueCollector issues;
-  const std::string& src = table.source();
-  const auto& header = table.columns();
-  // A missing column names what is expected and the header column nearest to it, if any.
-  const auto require = [&](const std::string& name, const std::string& what) {
-    const int idx = table.Find(name);
-    if (idx < 0) {
-      const std::string nearest = NearestName(name, header);
-      issues.Add(InputIssue{src, 1, 0, name, "missing column (" + what + ")",
-                            nearest.empty() ? "expected '" + name + "' in the header"
-                                            : "found '" + nearest + "', expected '" + name + "'"});
-    }
-    return idx;
-  };
-  const int t_col = require("time_s", "time stamps");
-  const char* suffix[6] = {"_fx_N", "_fy_N", "_fz_N", "_tx_Nm", "_ty_Nm", "_tz_Nm"};
-  std::vector<Column6> wrench_cols;
-  for (const auto& s : desc.sensors) {
-    Column6 c{};
-    for (int k = 0; k < 6; ++k) {
-      c.idx[k] = require(s.name + suffix[k], "sensor '" + s.name + "' of " + desc.source);
-    }
-    wrench_cols.push_back(c);
+namespace {
+
+constexpr const char* kWrenchSuffix[6] = {"_fx_N", "_fy_N", "_fz_N", "_tx_Nm", "_ty_Nm", "_tz_Nm"};
+constexpr const char* kPoseNames[7] = {"object_px_m", "object_py_m", "object_pz_m", "object_qw",
+                                       "object_qx",   "object_qy",   "object_qz"};
+
+/// The columns of a recording: time, each sensor's wrench, the object pose, the optional truth.
+struct RecordingColumns {
+  int time = -1;
+  std::vector<Column6> wrench;  ///< per sensor of the description
+  int pose[7] = {-1, -1, -1, -1, -1, -1, -1};
+  int F_I_truth = -1;  ///< -1 when absent
+  int T_I_truth = -1;  ///< -1 when absent
+};
+
+/// The index of column `name`; a missing column is an issue naming what is expected and the
+/// header column nearest to it, if any.
+int RequireColumn(const CsvTable& table, const std::string& name, const std::string& what,
+                  IssueCollector* issues) {
+  const int idx = table.Find(name);
+  if (idx < 0) {
+    const std::string nearest = NearestName(name, table.columns());
+    issues->Add(InputIssue{table.source(), 1, 0, name, "missing column (" + what + ")",
+                           nearest.empty() ? "expected '" + name + "' in the header"
+                                           : "found '" + nearest + "', expected '" + name + "'"});
   }
-  // Wrench columns of a sensor the description does not name would be silently ignored.
+  return idx;
+}
+
+/// Wrench columns of a sensor the description does not name would be silently ignored: each
+/// such sensor is an issue.
+void CheckUnnamedSensors(const CsvTable& table, const RecordingDescription& desc,
+                         IssueCollector* issues) {
   std::set<std::string> unnamed;
   std::string named;
   for (const auto& s : desc.sensors) named += (named.empty() ? "" : ", ") + s.name;
-  for (const auto& column : header) {
-    for (const char* end : suffix) {
+  for (const auto& column : table.columns()) {
+    for (const char* end : kWrenchSuffix) {
       const std::string e(end);
       if (column.size() <= e.size() || column.compare(column.size() - e.size(), e.size(), e) != 0) {
         continue;
@@ -277,130 +287,197 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
       bool known = false;
       for (const auto& s : desc.sensors) known = known || s.name == prefix;
       if (!known && unnamed.insert(prefix).second) {
-        issues.Add(InputIssue{src, 1, 0, column,
-                              "wrench column of a sensor '" + prefix + "' that " + desc.source +
-                                  " does not name (it names " + named + ")",
-                              "add a [[sensor]] with name = \"" + prefix +
-                                  "\" to the description, or remove the " + prefix + "_* columns"});
+        issues->Add(InputIssue{table.source(), 1, 0, column,
+                               "wrench column of a sensor '" + prefix + "' that " + desc.source +
+                                   " does not name (it names " + named + ")",
+                               "add a [[sensor]] with name = \"" + prefix +
+                                   "\" to the description, or remove the " + prefix +
+                                   "_* columns"});
       }
     }
   }
-  int pose_cols[7];
-  const char* pose_names[7] = {"object_px_m", "object_py_m", "object_pz_m", "object_qw",
-                               "object_qx",   "object_qy",   "object_qz"};
-  for (int k = 0; k < 7; ++k) pose_cols[k] = require(pose_names[k], "object pose, motion capture");
-  const int fi_col = table.Find("F_I_truth_N");
-  const int ti_col = table.Find("T_I_truth_Nm");
-  issues.ThrowIfAny();
+}
 
-  // Split rows into sensor rows and motion rows; check groups and time.
-  const size_t rows = table.rows();
-  std::vector<size_t> sensor_rows;
-  std::vector<size_t> motion_rows;
-  double last_time = -std::numeric_limits<double>::infinity();
-  const auto add_issue = [&](size_t row, const std::string& key, const std::string& msg) {
-    if (issues.issues().size() < 20) {
-      issues.Add(InputIssue{src, static_cast<int>(table.line_of(row)), 0, key, msg, {}});
+/// Finds every column the description needs; throws InputError listing each one missing.
+RecordingColumns FindColumns(const CsvTable& table, const RecordingDescription& desc) {
+  IssueCollector issues;
+  RecordingColumns cols;
+  cols.time = RequireColumn(table, "time_s", "time stamps", &issues);
+  for (const auto& s : desc.sensors) {
+    Column6 c{};
+    for (int k = 0; k < 6; ++k) {
+      c.idx[k] = RequireColumn(table, s.name + kWrenchSuffix[k],
+                               "sensor '" + s.name + "' of " + desc.source, &issues);
     }
-  };
-  for (size_t row = 0; row < rows; ++row) {
-    if (!table.present(row, t_col)) {
-      add_issue(row, "time_s", "missing time stamp");
-      continue;
-    }
-    const double t = table.at(row, t_col);
-    if (!(t > last_time)) add_issue(row, "time_s", "time is not strictly increasing");
-    last_time = t;
-    int sensor_cells = 0;
-    int sensor_total = 0;
-    int empty_col = -1;  // first empty and first filled sensor column of the row
-    int filled_col = -1;
-    std::string empty_sensor;
-    for (std::size_t i = 0; i < wrench_cols.size(); ++i) {
-      for (int k = 0; k < 6; ++k) {
-        const int col = wrench_cols[i].idx[k];
-        if (table.present(row, col)) {
-          ++sensor_cells;
-          if (filled_col < 0) filled_col = col;
-        } else if (empty_col < 0) {
-          empty_col = col;
-          empty_sensor = desc.sensors[i].name;
-        }
+    cols.wrench.push_back(c);
+  }
+  CheckUnnamedSensors(table, desc, &issues);
+  for (int k = 0; k < 7; ++k) {
+    cols.pose[k] = RequireColumn(table, kPoseNames[k], "object pose, motion capture", &issues);
+  }
+  cols.F_I_truth = table.Find("F_I_truth_N");
+  cols.T_I_truth = table.Find("T_I_truth_Nm");
+  issues.ThrowIfAny();
+  return cols;
+}
+
+/// Adds an issue at a row's file line; at most 20 issues are kept.
+void AddRowIssue(const CsvTable& table, std::size_t row, const std::string& key,
+                 const std::string& message, IssueCollector* issues) {
+  if (issues->issues().size() < 20) {
+    issues->Add(
+        InputIssue{table.source(), static_cast<int>(table.line_of(row)), 0, key, message, {}});
+  }
+}
+
+/// The rows holding a complete sensor group and those holding a complete motion-capture pose.
+struct RowSplit {
+  std::vector<std::size_t> sensor;
+  std::vector<std::size_t> motion;
+};
+
+/// Whether `row`'s sensor columns are all filled; a partly filled group is an issue naming the
+/// first empty column and its sensor.
+bool CompleteSensorRow(const CsvTable& table, const RecordingDescription& desc,
+                       const RecordingColumns& cols, std::size_t row, IssueCollector* issues) {
+  int sensor_cells = 0;
+  int sensor_total = 0;
+  int empty_col = -1;  // first empty and first filled sensor column of the row
+  int filled_col = -1;
+  std::string empty_sensor;
+  for (std::size_t i = 0; i < cols.wrench.size(); ++i) {
+    for (int k = 0; k < 6; ++k) {
+      const int col = cols.wrench[i].idx[k];
+      if (table.present(row, col)) {
+        ++sensor_cells;
+        if (filled_col < 0) filled_col = col;
+      } else if (empty_col < 0) {
+        empty_col = col;
+        empty_sensor = desc.sensors[i].name;
       }
-      sensor_total += 6;
     }
-    if (sensor_cells == sensor_total) {
-      sensor_rows.push_back(row);
-    } else if (sensor_cells != 0) {
-      add_issue(row, header[static_cast<std::size_t>(empty_col)],
+    sensor_total += 6;
+  }
+  if (sensor_cells != 0 && sensor_cells != sensor_total) {
+    const auto& header = table.columns();
+    AddRowIssue(table, row, header[static_cast<std::size_t>(empty_col)],
                 "missing value of sensor '" + empty_sensor + "' while " +
                     header[static_cast<std::size_t>(filled_col)] +
-                    " on the same row is filled (fill every sensor column of a row or none)");
-    }
-    int pose_cells = 0;
-    int pose_empty = -1;
-    int pose_filled = -1;
-    for (int k = 0; k < 7; ++k) {
-      if (table.present(row, pose_cols[k])) {
-        ++pose_cells;
-        if (pose_filled < 0) pose_filled = k;
-      } else if (pose_empty < 0) {
-        pose_empty = k;
-      }
-    }
-    if (pose_cells == 7) {
-      Eigen::Vector4d q(table.at(row, pose_cols[3]), table.at(row, pose_cols[4]),
-                        table.at(row, pose_cols[5]), table.at(row, pose_cols[6]));
-      if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
-        std::ostringstream msg;
-        msg.precision(6);
-        msg << "quaternion (object_qw, object_qx, object_qy, object_qz) has norm " << q.norm()
-            << ", expected 1 within " << kQuaternionNormTolerance;
-        add_issue(row, "object_qw…object_qz", msg.str());
-      }
-      motion_rows.push_back(row);
-    } else if (pose_cells != 0) {
-      add_issue(row, pose_names[pose_empty],
-                std::string("missing motion-capture value while ") + pose_names[pose_filled] +
-                    " on the same row is filled (fill all seven object_* columns of a row or "
-                    "none)");
+                    " on the same row is filled (fill every sensor column of a row or none)",
+                issues);
+  }
+  return sensor_cells == sensor_total;
+}
+
+/// Whether `row`'s seven pose columns are all filled (a partly filled pose is an issue); a
+/// complete pose whose quaternion is not unit within kQuaternionNormTolerance is an issue too.
+bool CompleteMotionRow(const CsvTable& table, const RecordingColumns& cols, std::size_t row,
+                       IssueCollector* issues) {
+  int pose_cells = 0;
+  int pose_empty = -1;
+  int pose_filled = -1;
+  for (int k = 0; k < 7; ++k) {
+    if (table.present(row, cols.pose[k])) {
+      ++pose_cells;
+      if (pose_filled < 0) pose_filled = k;
+    } else if (pose_empty < 0) {
+      pose_empty = k;
     }
   }
-  if (motion_rows.size() < static_cast<size_t>(desc.filter_window)) {
+  if (pose_cells == 7) {
+    Eigen::Vector4d q(table.at(row, cols.pose[3]), table.at(row, cols.pose[4]),
+                      table.at(row, cols.pose[5]), table.at(row, cols.pose[6]));
+    if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "quaternion (object_qw, object_qx, object_qy, object_qz) has norm " << q.norm()
+          << ", expected 1 within " << kQuaternionNormTolerance;
+      AddRowIssue(table, row, "object_qw…object_qz", msg.str(), issues);
+    }
+    return true;
+  }
+  if (pose_cells != 0) {
+    AddRowIssue(table, row, kPoseNames[pose_empty],
+                std::string("missing motion-capture value while ") + kPoseNames[pose_filled] +
+                    " on the same row is filled (fill all seven object_* columns of a row or "
+                    "none)",
+                issues);
+  }
+  return false;
+}
+
+/// Splits the rows into sensor rows and motion rows, checking time stamps and groups; throws
+/// InputError with the issues found (at most 20), too few motion rows or no sensor row.
+RowSplit SplitRows(const CsvTable& table, const RecordingDescription& desc,
+                   const RecordingColumns& cols) {
+  IssueCollector issues;
+  RowSplit split;
+  double last_time = -std::numeric_limits<double>::infinity();
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    if (!table.present(row, cols.time)) {
+      AddRowIssue(table, row, "time_s", "missing time stamp", &issues);
+      continue;
+    }
+    const double t = table.at(row, cols.time);
+    if (!(t > last_time))
+      AddRowIssue(table, row, "time_s", "time is not strictly increasing", &issues);
+    last_time = t;
+    if (CompleteSensorRow(table, desc, cols, row, &issues)) split.sensor.push_back(row);
+    if (CompleteMotionRow(table, cols, row, &issues)) split.motion.push_back(row);
+  }
+  const std::string& src = table.source();
+  if (split.motion.size() < static_cast<std::size_t>(desc.filter_window)) {
     issues.Add(InputIssue{src,
                           0,
                           0,
                           {},
-                          "only " + std::to_string(motion_rows.size()) +
+                          "only " + std::to_string(split.motion.size()) +
                               " motion-capture rows; the filter needs at least " +
                               std::to_string(desc.filter_window),
                           {}});
   }
-  if (sensor_rows.empty()) issues.Add(InputIssue{src, 0, 0, {}, "no complete sensor rows", {}});
+  if (split.sensor.empty()) issues.Add(InputIssue{src, 0, 0, {}, "no complete sensor rows", {}});
   issues.ThrowIfAny();
+  return split;
+}
 
-  // Motion capture: uniform rate, continuous quaternion sign, Savitzky–Golay derivatives.
-  const size_t m = motion_rows.size();
+/// The filtered motion at the motion-capture rows, in {o}.
+struct MotionSeries {
+  double dt = 0.0;            ///< median motion-capture period [s]
+  Eigen::MatrixXd motion_o;   ///< per row: v(3) a(3) ω(3) g(3), all in {o}
+  Eigen::MatrixXd omega_dot;  ///< per row: ω̇ (ω filtered once more)
+};
+
+/// Motion capture: uniform rate (else InputError naming each odd period), continuous
+/// quaternion sign, Savitzky–Golay derivatives; then per row v_o, a_o, ω, g_o in {o} and ω̇ by
+/// filtering ω.
+MotionSeries FilterMotion(const CsvTable& table, const RecordingDescription& desc,
+                          const RecordingColumns& cols, const std::vector<std::size_t>& rows) {
+  IssueCollector issues;
+  const std::size_t m = rows.size();
   std::vector<double> dts;
-  for (size_t k = 1; k < m; ++k) {
-    dts.push_back(table.at(motion_rows[k], t_col) - table.at(motion_rows[k - 1], t_col));
+  for (std::size_t k = 1; k < m; ++k) {
+    dts.push_back(table.at(rows[k], cols.time) - table.at(rows[k - 1], cols.time));
   }
-  const double dt_motion = Median(dts);
-  for (size_t k = 1; k < m; ++k) {
+  MotionSeries out;
+  out.dt = Median(dts);
+  const double dt_motion = out.dt;
+  for (std::size_t k = 1; k < m; ++k) {
     if (std::abs(dts[k - 1] - dt_motion) > kUniformRateTolerance * dt_motion) {
-      add_issue(motion_rows[k], "time_s",
-                "motion-capture period " + std::to_string(dts[k - 1]) +
-                    " s differs from the "
-                    "median " +
-                    std::to_string(dt_motion) + " s (dropped frames?)");
+      AddRowIssue(table, rows[k], "time_s",
+                  "motion-capture period " + std::to_string(dts[k - 1]) +
+                      " s differs from the "
+                      "median " +
+                      std::to_string(dt_motion) + " s (dropped frames?)",
+                  &issues);
     }
   }
   issues.ThrowIfAny();
   Eigen::MatrixXd pose(static_cast<Eigen::Index>(m), 7);
   Eigen::Vector4d previous_q(1, 0, 0, 0);
-  for (size_t k = 0; k < m; ++k) {
+  for (std::size_t k = 0; k < m; ++k) {
     for (int c = 0; c < 7; ++c)
-      pose(static_cast<Eigen::Index>(k), c) = table.at(motion_rows[k], pose_cols[c]);
+      pose(static_cast<Eigen::Index>(k), c) = table.at(rows[k], cols.pose[c]);
     Eigen::Vector4d q = pose.row(static_cast<Eigen::Index>(k)).tail<4>().transpose().normalized();
     if (k > 0 && q.dot(previous_q) < 0.0) q = -q;  // q and −q are one rotation
     pose.row(static_cast<Eigen::Index>(k)).tail<4>() = q.transpose();
@@ -412,7 +489,7 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
 
   // Per motion sample, in {o}: v_o, a_o, ω, g_o; then ω̇ by filtering ω.
   const auto mi = static_cast<Eigen::Index>(m);
-  Eigen::MatrixXd motion_o(mi, 12);  // v(3) a(3) ω(3) g(3), all in {o}
+  out.motion_o.resize(mi, 12);
   Eigen::MatrixXd omega(mi, 3);
   for (Eigen::Index k = 0; k < mi; ++k) {
     Eigen::Quaterniond q(value(k, 3), value(k, 4), value(k, 5), value(k, 6));
@@ -423,81 +500,116 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
     const Matrix3d R = q.toRotationMatrix();  // R_wo
     const Eigen::Quaterniond w = q.conjugate() * q_dot;
     const Vector3d w_o = 2.0 * w.vec();  // ω in {o}
-    motion_o.block<1, 3>(k, 0) = (R.transpose() * first.block<1, 3>(k, 0).transpose()).transpose();
-    motion_o.block<1, 3>(k, 3) = (R.transpose() * second.block<1, 3>(k, 0).transpose()).transpose();
-    motion_o.block<1, 3>(k, 6) = w_o.transpose();
-    motion_o.block<1, 3>(k, 9) = (R.transpose() * desc.gravity_world).transpose();
+    out.motion_o.block<1, 3>(k, 0) =
+        (R.transpose() * first.block<1, 3>(k, 0).transpose()).transpose();
+    out.motion_o.block<1, 3>(k, 3) =
+        (R.transpose() * second.block<1, 3>(k, 0).transpose()).transpose();
+    out.motion_o.block<1, 3>(k, 6) = w_o.transpose();
+    out.motion_o.block<1, 3>(k, 9) = (R.transpose() * desc.gravity_world).transpose();
     omega.row(k) = w_o.transpose();
   }
-  Eigen::MatrixXd omega_s, omega_dot, unused;
-  filter.Apply(omega, &omega_s, &omega_dot, &unused);
+  Eigen::MatrixXd omega_s, unused;
+  filter.Apply(omega, &omega_s, &out.omega_dot, &unused);
+  return out;
+}
+
+/// The object's motion at one sensor time stamp, interpolated between two motion rows.
+struct MotionAt {
+  Vector3d v_o, a_o, w_o, g_o, w_dot;  ///< in {o}
+};
+
+/// The sample of sensor row `row` with the motion `mo`: each sensor's wrench turned into {o}
+/// (with the handles' weight and inertial force when compensating, step 4), the twist and the
+/// truth columns where filled.
+Sample SensorSample(const CsvTable& table, const RecordingDescription& desc,
+                    const RecordingColumns& cols, std::size_t row, const MotionAt& mo) {
+  const auto n = static_cast<Eigen::Index>(desc.sensors.size());
+  Sample s;
+  s.time_s = table.at(row, cols.time);
+  Problem& p = s.problem;
+  p.Resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const SensorMount& mount = desc.sensors[static_cast<std::size_t>(i)];
+    const Column6& c = cols.wrench[static_cast<std::size_t>(i)];
+    const Vector3d f_s(table.at(row, c.idx[0]), table.at(row, c.idx[1]), table.at(row, c.idx[2]));
+    const Vector3d t_s(table.at(row, c.idx[3]), table.at(row, c.idx[4]), table.at(row, c.idx[5]));
+    p.r.col(i) = mount.position;
+    Vector3d f = mount.rotation * f_s;
+    Vector3d tq = mount.rotation * t_s;
+    if (desc.compensate_handles && mount.handle_mass_kg > 0.0) {
+      // Step 4: the handle moves with the object; its weight and inertial force reach the
+      // object through the mount, at its centre of mass c_h.
+      const Vector3d& c_h = mount.handle_com;
+      const Vector3d a_h = mo.a_o + mo.w_dot.cross(c_h) + mo.w_o.cross(mo.w_o.cross(c_h));
+      const Vector3d extra = mount.handle_mass_kg * (mo.g_o - a_h);
+      f += extra;
+      tq += (c_h - mount.position).cross(extra);
+    }
+    p.h.col(i).head<3>() = f;
+    p.h.col(i).tail<3>() = tq;
+  }
+  p.has_twist = true;
+  p.linear_velocity = mo.v_o;
+  p.angular_velocity = mo.w_o;
+  if (cols.F_I_truth >= 0 && table.present(row, cols.F_I_truth)) {
+    s.F_I_truth = table.at(row, cols.F_I_truth);
+  }
+  if (cols.T_I_truth >= 0 && table.present(row, cols.T_I_truth)) {
+    s.T_I_truth = table.at(row, cols.T_I_truth);
+  }
+  return s;
+}
+
+}  // namespace
+
+ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescription& desc) {
+  const RecordingColumns cols = FindColumns(table, desc);
+  const RowSplit rows = SplitRows(table, desc, cols);
+  const MotionSeries motion = FilterMotion(table, desc, cols, rows.motion);
+  const std::vector<std::size_t>& motion_rows = rows.motion;
+  const std::vector<std::size_t>& sensor_rows = rows.sensor;
+  const int t_col = cols.time;
+  const std::size_t m = motion_rows.size();
 
   // Sensor samples with motion interpolated onto their time stamps.
   ProcessedRecording out;
-  out.motion_rate_hz = 1.0 / dt_motion;
+  out.motion_rate_hz = 1.0 / motion.dt;
   std::vector<double> sensor_dts;
-  for (size_t k = 1; k < sensor_rows.size(); ++k) {
+  for (std::size_t k = 1; k < sensor_rows.size(); ++k) {
     sensor_dts.push_back(table.at(sensor_rows[k], t_col) - table.at(sensor_rows[k - 1], t_col));
   }
   out.sensor_rate_hz = sensor_dts.empty() ? kNaN : 1.0 / Median(sensor_dts);
   const double t_first = table.at(motion_rows.front(), t_col);
   const double t_last = table.at(motion_rows.back(), t_col);
-  const auto n = static_cast<Eigen::Index>(desc.sensors.size());
   double residual_sq = 0.0;
-  size_t cursor = 0;
+  std::size_t cursor = 0;
   out.samples.reserve(sensor_rows.size());
-  for (size_t row : sensor_rows) {
+  for (std::size_t row : sensor_rows) {
     const double t = table.at(row, t_col);
     if (t < t_first || t > t_last) {
       ++out.dropped_rows;
       continue;
     }
     while (cursor + 1 < m && table.at(motion_rows[cursor + 1], t_col) < t) ++cursor;
-    const size_t next = std::min(cursor + 1, m - 1);
+    const std::size_t next = std::min(cursor + 1, m - 1);
     const double t0 = table.at(motion_rows[cursor], t_col);
     const double t1 = table.at(motion_rows[next], t_col);
     const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
     const auto c0 = static_cast<Eigen::Index>(cursor);
     const auto c1 = static_cast<Eigen::Index>(next);
-    const Eigen::Matrix<double, 1, 12> mo = (1 - a) * motion_o.row(c0) + a * motion_o.row(c1);
-    const Vector3d w_dot = ((1 - a) * omega_dot.row(c0) + a * omega_dot.row(c1)).transpose();
-    const Vector3d v_o = mo.segment<3>(0).transpose();
-    const Vector3d a_o = mo.segment<3>(3).transpose();
-    const Vector3d w_o = mo.segment<3>(6).transpose();
-    const Vector3d g_o = mo.segment<3>(9).transpose();
+    const Eigen::Matrix<double, 1, 12> mo =
+        (1 - a) * motion.motion_o.row(c0) + a * motion.motion_o.row(c1);
+    MotionAt at;
+    at.w_dot = ((1 - a) * motion.omega_dot.row(c0) + a * motion.omega_dot.row(c1)).transpose();
+    at.v_o = mo.segment<3>(0).transpose();
+    at.a_o = mo.segment<3>(3).transpose();
+    at.w_o = mo.segment<3>(6).transpose();
+    at.g_o = mo.segment<3>(9).transpose();
 
-    Sample s;
-    s.time_s = t;
-    Problem& p = s.problem;
-    p.Resize(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const SensorMount& mount = desc.sensors[static_cast<size_t>(i)];
-      const Column6& c = wrench_cols[static_cast<size_t>(i)];
-      const Vector3d f_s(table.at(row, c.idx[0]), table.at(row, c.idx[1]), table.at(row, c.idx[2]));
-      const Vector3d t_s(table.at(row, c.idx[3]), table.at(row, c.idx[4]), table.at(row, c.idx[5]));
-      p.r.col(i) = mount.position;
-      Vector3d f = mount.rotation * f_s;
-      Vector3d tq = mount.rotation * t_s;
-      if (desc.compensate_handles && mount.handle_mass_kg > 0.0) {
-        // Step 4: the handle moves with the object; its weight and inertial force reach the
-        // object through the mount, at its centre of mass c_h.
-        const Vector3d& c_h = mount.handle_com;
-        const Vector3d a_h = a_o + w_dot.cross(c_h) + w_o.cross(w_o.cross(c_h));
-        const Vector3d extra = mount.handle_mass_kg * (g_o - a_h);
-        f += extra;
-        tq += (c_h - mount.position).cross(extra);
-      }
-      p.h.col(i).head<3>() = f;
-      p.h.col(i).tail<3>() = tq;
-    }
-    p.has_twist = true;
-    p.linear_velocity = v_o;
-    p.angular_velocity = w_o;
-    if (fi_col >= 0 && table.present(row, fi_col)) s.F_I_truth = table.at(row, fi_col);
-    if (ti_col >= 0 && table.present(row, ti_col)) s.T_I_truth = table.at(row, ti_col);
+    Sample s = SensorSample(table, desc, cols, row, at);
     if (desc.object_mass_kg > 0.0) {
-      const Vector3d f_o = ObjectWrench(p.r, p.h).head<3>();
-      residual_sq += (desc.object_mass_kg * (a_o - g_o) - f_o).squaredNorm();
+      const Vector3d f_o = ObjectWrench(s.problem.r, s.problem.h).head<3>();
+      residual_sq += (desc.object_mass_kg * (at.a_o - at.g_o) - f_o).squaredNorm();
     }
     out.samples.push_back(std::move(s));
   }
@@ -506,8 +618,8 @@ ProcessedRecording ProcessRecording(const CsvTable& table, const RecordingDescri
           ? std::sqrt(residual_sq / static_cast<double>(out.samples.size()))
           : kNaN;
   if (out.samples.empty()) {
-    throw InputError(
-        InputIssue{src, 0, 0, {}, "no sensor row lies within the motion-capture span", {}});
+    throw InputError(InputIssue{
+        table.source(), 0, 0, {}, "no sensor row lies within the motion-capture span", {}});
   }
   return out;
 }

@@ -685,6 +685,114 @@ void PlotSolveTimeVsN(const std::string& experiment,
   plotter->Render(experiment + "_solve_ns_vs_n", data.str(), body.str());
 }
 
+/// The figures of one (experiment, entry, scenario) group: the time series of every run (or of
+/// the first max_runs) and, with several runs, the error against each swept key of the entry,
+/// the other swept keys held fixed per curve.
+void PlotGroup(ResultsDb& db, const PlotOptions& options, const std::vector<const CellRow*>& group,
+               Plotter* plotter) {
+  plotter->SetBlock(group.front()->experiment, group.front()->entry, group.front()->scenario);
+  const std::string prefix = group.front()->experiment + "_" + group.front()->entry +
+                             (group.front()->scenario.empty() ? "" : "_" + group.front()->scenario);
+  // Runs in order, with their cells.
+  std::vector<long long> runs;
+  std::map<long long, std::vector<const CellRow*>> by_run;
+  for (const CellRow* c : group) {
+    if (by_run.count(c->scene_run_id) == 0) runs.push_back(c->scene_run_id);
+    by_run[c->scene_run_id].push_back(c);
+  }
+
+  // The time-series figures of every run (or of the first max_runs).
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (options.max_runs > 0 && static_cast<int>(r) >= options.max_runs) break;
+    const auto& list = by_run[runs[r]];
+    const RunSeries series = LoadRunSeries(db, runs[r], list);
+    std::size_t points = 0;
+    for (const auto& rows : series.method_rows) points += rows.size();
+    if (points < 2 * list.size()) continue;  // not a time series (or no stored series)
+    PlotRun(series, prefix + "_" + list.front()->run,
+            HumanGroupTitle(*list.front(), runs.size() > 1 ? list.front()->run : ""), plotter);
+  }
+
+  // Error against each swept key of the entry, the other swept keys held fixed per curve.
+  if (runs.size() > 1) {
+    const RunParams params = ReadRunParams(db, runs);
+    for (const auto& axis : PlanSweepAxes(params, runs)) {
+      PlotSweepAxis(group, params, axis, prefix, HumanGroupTitle(*group.front(), ""), plotter);
+    }
+  }
+}
+
+/// The runs whose signals an entry's figures show, labelled by scenario (and run, where a
+/// scenario has several), at most max_runs per scenario.
+std::vector<SignalRun> EntrySignalRuns(const std::vector<std::vector<const CellRow*>>& groups,
+                                       int max_runs) {
+  std::vector<SignalRun> runs;
+  std::size_t runs_per_scenario = 0;
+  for (const auto& group : groups) {
+    std::set<long long> seen;
+    for (const CellRow* c : group) seen.insert(c->scene_run_id);
+    runs_per_scenario = std::max(runs_per_scenario, seen.size());
+  }
+  for (const auto& group : groups) {
+    std::set<long long> seen;
+    for (const CellRow* c : group) {
+      if (!seen.insert(c->scene_run_id).second) continue;
+      if (max_runs > 0 && seen.size() > static_cast<std::size_t>(max_runs)) break;
+      std::string label = c->scenario;
+      if (runs_per_scenario > 1 || label.empty()) label += (label.empty() ? "" : " ") + c->run;
+      runs.push_back(SignalRun{c->scene_run_id, label});
+    }
+  }
+  return runs;
+}
+
+/// The scenes' signals, per entry over its scenarios and runs; the figures join the block of
+/// the entry's last scenario.
+void PlotEntrySignals(ResultsDb& db, const PlotOptions& options, const std::vector<CellRow>& cells,
+                      Plotter* plotter) {
+  std::vector<std::pair<std::string, std::string>> entries;  // (experiment, entry) in order
+  std::map<std::pair<std::string, std::string>, std::vector<std::vector<const CellRow*>>> by_entry;
+  for (const auto& group : GroupCells(cells)) {
+    const std::pair<std::string, std::string> key{group.front()->experiment, group.front()->entry};
+    if (by_entry.count(key) == 0) entries.push_back(key);
+    by_entry[key].push_back(group);
+  }
+  for (const auto& key : entries) {
+    const auto& groups = by_entry[key];
+    const std::vector<SignalRun> runs = EntrySignalRuns(groups, options.max_runs);
+    const CellRow& last = *groups.back().front();
+    plotter->SetBlock(last.experiment, last.entry, last.scenario);
+    PlotSignals(db, runs, last.experiment + "_" + last.entry, EntryTitle(last.entry, last.scene),
+                plotter);
+  }
+}
+
+/// Solve time vs n from `bench timing` (Google Benchmark), when there are timings.
+void PlotBenchTimings(ResultsDb& db, Plotter* plotter) {
+  std::vector<std::string> order;
+  std::map<std::string, std::map<long long, std::vector<double>>> points;
+  for (const TimingPoint& p : ReadTimingPoints(db)) {
+    if (points.count(p.method) == 0) order.push_back(p.method);
+    points[p.method][p.n].push_back(p.real_time_ns);
+  }
+  if (order.empty()) return;
+  std::ostringstream data;
+  for (const auto& method : order) {
+    data << "# " << method << "\n";
+    for (const auto& [n, ys] : points[method]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
+    data << "\n\n";
+  }
+  std::ostringstream body;
+  body << CommonStyle() << "set style data linespoints\nset logscale xy\n"
+       << "set title 'bench timing \u2014 time per decomposition vs n'\n"
+       << "set xlabel 'effectors n'\nset ylabel 'time [ns]'\nplot ";
+  for (std::size_t m = 0; m < order.size(); ++m) {
+    body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
+         << GnuplotString(order[m]);
+  }
+  plotter->Render("timing_solve_ns_vs_n", data.str(), body.str());
+}
+
 }  // namespace
 
 std::vector<std::string> WritePlots(ResultsDb& db, const PlotOptions& options) {
@@ -699,85 +807,11 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
                                                                 const PlotOptions& options) {
   Plotter plotter(options);
   const std::vector<CellRow> cells = ReadExperimentCells(db, options.experiment);
-
-  for (const auto& group : GroupCells(cells)) {
-    plotter.SetBlock(group.front()->experiment, group.front()->entry, group.front()->scenario);
-    const std::string prefix =
-        group.front()->experiment + "_" + group.front()->entry +
-        (group.front()->scenario.empty() ? "" : "_" + group.front()->scenario);
-    // Runs in order, with their cells.
-    std::vector<long long> runs;
-    std::map<long long, std::vector<const CellRow*>> by_run;
-    for (const CellRow* c : group) {
-      if (by_run.count(c->scene_run_id) == 0) runs.push_back(c->scene_run_id);
-      by_run[c->scene_run_id].push_back(c);
-    }
-
-    // The time-series figures of every run (or of the first max_runs).
-    for (std::size_t r = 0; r < runs.size(); ++r) {
-      if (options.max_runs > 0 && static_cast<int>(r) >= options.max_runs) break;
-      const auto& list = by_run[runs[r]];
-      const RunSeries series = LoadRunSeries(db, runs[r], list);
-      std::size_t points = 0;
-      for (const auto& rows : series.method_rows) points += rows.size();
-      if (points < 2 * list.size()) continue;  // not a time series (or no stored series)
-      PlotRun(series, prefix + "_" + list.front()->run,
-              HumanGroupTitle(*list.front(), runs.size() > 1 ? list.front()->run : ""), &plotter);
-    }
-
-    // Error against each swept key of the entry, the other swept keys held fixed per curve.
-    if (runs.size() > 1) {
-      const RunParams params = ReadRunParams(db, runs);
-      for (const auto& axis : PlanSweepAxes(params, runs)) {
-        PlotSweepAxis(group, params, axis, prefix, HumanGroupTitle(*group.front(), ""), &plotter);
-      }
-    }
-  }
-
-  // The scenes' signals, per entry over its scenarios and runs; the figures join the block of
-  // the entry's last scenario.
-  {
-    std::vector<std::pair<std::string, std::string>> entries;  // (experiment, entry) in order
-    std::map<std::pair<std::string, std::string>, std::vector<std::vector<const CellRow*>>>
-        by_entry;
-    for (const auto& group : GroupCells(cells)) {
-      const std::pair<std::string, std::string> key{group.front()->experiment,
-                                                    group.front()->entry};
-      if (by_entry.count(key) == 0) entries.push_back(key);
-      by_entry[key].push_back(group);
-    }
-    for (const auto& key : entries) {
-      const auto& groups = by_entry[key];
-      std::vector<SignalRun> runs;
-      std::size_t runs_per_scenario = 0;
-      for (const auto& group : groups) {
-        std::set<long long> seen;
-        for (const CellRow* c : group) seen.insert(c->scene_run_id);
-        runs_per_scenario = std::max(runs_per_scenario, seen.size());
-      }
-      for (const auto& group : groups) {
-        std::set<long long> seen;
-        for (const CellRow* c : group) {
-          if (!seen.insert(c->scene_run_id).second) continue;
-          if (options.max_runs > 0 && seen.size() > static_cast<std::size_t>(options.max_runs)) {
-            break;
-          }
-          std::string label = c->scenario;
-          if (runs_per_scenario > 1 || label.empty()) {
-            label += (label.empty() ? "" : " ") + c->run;
-          }
-          runs.push_back(SignalRun{c->scene_run_id, label});
-        }
-      }
-      const CellRow& last = *groups.back().front();
-      plotter.SetBlock(last.experiment, last.entry, last.scenario);
-      PlotSignals(db, runs, last.experiment + "_" + last.entry, EntryTitle(last.entry, last.scene),
-                  &plotter);
-    }
-  }
+  const auto groups = GroupCells(cells);
+  for (const auto& group : groups) PlotGroup(db, options, group, &plotter);
+  PlotEntrySignals(db, options, cells, &plotter);
 
   // Solve time vs n (log-log) from the runs of each experiment.
-  const auto groups = GroupCells(cells);
   std::set<std::string> experiments;
   for (const auto& c : cells) experiments.insert(c.experiment);
   for (const auto& experiment : experiments) {
@@ -785,33 +819,7 @@ std::vector<report_detail::Figure> report_detail::RenderFigures(ResultsDb& db,
     PlotSolveTimeVsN(experiment, groups, &plotter);
   }
   plotter.SetBlock("", "", "");
-
-  // Solve time vs n from `bench timing` (Google Benchmark), when there are timings.
-  if (options.experiment.empty()) {
-    std::vector<std::string> order;
-    std::map<std::string, std::map<long long, std::vector<double>>> points;
-    for (const TimingPoint& p : ReadTimingPoints(db)) {
-      if (points.count(p.method) == 0) order.push_back(p.method);
-      points[p.method][p.n].push_back(p.real_time_ns);
-    }
-    if (!order.empty()) {
-      std::ostringstream data;
-      for (const auto& method : order) {
-        data << "# " << method << "\n";
-        for (const auto& [n, ys] : points[method]) data << n << ' ' << Num(MeanFinite(ys)) << '\n';
-        data << "\n\n";
-      }
-      std::ostringstream body;
-      body << CommonStyle() << "set style data linespoints\nset logscale xy\n"
-           << "set title 'bench timing \u2014 time per decomposition vs n'\n"
-           << "set xlabel 'effectors n'\nset ylabel 'time [ns]'\nplot ";
-      for (std::size_t m = 0; m < order.size(); ++m) {
-        body << (m == 0 ? "" : ", ") << "DATA index " << m << " using 1:2 title "
-             << GnuplotString(order[m]);
-      }
-      plotter.Render("timing_solve_ns_vs_n", data.str(), body.str());
-    }
-  }
+  if (options.experiment.empty()) PlotBenchTimings(db, &plotter);
   return plotter.figures();
 }
 }  // namespace wb
