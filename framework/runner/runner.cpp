@@ -433,18 +433,11 @@ ShardSpec ParseShard(const std::string& text, const std::string& option) {
   return s;
 }
 
-RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods,
-                        const SceneCatalog& scenes, const std::string& database_path,
-                        const RunOptions& options) {
-  const auto start = Clock::now();
-  RunResult result;
-  const std::filesystem::path parent = std::filesystem::path(database_path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-  }
-  ResultsDb db(database_path, ResultsDb::Mode::kReadWrite);
+namespace {
 
+/// The experiment's row as begun in the database.
+ExperimentRecord MakeExperimentRecord(const ExperimentPlan& plan, const RunOptions& options,
+                                      int workers) {
   ExperimentRecord record;
   record.name = plan.spec.name;
   record.description = plan.spec.description;
@@ -460,12 +453,12 @@ RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods
   record.command_line = options.command_line;
   record.shard_index = options.shard.index;
   record.shard_count = options.shard.count;
-  int workers = options.jobs > 0
-                    ? options.jobs
-                    : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   record.jobs = workers;
-  result.experiment_id = db.BeginExperiment(record);
+  return record;
+}
 
+/// Every cell of the plan with its run and method labels, in plan order.
+std::vector<MembershipRow> Membership(const ExperimentPlan& plan) {
   std::vector<MembershipRow> membership;
   membership.reserve(plan.cell_count());
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
@@ -475,34 +468,44 @@ RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods
                         static_cast<std::int64_t>(membership.size()), plan.runs[i].entry});
     }
   }
-  db.SetMembership(plan.spec.name, membership);
+  return membership;
+}
 
-  // This shard's cells, minus the stored ones.
-  std::vector<std::size_t> shard_cells;
+/// What this shard computes: its cells, and the jobs of those not stored yet, largest first.
+struct ShardWork {
+  std::vector<std::size_t> cells;  ///< the shard's cells (indices into plan.cell_keys)
+  std::vector<Job> jobs;
+  std::int64_t to_compute = 0;  ///< cells of the jobs
+  double total_work = 0.0;      ///< expected decompositions of the jobs
+};
+
+/// This shard's cells, minus the stored ones (unless --force), grouped into one job per scene
+/// run; with fewer recordings than workers the largest method lists are halved (the scene is
+/// recorded once per part, deterministically, so every part sees the same samples).
+ShardWork PlanShardWork(const ExperimentPlan& plan, const RunOptions& options, ResultsDb& db,
+                        int workers) {
+  ShardWork work;
   std::vector<std::string> shard_keys;
   for (std::size_t k = 0; k < plan.cell_count(); ++k) {
     if (static_cast<int>(k % static_cast<std::size_t>(options.shard.count)) ==
         options.shard.index) {
-      shard_cells.push_back(k);
+      work.cells.push_back(k);
       shard_keys.push_back(plan.cell_keys[k]);
     }
   }
   const std::set<std::string> done =
       options.force ? std::set<std::string>{} : db.CompletedCells(shard_keys);
   std::map<std::size_t, Job> by_run;
-  std::int64_t to_compute = 0;
-  for (std::size_t k : shard_cells) {
+  for (std::size_t k : work.cells) {
     if (done.count(plan.cell_keys[k]) != 0) continue;
     const std::size_t run = k / plan.methods.size();
     Job& job = by_run[run];
     job.run = run;
     job.methods.push_back(k % plan.methods.size());
-    ++to_compute;
+    ++work.to_compute;
   }
-  std::vector<Job> jobs;
-  for (auto& [run, job] : by_run) jobs.push_back(std::move(job));
-  // Fewer recordings than workers: split method lists (the scene is recorded once per part,
-  // deterministically, so every part sees the same samples).
+  for (auto& [run, job] : by_run) work.jobs.push_back(std::move(job));
+  std::vector<Job>& jobs = work.jobs;
   while (static_cast<int>(jobs.size()) < workers) {
     auto largest = std::max_element(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
       return a.methods.size() < b.methods.size();
@@ -516,74 +519,114 @@ RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods
     largest->methods.erase(half, largest->methods.end());
     jobs.push_back(std::move(second));
   }
-  double total_work = 0.0;
   for (auto& job : jobs) {
     job.work = plan.runs[job.run].expected_samples * static_cast<double>(job.methods.size());
-    total_work += job.work;
+    work.total_work += job.work;
   }
   std::stable_sort(jobs.begin(), jobs.end(),
                    [](const Job& a, const Job& b) { return a.work > b.work; });
-  workers = std::max(1, std::min(workers, static_cast<int>(jobs.size())));
+  return work;
+}
 
-  std::ostream& out = options.progress_out != nullptr ? *options.progress_out : std::cerr;
-  Progress progress(out, jobs.empty() ? ProgressStyle::kNone : options.progress, total_work,
-                    to_compute);
+/// The workers' common counters.
+struct WorkerTotals {
   std::atomic<std::int64_t> committed{0};
   std::atomic<std::int64_t> failed_cells{0};
+  std::exception_ptr first_error;  ///< the first error that stopped a worker (database trouble)
+};
+
+/// Runs the jobs on `workers` threads, each with its own database connection, printing
+/// progress until all have stopped; the first error stops every worker.
+void RunWorkers(const ExperimentPlan& plan, const MethodCatalog& methods,
+                const SceneCatalog& scenes, const std::string& database_path,
+                const RunOptions& options, std::int64_t experiment_id, const std::vector<Job>& jobs,
+                int workers, Progress* progress, WorkerTotals* totals) {
   std::atomic<std::size_t> next_job{0};
   std::atomic<int> running{0};
   std::mutex mutex;
   std::condition_variable finished;
-  std::exception_ptr first_error;
-
   auto stopped = [&] {
     return options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
   };
   std::vector<std::thread> threads;
-  if (!jobs.empty()) {
-    running = workers;
-    for (int w = 0; w < workers; ++w) {
-      threads.emplace_back([&] {
-        try {
-          Worker worker(plan, methods, scenes, database_path, options, result.experiment_id,
-                        &progress, &committed, &failed_cells);
-          while (!stopped()) {
-            const std::size_t k = next_job.fetch_add(1);
-            if (k >= jobs.size()) break;
-            worker.RunJob(jobs[k]);
-          }
-        } catch (...) {
-          // Database trouble (disk full, locked for longer than the busy timeout): stop all.
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!first_error) first_error = std::current_exception();
-          next_job = jobs.size();
+  running = workers;
+  for (int w = 0; w < workers; ++w) {
+    threads.emplace_back([&] {
+      try {
+        Worker worker(plan, methods, scenes, database_path, options, experiment_id, progress,
+                      &totals->committed, &totals->failed_cells);
+        while (!stopped()) {
+          const std::size_t k = next_job.fetch_add(1);
+          if (k >= jobs.size()) break;
+          worker.RunJob(jobs[k]);
         }
+      } catch (...) {
+        // Database trouble (disk full, locked for longer than the busy timeout): stop all.
         std::lock_guard<std::mutex> lock(mutex);
-        --running;
-        finished.notify_all();
-      });
-    }
+        if (!totals->first_error) totals->first_error = std::current_exception();
+        next_job = jobs.size();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      --running;
+      finished.notify_all();
+    });
+  }
+  {
     std::unique_lock<std::mutex> lock(mutex);
     while (running > 0) {
-      finished.wait_for(lock, std::chrono::duration<double>(progress.interval_s()));
+      finished.wait_for(lock, std::chrono::duration<double>(progress->interval_s()));
       lock.unlock();
-      progress.Print();
+      progress->Print();
       lock.lock();
     }
   }
   for (auto& t : threads) t.join();
-  if (!jobs.empty()) progress.Print(true, !stopped() && !first_error);
+}
 
-  result.interrupted = committed.load() < to_compute;
-  result.outcome.status = first_error ? "failed" : result.interrupted ? "interrupted" : "finished";
+}  // namespace
+
+RunResult RunExperiment(const ExperimentPlan& plan, const MethodCatalog& methods,
+                        const SceneCatalog& scenes, const std::string& database_path,
+                        const RunOptions& options) {
+  const auto start = Clock::now();
+  RunResult result;
+  const std::filesystem::path parent = std::filesystem::path(database_path).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+  }
+  ResultsDb db(database_path, ResultsDb::Mode::kReadWrite);
+  int workers = options.jobs > 0
+                    ? options.jobs
+                    : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  result.experiment_id = db.BeginExperiment(MakeExperimentRecord(plan, options, workers));
+  db.SetMembership(plan.spec.name, Membership(plan));
+
+  const ShardWork work = PlanShardWork(plan, options, db, workers);
+  workers = std::max(1, std::min(workers, static_cast<int>(work.jobs.size())));
+  std::ostream& out = options.progress_out != nullptr ? *options.progress_out : std::cerr;
+  Progress progress(out, work.jobs.empty() ? ProgressStyle::kNone : options.progress,
+                    work.total_work, work.to_compute);
+  WorkerTotals totals;
+  if (!work.jobs.empty()) {
+    RunWorkers(plan, methods, scenes, database_path, options, result.experiment_id, work.jobs,
+               workers, &progress, &totals);
+    const bool stopped = options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
+    progress.Print(true, !stopped && !totals.first_error);
+  }
+
+  result.interrupted = totals.committed.load() < work.to_compute;
+  result.outcome.status = totals.first_error   ? "failed"
+                          : result.interrupted ? "interrupted"
+                                               : "finished";
   result.outcome.cells_total = static_cast<std::int64_t>(plan.cell_count());
-  result.outcome.cells_in_shard = static_cast<std::int64_t>(shard_cells.size());
-  result.outcome.cells_computed = committed.load();
-  result.outcome.cells_skipped = static_cast<std::int64_t>(shard_cells.size()) - to_compute;
-  result.outcome.cells_failed = failed_cells.load();
+  result.outcome.cells_in_shard = static_cast<std::int64_t>(work.cells.size());
+  result.outcome.cells_computed = totals.committed.load();
+  result.outcome.cells_skipped = static_cast<std::int64_t>(work.cells.size()) - work.to_compute;
+  result.outcome.cells_failed = totals.failed_cells.load();
   db.FinishExperiment(result.experiment_id, result.outcome);
   result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (first_error) std::rethrow_exception(first_error);
+  if (totals.first_error) std::rethrow_exception(totals.first_error);
   return result;
 }
 
