@@ -101,59 +101,67 @@ benchmark::ConsoleReporter::OutputOptions ConsoleOptions(const std::vector<std::
   return static_cast<benchmark::ConsoleReporter::OutputOptions>(options);
 }
 
-}  // namespace
-
-std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
-                                              const TimingOptions& options) {
-  IssueCollector issues;
+/// The methods to time: `--methods` (each unknown, unavailable or parameter-needing one is an
+/// issue), or every available method that needs no parameters.
+std::vector<const MethodEntry*> TimedMethods(const MethodCatalog& catalog,
+                                             const TimingOptions& options, IssueCollector* issues) {
   std::vector<const MethodEntry*> entries;
   if (options.methods.empty()) {
     for (const auto& e : catalog) {
       if (e.available && !e.needs_params) entries.push_back(&e);
     }
-  } else {
-    for (const auto& id : options.methods) {
-      const MethodEntry* e = FindMethod(catalog, id);
-      if (e == nullptr) {
-        std::string known;
-        for (const auto& k : catalog) known += (known.empty() ? "" : ", ") + k.info.id;
-        issues.Add("--methods", "unknown method '" + id + "'", "known: " + known);
-      } else if (!e->available) {
-        issues.Add("--methods", "method '" + id + "' is not available", e->unavailable_reason);
-      } else if (e->needs_params) {
-        issues.Add("--methods",
-                   "method '" + id + "' needs parameters, which bench timing cannot give",
-                   "time it with bench run: its solve_ns_* are round trips");
-      } else {
-        entries.push_back(e);
-      }
+    return entries;
+  }
+  for (const auto& id : options.methods) {
+    const MethodEntry* e = FindMethod(catalog, id);
+    if (e == nullptr) {
+      std::string known;
+      for (const auto& k : catalog) known += (known.empty() ? "" : ", ") + k.info.id;
+      issues->Add("--methods", "unknown method '" + id + "'", "known: " + known);
+    } else if (!e->available) {
+      issues->Add("--methods", "method '" + id + "' is not available", e->unavailable_reason);
+    } else if (e->needs_params) {
+      issues->Add("--methods",
+                  "method '" + id + "' needs parameters, which bench timing cannot give",
+                  "time it with bench run: its solve_ns_* are round trips");
+    } else {
+      entries.push_back(e);
     }
   }
-  for (int n : options.n) {
-    if (n < 1) issues.Add("--n", "effector counts are >= 1, got " + std::to_string(n));
-  }
+  return entries;
+}
 
-  // Google Benchmark parses its own flags; anything else is an error.
-  std::vector<std::string> args = {"bench timing"};
+/// Hands the `--benchmark_*` flags to Google Benchmark, which parses its own; anything else,
+/// and an unknown `--benchmark_format`, is an issue. `args` keeps the strings Google Benchmark
+/// points into. Returns the format (console, json, csv).
+std::string InitializeBenchmark(const TimingOptions& options, std::vector<std::string>* args,
+                                IssueCollector* issues) {
+  *args = {"bench timing"};
   std::string format = "console";
   for (const auto& a : options.benchmark_args) {
-    args.push_back(a);
+    args->push_back(a);
     if (a.rfind("--benchmark_format=", 0) == 0) format = a.substr(19);
   }
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : *args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  int argc = static_cast<int>(args.size());
+  int argc = static_cast<int>(args->size());
   benchmark::Initialize(&argc, argv.data());
   for (int k = 1; k < argc; ++k) {
-    issues.Add("bench timing", std::string("unrecognised argument '") + argv[k] + "'",
-               "bench timing takes --methods, --n, --seed, --db and --benchmark_* flags");
+    issues->Add("bench timing", std::string("unrecognised argument '") + argv[k] + "'",
+                "bench timing takes --methods, --n, --seed, --db and --benchmark_* flags");
   }
   if (format != "console" && format != "json" && format != "csv") {
-    issues.Add("--benchmark_format", "unknown format '" + format + "'", "console, json or csv");
+    issues->Add("--benchmark_format", "unknown format '" + format + "'", "console, json or csv");
   }
-  issues.ThrowIfAny();
+  return format;
+}
 
+/// Registers one benchmark per method and n: a cold solve per iteration, cycling through the
+/// same seeded problems for every method, after Prepare(n) and one untimed solve. Returns each
+/// benchmark's (method, n) by name.
+std::map<std::string, std::pair<std::string, int>> RegisterTimings(
+    const std::vector<const MethodEntry*>& entries, const TimingOptions& options) {
   std::map<std::string, std::pair<std::string, int>> names;  // benchmark → (method, n)
   for (const MethodEntry* e : entries) {
     for (int n : options.n) {
@@ -191,25 +199,29 @@ std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
       });
     }
   }
+  return names;
+}
 
-  std::unique_ptr<benchmark::BenchmarkReporter> inner;
-  if (format == "json") {
-    inner = std::make_unique<benchmark::JSONReporter>();
-  } else if (format == "csv") {
+/// Google Benchmark's reporter for `format`.
+std::unique_ptr<benchmark::BenchmarkReporter> MakeReporter(const std::string& format,
+                                                           const TimingOptions& options) {
+  if (format == "json") return std::make_unique<benchmark::JSONReporter>();
+  if (format == "csv") {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wdeprecated-declarations"  // still Google Benchmark's csv format
-    inner = std::make_unique<benchmark::CSVReporter>();
+    return std::make_unique<benchmark::CSVReporter>();
 #pragma GCC diagnostic pop
-  } else {
-    inner = std::make_unique<benchmark::ConsoleReporter>(ConsoleOptions(options.benchmark_args));
   }
-  RecordingReporter reporter(std::move(inner));
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  return std::make_unique<benchmark::ConsoleReporter>(ConsoleOptions(options.benchmark_args));
+}
 
+/// The timing rows of the runs that completed, with the build's provenance.
+std::vector<TimingRecord> TimingRecords(
+    const std::vector<benchmark::BenchmarkReporter::Run>& runs,
+    const std::map<std::string, std::pair<std::string, int>>& names, const TimingOptions& options) {
   std::vector<TimingRecord> records;
   const std::string now = UtcNow();
-  for (const auto& run : reporter.runs()) {
+  for (const auto& run : runs) {
     if (run.error_occurred) continue;
     const auto it = names.find(run.run_name.function_name);
     if (it == names.end()) continue;
@@ -232,6 +244,26 @@ std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
     records.push_back(std::move(r));
   }
   return records;
+}
+
+}  // namespace
+
+std::vector<TimingRecord> RunTimingBenchmarks(const MethodCatalog& catalog,
+                                              const TimingOptions& options) {
+  IssueCollector issues;
+  const std::vector<const MethodEntry*> entries = TimedMethods(catalog, options, &issues);
+  for (int n : options.n) {
+    if (n < 1) issues.Add("--n", "effector counts are >= 1, got " + std::to_string(n));
+  }
+  std::vector<std::string> args;
+  const std::string format = InitializeBenchmark(options, &args, &issues);
+  issues.ThrowIfAny();
+
+  const auto names = RegisterTimings(entries, options);
+  RecordingReporter reporter(MakeReporter(format, options));
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return TimingRecords(reporter.runs(), names, options);
 }
 
 }  // namespace wb
