@@ -97,6 +97,152 @@ void VirtualLinkageMethod::DoPrepare(Eigen::Index n) {
   cod_.setThreshold(kRankTolerance);
 }
 
+namespace {
+
+/// The longest distance between two effectors [m].
+double MaxLinkLength(const Positions& r) {
+  double max_length = 0.0;
+  for (Eigen::Index i = 0; i < r.cols(); ++i) {
+    for (Eigen::Index j = i + 1; j < r.cols(); ++j) {
+      max_length = std::max(max_length, (r.col(i) - r.col(j)).norm());
+    }
+  }
+  return max_length;
+}
+
+/// The auxiliary output (order documented in StaticInfo): for n = 2 the tension, the twisting
+/// moment and the bending moments; else the tensions and the fit's residual.
+void SetAuxiliary(const Problem& p, const Eigen::VectorXd& tension, double max_length,
+                  double residual, Decomposition* out) {
+  if (p.n() == 2) {
+    out->auxiliary.resize(8);
+    out->auxiliary(0) = tension(0);
+    const Vector3d e =
+        max_length > 0.0 ? Vector3d((p.r.col(1) - p.r.col(0)) / max_length) : Vector3d::Zero();
+    const Vector3d t_0 = p.h.col(0).tail<3>();
+    const Vector3d t_1 = p.h.col(1).tail<3>();
+    out->auxiliary(1) = 0.5 * (t_0 - t_1).dot(e);
+    out->auxiliary.segment<3>(2) = t_0 - t_0.dot(e) * e;
+    out->auxiliary.segment<3>(5) = t_1 - t_1.dot(e) * e;
+  } else {
+    out->auxiliary.resize(tension.size() + 1);
+    out->auxiliary.head(tension.size()) = tension;
+    out->auxiliary(tension.size()) = residual;
+  }
+}
+
+/// Degeneracies: the answer is well defined; the message says what happened.
+void SetDegeneracyMessage(Eigen::Index n, int lever_rank, Eigen::Index link_rank,
+                          bool coincident_pair, Decomposition* out) {
+  const Eigen::Index internal_dim = 3 * n - (3 + lever_rank);  // dim null(G_f)
+  if (lever_rank == 0) {
+    out->message.assign(
+        "virtual_linkage: effectors coincide (no lever arms): the resultant moment is shared "
+        "equally as manipulation moments and links between coincident effectors carry no "
+        "tension");
+  } else if (n >= 3 && lever_rank == 2) {
+    out->message.assign(
+        "virtual_linkage: effectors collinear, the classic linkage is singular: the moment about "
+        "the line is shared equally as manipulation moments and the bending internal forces are "
+        "not link tensions (tensions are the least-squares fit; residual is the last auxiliary "
+        "entry)");
+  } else if (link_rank < internal_dim || coincident_pair) {
+    out->message.assign(
+        "virtual_linkage: effectors coplanar (or two coincide), link tensions do not span the "
+        "internal forces: out-of-plane internal forces are not tensions (tensions are the "
+        "least-squares fit; residual is the last auxiliary entry)");
+  }
+}
+
+}  // namespace
+
+VirtualLinkageMethod::TensionFit VirtualLinkageMethod::FitTensions(const Positions& r) {
+  const Eigen::Index n = r.cols();
+  TensionFit fit;
+  fit.max_length = MaxLinkLength(r);
+  const double max_length = fit.max_length;
+  // Unit direction of link (i, j), zero when the effectors coincide (no tension).
+  const auto link = [&](Eigen::Index i, Eigen::Index j) -> Vector3d {
+    const Vector3d d = r.col(i) - r.col(j);
+    const double length = d.norm();
+    if (!(length > kRankTolerance * max_length)) {
+      fit.coincident_pair = true;
+      return Vector3d::Zero();
+    }
+    return d / length;
+  };
+  if (!(max_length > 0.0)) {
+    fit.coincident_pair = true;
+    tension_.setZero();
+    fit.residual = f_null_.norm();
+  } else if (n < kGramRouteEffectors) {
+    links_.setZero();
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        links_.block<3, 1>(3 * i, k) = e;
+        links_.block<3, 1>(3 * j, k) = -e;
+      }
+    }
+    cod_.compute(links_);
+    fit.link_rank = cod_.rank();
+    tension_ = cod_.solve(f_null_);
+    fit.residual = (links_ * tension_ - f_null_).norm();
+  } else {
+    // Many links: E⁺ = Eᵀ (E Eᵀ)⁺, so τ = Eᵀ y with y the minimum-norm least-squares solution of
+    // (E Eᵀ) y = f_null. E Eᵀ (3n × 3n) is assembled link by link without forming E, O(n²),
+    // and factorised in O(n³) instead of O(n⁴) for E. Its pivots are squares of E's singular
+    // values, so the 1e-10 threshold resolves those down to 1e-5 of the largest — the
+    // resolution of K's test above (also a square of lengths).
+    gram_.setZero();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        const Vector3d e = link(i, j);
+        const Matrix3d ee = e * e.transpose();
+        gram_.block<3, 3>(3 * i, 3 * i) += ee;
+        gram_.block<3, 3>(3 * j, 3 * j) += ee;
+        gram_.block<3, 3>(3 * i, 3 * j) -= ee;
+        gram_.block<3, 3>(3 * j, 3 * i) -= ee;
+      }
+    }
+    cod_.compute(gram_);
+    fit.link_rank = cod_.rank();
+    y_ = cod_.solve(f_null_);
+    Eigen::VectorXd& reproduced = y_;  // reused for E τ once τ is known
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        tension_(k) = e.dot(y_.segment<3>(3 * i) - y_.segment<3>(3 * j));
+      }
+    }
+    reproduced = -f_null_;
+    k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        reproduced.segment<3>(3 * i) += tension_(k) * e;
+        reproduced.segment<3>(3 * j) -= tension_(k) * e;
+      }
+    }
+    fit.residual = reproduced.norm();
+  }
+  // The forces f_τ,i = Σ_j τ_ij e_ij of the link tensions.
+  tension_force_.setZero();
+  if (max_length > 0.0) {
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+        const Vector3d e = link(i, j);
+        tension_force_.segment<3>(3 * i) += tension_(k) * e;
+        tension_force_.segment<3>(3 * j) -= tension_(k) * e;
+      }
+    }
+  }
+  return fit;
+}
+
 void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
   const Eigen::Index n = p.n();
   if (n == 1) {  // G is invertible: nothing can be internal.
@@ -134,99 +280,13 @@ void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
   }
 
   // Step 3: link directions and tensions τ = E⁺ f_null.
-  double max_length = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = i + 1; j < n; ++j) {
-      max_length = std::max(max_length, (p.r.col(i) - p.r.col(j)).norm());
-    }
-  }
-  // Unit direction of link (i, j), zero when the effectors coincide (no tension).
-  bool coincident_pair = false;
-  const auto link = [&](Eigen::Index i, Eigen::Index j) -> Vector3d {
-    const Vector3d d = p.r.col(i) - p.r.col(j);
-    const double length = d.norm();
-    if (!(length > kRankTolerance * max_length)) {
-      coincident_pair = true;
-      return Vector3d::Zero();
-    }
-    return d / length;
-  };
-  Eigen::Index link_rank = 0;
-  double residual = 0.0;
-  if (!(max_length > 0.0)) {
-    coincident_pair = true;
-    tension_.setZero();
-    residual = f_null_.norm();
-  } else if (n < kGramRouteEffectors) {
-    links_.setZero();
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        links_.block<3, 1>(3 * i, k) = e;
-        links_.block<3, 1>(3 * j, k) = -e;
-      }
-    }
-    cod_.compute(links_);
-    link_rank = cod_.rank();
-    tension_ = cod_.solve(f_null_);
-    residual = (links_ * tension_ - f_null_).norm();
-  } else {
-    // Many links: E⁺ = Eᵀ (E Eᵀ)⁺, so τ = Eᵀ y with y the minimum-norm least-squares solution of
-    // (E Eᵀ) y = f_null. E Eᵀ (3n × 3n) is assembled link by link without forming E, O(n²),
-    // and factorised in O(n³) instead of O(n⁴) for E. Its pivots are squares of E's singular
-    // values, so the 1e-10 threshold resolves those down to 1e-5 of the largest — the
-    // resolution of K's test above (also a square of lengths).
-    gram_.setZero();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j) {
-        const Vector3d e = link(i, j);
-        const Matrix3d ee = e * e.transpose();
-        gram_.block<3, 3>(3 * i, 3 * i) += ee;
-        gram_.block<3, 3>(3 * j, 3 * j) += ee;
-        gram_.block<3, 3>(3 * i, 3 * j) -= ee;
-        gram_.block<3, 3>(3 * j, 3 * i) -= ee;
-      }
-    }
-    cod_.compute(gram_);
-    link_rank = cod_.rank();
-    y_ = cod_.solve(f_null_);
-    Eigen::VectorXd& reproduced = y_;  // reused for E τ once τ is known
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        tension_(k) = e.dot(y_.segment<3>(3 * i) - y_.segment<3>(3 * j));
-      }
-    }
-    reproduced = -f_null_;
-    k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        reproduced.segment<3>(3 * i) += tension_(k) * e;
-        reproduced.segment<3>(3 * j) -= tension_(k) * e;
-      }
-    }
-    residual = reproduced.norm();
-  }
+  const TensionFit fit = FitTensions(p.r);
 
   // Williams & Khatib's internal wrench: forces f_τ,i = Σ_j τ_ij e_ij of the link tensions and
   // the applied moments the locked spherical joints hold, t_i − t_M,i (all of t_i except the
   // moments about null(K), which no force can produce and which are manipulation moments).
   // F_I, T_I are eq. 28 of it [Donner2018 Sec. V-B: F_I = |axial force at the beam centre|,
   // F_I = 0 in pure rotation, applied z torques internal].
-  tension_force_.setZero();
-  if (max_length > 0.0) {
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        tension_force_.segment<3>(3 * i) += tension_(k) * e;
-        tension_force_.segment<3>(3 * j) -= tension_(k) * e;
-      }
-    }
-  }
   double own_f = 0.0;
   double own_t = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -239,42 +299,8 @@ void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {
   out->own_F_I = 0.5 * own_f;  // [Donner2018 eq. 28]
   out->own_T_I = 0.5 * own_t;
 
-  // Auxiliary output (order documented in StaticInfo).
-  if (n == 2) {
-    out->auxiliary.resize(8);
-    out->auxiliary(0) = tension_(0);
-    const Vector3d e =
-        max_length > 0.0 ? Vector3d((p.r.col(1) - p.r.col(0)) / max_length) : Vector3d::Zero();
-    const Vector3d t_0 = p.h.col(0).tail<3>();
-    const Vector3d t_1 = p.h.col(1).tail<3>();
-    out->auxiliary(1) = 0.5 * (t_0 - t_1).dot(e);
-    out->auxiliary.segment<3>(2) = t_0 - t_0.dot(e) * e;
-    out->auxiliary.segment<3>(5) = t_1 - t_1.dot(e) * e;
-  } else {
-    out->auxiliary.resize(tension_.size() + 1);
-    out->auxiliary.head(tension_.size()) = tension_;
-    out->auxiliary(tension_.size()) = residual;
-  }
-
-  // Degeneracies: answer above is well defined; say what happened.
-  const Eigen::Index internal_dim = 3 * n - (3 + lever.rank);  // dim null(G_f)
-  if (lever.rank == 0) {
-    out->message.assign(
-        "virtual_linkage: effectors coincide (no lever arms): the resultant moment is shared "
-        "equally as manipulation moments and links between coincident effectors carry no "
-        "tension");
-  } else if (n >= 3 && lever.rank == 2) {
-    out->message.assign(
-        "virtual_linkage: effectors collinear, the classic linkage is singular: the moment about "
-        "the line is shared equally as manipulation moments and the bending internal forces are "
-        "not link tensions (tensions are the least-squares fit; residual is the last auxiliary "
-        "entry)");
-  } else if (link_rank < internal_dim || coincident_pair) {
-    out->message.assign(
-        "virtual_linkage: effectors coplanar (or two coincide), link tensions do not span the "
-        "internal forces: out-of-plane internal forces are not tensions (tensions are the "
-        "least-squares fit; residual is the last auxiliary entry)");
-  }
+  SetAuxiliary(p, tension_, fit.max_length, fit.residual, out);
+  SetDegeneracyMessage(n, lever.rank, fit.link_rank, fit.coincident_pair, out);
 }
 
 }  // namespace wb

@@ -93,6 +93,16 @@ class VirtualLinkageMethod final : public Method {
   void DoDecompose(const Problem& p, Decomposition* out) override;
 
  private:
+  /// What fitting the link tensions found.
+  struct TensionFit {
+    double max_length = 0.0;       ///< longest distance between two effectors [m]
+    Eigen::Index link_rank = 0;    ///< rank of E (or E Eᵀ)
+    double residual = 0.0;         ///< ‖E τ − f_null‖ [N]
+    bool coincident_pair = false;  ///< some link has no direction
+  };
+  /// Step 3: the link tensions τ = E⁺ f_null (tension_) and their forces E τ (tension_force_).
+  TensionFit FitTensions(const Positions& r);
+
   Eigen::MatrixXd links_;          // E, 3n × n(n−1)/2 (fewer than 8 effectors)
   Eigen::MatrixXd gram_;           // E Eᵀ, 3n × 3n (8 or more effectors)
   Eigen::VectorXd y_;              // (E Eᵀ)⁺ f_null, then E τ − f_null (8 or more effectors)
