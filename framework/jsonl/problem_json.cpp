@@ -288,28 +288,11 @@ std::string FormatProblemLine(const std::string& id_json, const Problem& p) {
   return out;
 }
 
-bool ParseResultLine(const std::string& text, Eigen::Index n, std::string* id_json,
-                     Decomposition* d, std::string* error) {
-  bool non_finite_literal = false;
-  json doc;
-  try {
-    doc = json::parse(ReplaceNonFiniteLiterals(text, &non_finite_literal));
-  } catch (const nlohmann::json::exception& e) {
-    *error = std::string("not a JSON line: ") + e.what();
-    return false;
-  }
-  if (!doc.is_object()) {
-    *error = "not a JSON object";
-    return false;
-  }
-  *id_json = doc.contains("id") ? doc["id"].dump() : "null";
-  d->status = Status::kOk;
-  d->message.clear();
-  const auto fail = [d](const std::string& why) {
-    d->Fail(Status::kFailed, why);
-    d->h_M.setZero();
-    return true;
-  };
+namespace {
+
+/// The first key of a result line that is not in the contract, as a failure message ("" when
+/// every key is known).
+std::string UnknownResultKey(const json& doc) {
   static constexpr const char* kKnown[] = {"id",
                                            "method",
                                            "status",
@@ -334,8 +317,107 @@ bool ParseResultLine(const std::string& text, Eigen::Index n, std::string* id_js
   for (const auto& item : doc.items()) {
     bool found = false;
     for (const char* k : kKnown) found = found || item.key() == k;
-    if (!found) return fail("unknown key '" + item.key() + "' in the answer");
+    if (!found) return "unknown key '" + item.key() + "' in the answer";
   }
+  return {};
+}
+
+/// Reads an ok answer's `manipulation` (n arrays of 6 finite numbers) into d->h_M; returns the
+/// failure message, "" when it is well formed.
+std::string ReadManipulation(const json& doc, Eigen::Index n, bool non_finite_literal,
+                             Decomposition* d) {
+  if (!doc.contains("manipulation")) return "an ok answer needs 'manipulation'";
+  const json& man = doc["manipulation"];
+  const std::string shape = "'manipulation' must hold n = " + std::to_string(n) +
+                            " arrays [fx, fy, fz, tx, ty, tz], one per effector";
+  if (!man.is_array()) return shape;
+  if (static_cast<Eigen::Index>(man.size()) != n) {
+    return shape + ", got " + std::to_string(man.size());
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const json& col = man[static_cast<std::size_t>(i)];
+    if (!col.is_array() || col.size() != 6) {
+      return shape + ", manipulation[" + std::to_string(i) + "] is not 6 numbers";
+    }
+    for (int c = 0; c < 6; ++c) {
+      const json& x = col[static_cast<std::size_t>(c)];
+      if (x.is_null()) {
+        return std::string("non-finite number in 'manipulation' (") +
+               (non_finite_literal ? "NaN or Infinity" : "null") + ")";
+      }
+      if (!x.is_number()) return "'manipulation' holds a value that is not a number";
+      const double v = x.get<double>();
+      if (!std::isfinite(v)) return "non-finite number in 'manipulation' (overflow)";
+      d->h_M(c, i) = v;
+    }
+  }
+  return {};
+}
+
+/// Reads an ok answer's optional `iterations`, residuals, gap and `auxiliary`; returns the
+/// failure message, "" when they are well formed.
+std::string ReadSolverFields(const json& doc, Decomposition* d) {
+  if (doc.contains("iterations")) {
+    const json& it = doc["iterations"];
+    if (!it.is_number_integer() || it.get<long long>() < 0 || it.get<long long>() > INT32_MAX) {
+      return "'iterations' must be a non-negative integer";
+    }
+    d->iterations = static_cast<int>(it.get<long long>());
+  }
+  for (auto [key, field] :
+       {std::pair{"primal_residual", &d->primal_residual},
+        std::pair{"dual_residual", &d->dual_residual}, std::pair{"duality_gap", &d->duality_gap}}) {
+    if (!doc.contains(key)) continue;
+    const json& x = doc[key];
+    if (x.is_null()) {
+      *field = std::numeric_limits<double>::quiet_NaN();
+    } else if (x.is_number()) {
+      *field = x.get<double>();
+    } else {
+      return std::string("'") + key + "' must be a number or null";
+    }
+  }
+  d->auxiliary.resize(0);
+  if (doc.contains("auxiliary")) {
+    const json& aux = doc["auxiliary"];
+    if (!aux.is_array()) return "'auxiliary' must be an array of numbers";
+    d->auxiliary.resize(static_cast<Eigen::Index>(aux.size()));
+    for (std::size_t k = 0; k < aux.size(); ++k) {
+      if (!aux[k].is_number() && !aux[k].is_null()) {
+        return "'auxiliary' must be an array of numbers";
+      }
+      d->auxiliary(static_cast<Eigen::Index>(k)) =
+          aux[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : aux[k].get<double>();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+bool ParseResultLine(const std::string& text, Eigen::Index n, std::string* id_json,
+                     Decomposition* d, std::string* error) {
+  bool non_finite_literal = false;
+  json doc;
+  try {
+    doc = json::parse(ReplaceNonFiniteLiterals(text, &non_finite_literal));
+  } catch (const nlohmann::json::exception& e) {
+    *error = std::string("not a JSON line: ") + e.what();
+    return false;
+  }
+  if (!doc.is_object()) {
+    *error = "not a JSON object";
+    return false;
+  }
+  *id_json = doc.contains("id") ? doc["id"].dump() : "null";
+  d->status = Status::kOk;
+  d->message.clear();
+  const auto fail = [d](const std::string& why) {
+    d->Fail(Status::kFailed, why);
+    d->h_M.setZero();
+    return true;
+  };
+  if (std::string why = UnknownResultKey(doc); !why.empty()) return fail(why);
   if (doc.contains("message")) {
     if (!doc["message"].is_string()) return fail("'message' must be a string");
     d->message = doc["message"].get<std::string>();
@@ -353,64 +435,10 @@ bool ParseResultLine(const std::string& text, Eigen::Index n, std::string* id_js
   if (status != "ok") {
     return fail("'status' is '" + status + "', not \"ok\", \"not_applicable\" or \"failed\"");
   }
-  if (!doc.contains("manipulation")) return fail("an ok answer needs 'manipulation'");
-  const json& man = doc["manipulation"];
-  const std::string shape = "'manipulation' must hold n = " + std::to_string(n) +
-                            " arrays [fx, fy, fz, tx, ty, tz], one per effector";
-  if (!man.is_array()) return fail(shape);
-  if (static_cast<Eigen::Index>(man.size()) != n) {
-    return fail(shape + ", got " + std::to_string(man.size()));
+  if (std::string why = ReadManipulation(doc, n, non_finite_literal, d); !why.empty()) {
+    return fail(why);
   }
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const json& col = man[static_cast<std::size_t>(i)];
-    if (!col.is_array() || col.size() != 6) {
-      return fail(shape + ", manipulation[" + std::to_string(i) + "] is not 6 numbers");
-    }
-    for (int c = 0; c < 6; ++c) {
-      const json& x = col[static_cast<std::size_t>(c)];
-      if (x.is_null()) {
-        return fail(std::string("non-finite number in 'manipulation' (") +
-                    (non_finite_literal ? "NaN or Infinity" : "null") + ")");
-      }
-      if (!x.is_number()) return fail("'manipulation' holds a value that is not a number");
-      const double v = x.get<double>();
-      if (!std::isfinite(v)) return fail("non-finite number in 'manipulation' (overflow)");
-      d->h_M(c, i) = v;
-    }
-  }
-  if (doc.contains("iterations")) {
-    const json& it = doc["iterations"];
-    if (!it.is_number_integer() || it.get<long long>() < 0 || it.get<long long>() > INT32_MAX) {
-      return fail("'iterations' must be a non-negative integer");
-    }
-    d->iterations = static_cast<int>(it.get<long long>());
-  }
-  for (auto [key, field] :
-       {std::pair{"primal_residual", &d->primal_residual},
-        std::pair{"dual_residual", &d->dual_residual}, std::pair{"duality_gap", &d->duality_gap}}) {
-    if (!doc.contains(key)) continue;
-    const json& x = doc[key];
-    if (x.is_null()) {
-      *field = std::numeric_limits<double>::quiet_NaN();
-    } else if (x.is_number()) {
-      *field = x.get<double>();
-    } else {
-      return fail(std::string("'") + key + "' must be a number or null");
-    }
-  }
-  d->auxiliary.resize(0);
-  if (doc.contains("auxiliary")) {
-    const json& aux = doc["auxiliary"];
-    if (!aux.is_array()) return fail("'auxiliary' must be an array of numbers");
-    d->auxiliary.resize(static_cast<Eigen::Index>(aux.size()));
-    for (std::size_t k = 0; k < aux.size(); ++k) {
-      if (!aux[k].is_number() && !aux[k].is_null()) {
-        return fail("'auxiliary' must be an array of numbers");
-      }
-      d->auxiliary(static_cast<Eigen::Index>(k)) =
-          aux[k].is_null() ? std::numeric_limits<double>::quiet_NaN() : aux[k].get<double>();
-    }
-  }
+  if (std::string why = ReadSolverFields(doc, d); !why.empty()) return fail(why);
   return true;
 }
 

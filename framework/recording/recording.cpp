@@ -130,6 +130,88 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
+namespace {
+
+/// `[object]`: the mass and the inertia (3 diagonal or 9 row-major numbers).
+void ReadObject(const toml::table& object, DescriptionReader& r, RecordingDescription* d) {
+  r.RejectUnknown(object, "object.", {"mass_kg", "inertia_kg_m2"});
+  // Optional keys: absent keeps the default, a bad value is already an issue.
+  (void)r.Real(object, "mass_kg", "object.", &d->object_mass_kg);
+  if (const toml::node* n = object.get("inertia_kg_m2")) {
+    Eigen::Matrix<double, 3, 1> diag;
+    Eigen::Matrix<double, 9, 1> full;
+    const toml::array* a = n->as_array();
+    if (a != nullptr && a->size() == 3 && r.Vector<3>(object, "inertia_kg_m2", "object.", &diag)) {
+      d->object_inertia = diag.asDiagonal();
+    } else if (a != nullptr && a->size() == 9 &&
+               r.Vector<9>(object, "inertia_kg_m2", "object.", &full)) {
+      for (int k = 0; k < 9; ++k) d->object_inertia(k / 3, k % 3) = full(k);
+    } else if (a == nullptr || (a->size() != 3 && a->size() != 9)) {
+      r.Issue(n, "object.inertia_kg_m2", "expected 3 (diagonal) or 9 (row-major) numbers");
+    }
+  }
+}
+
+/// One `[[sensor]]` table (key prefix `prefix`): name, mount pose, handle; a name already in
+/// `d->sensors` is an issue.
+SensorMount ReadSensor(const toml::table& s, const std::string& prefix, DescriptionReader& r,
+                       const RecordingDescription& d) {
+  r.RejectUnknown(s, prefix,
+                  {"name", "position_m", "orientation_wxyz", "handle_mass_kg", "handle_com_m"});
+  SensorMount m;
+  if (auto name = s["name"].value<std::string>()) {
+    m.name = *name;
+  } else {
+    r.Issue(&s, prefix + "name", "missing or not a string");
+  }
+  if (!r.Vector<3>(s, "position_m", prefix, &m.position)) {
+    if (s.get("position_m") == nullptr) r.Issue(&s, prefix + "position_m", "missing");
+  }
+  Eigen::Matrix<double, 4, 1> q(1, 0, 0, 0);
+  if (r.Vector<4>(s, "orientation_wxyz", prefix, &q)) {
+    if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
+      std::ostringstream msg;
+      msg << "quaternion has norm " << q.norm() << ", expected 1 within "
+          << kQuaternionNormTolerance;
+      r.Issue(s.get("orientation_wxyz"), prefix + "orientation_wxyz", msg.str());
+    }
+  }
+  m.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
+  // Optional keys: absent keeps the default, a bad value is already an issue.
+  (void)r.Real(s, "handle_mass_kg", prefix, &m.handle_mass_kg);
+  m.handle_com = m.position;
+  (void)r.Vector<3>(s, "handle_com_m", prefix, &m.handle_com);
+  if (m.handle_mass_kg < 0.0) r.Issue(&s, prefix + "handle_mass_kg", "must be >= 0");
+  for (const auto& other : d.sensors) {
+    if (other.name == m.name)
+      r.Issue(&s, prefix + "name", "duplicate sensor name '" + m.name + "'");
+  }
+  return m;
+}
+
+/// `[motion]` (the filter) and `[processing]` (gravity, handle compensation).
+void ReadMotionAndProcessing(const toml::table& root, DescriptionReader& r,
+                             RecordingDescription* d) {
+  if (const toml::table* motion = root["motion"].as_table()) {
+    r.RejectUnknown(*motion, "motion.", {"filter", "window", "order"});
+    if (auto f = (*motion)["filter"].value<std::string>(); f && *f != "savitzky_golay") {
+      r.Issue(motion->get("filter"), "motion.filter", "unknown filter '" + *f + "'",
+              "supported: savitzky_golay");
+    }
+    // Optional keys: absent keeps the default, a bad value is already an issue.
+    (void)r.Integer(*motion, "window", "motion.", &d->filter_window);
+    (void)r.Integer(*motion, "order", "motion.", &d->filter_order);
+  }
+  if (const toml::table* processing = root["processing"].as_table()) {
+    r.RejectUnknown(*processing, "processing.", {"gravity_m_per_s2", "compensate_handles"});
+    // Optional keys: absent keeps the default, a bad value is already an issue.
+    (void)r.Vector<3>(*processing, "gravity_m_per_s2", "processing.", &d->gravity_world);
+    (void)r.Flag(*processing, "compensate_handles", "processing.", &d->compensate_handles);
+  }
+}
+
+}  // namespace
+
 RecordingDescription ParseRecordingDescription(const std::string& text, const std::string& source) {
   toml::table root;
   try {
@@ -147,26 +229,7 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
   RecordingDescription d;
   d.source = source;
   r.RejectUnknown(root, "", {"object", "sensor", "motion", "processing"});
-
-  if (const toml::table* object = root["object"].as_table()) {
-    r.RejectUnknown(*object, "object.", {"mass_kg", "inertia_kg_m2"});
-    // Optional keys: absent keeps the default, a bad value is already an issue.
-    (void)r.Real(*object, "mass_kg", "object.", &d.object_mass_kg);
-    if (const toml::node* n = object->get("inertia_kg_m2")) {
-      Eigen::Matrix<double, 3, 1> diag;
-      Eigen::Matrix<double, 9, 1> full;
-      const toml::array* a = n->as_array();
-      if (a != nullptr && a->size() == 3 &&
-          r.Vector<3>(*object, "inertia_kg_m2", "object.", &diag)) {
-        d.object_inertia = diag.asDiagonal();
-      } else if (a != nullptr && a->size() == 9 &&
-                 r.Vector<9>(*object, "inertia_kg_m2", "object.", &full)) {
-        for (int k = 0; k < 9; ++k) d.object_inertia(k / 3, k % 3) = full(k);
-      } else if (a == nullptr || (a->size() != 3 && a->size() != 9)) {
-        r.Issue(n, "object.inertia_kg_m2", "expected 3 (diagonal) or 9 (row-major) numbers");
-      }
-    }
-  }
+  if (const toml::table* object = root["object"].as_table()) ReadObject(*object, r, &d);
 
   const toml::array* sensors = root["sensor"].as_array();
   if (sensors == nullptr || sensors->empty()) {
@@ -179,56 +242,10 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
         r.Issue(&(*sensors)[k], prefix, "expected a table");
         continue;
       }
-      r.RejectUnknown(*s, prefix,
-                      {"name", "position_m", "orientation_wxyz", "handle_mass_kg", "handle_com_m"});
-      SensorMount m;
-      if (auto name = (*s)["name"].value<std::string>()) {
-        m.name = *name;
-      } else {
-        r.Issue(s, prefix + "name", "missing or not a string");
-      }
-      if (!r.Vector<3>(*s, "position_m", prefix, &m.position)) {
-        if (s->get("position_m") == nullptr) r.Issue(s, prefix + "position_m", "missing");
-      }
-      Eigen::Matrix<double, 4, 1> q(1, 0, 0, 0);
-      if (r.Vector<4>(*s, "orientation_wxyz", prefix, &q)) {
-        if (std::abs(q.norm() - 1.0) > kQuaternionNormTolerance) {
-          std::ostringstream msg;
-          msg << "quaternion has norm " << q.norm() << ", expected 1 within "
-              << kQuaternionNormTolerance;
-          r.Issue(s->get("orientation_wxyz"), prefix + "orientation_wxyz", msg.str());
-        }
-      }
-      m.rotation = Eigen::Quaterniond(q(0), q(1), q(2), q(3)).normalized().toRotationMatrix();
-      // Optional keys: absent keeps the default, a bad value is already an issue.
-      (void)r.Real(*s, "handle_mass_kg", prefix, &m.handle_mass_kg);
-      m.handle_com = m.position;
-      (void)r.Vector<3>(*s, "handle_com_m", prefix, &m.handle_com);
-      if (m.handle_mass_kg < 0.0) r.Issue(s, prefix + "handle_mass_kg", "must be >= 0");
-      for (const auto& other : d.sensors) {
-        if (other.name == m.name)
-          r.Issue(s, prefix + "name", "duplicate sensor name '" + m.name + "'");
-      }
-      d.sensors.push_back(m);
+      d.sensors.push_back(ReadSensor(*s, prefix, r, d));
     }
   }
-
-  if (const toml::table* motion = root["motion"].as_table()) {
-    r.RejectUnknown(*motion, "motion.", {"filter", "window", "order"});
-    if (auto f = (*motion)["filter"].value<std::string>(); f && *f != "savitzky_golay") {
-      r.Issue(motion->get("filter"), "motion.filter", "unknown filter '" + *f + "'",
-              "supported: savitzky_golay");
-    }
-    // Optional keys: absent keeps the default, a bad value is already an issue.
-    (void)r.Integer(*motion, "window", "motion.", &d.filter_window);
-    (void)r.Integer(*motion, "order", "motion.", &d.filter_order);
-  }
-  if (const toml::table* processing = root["processing"].as_table()) {
-    r.RejectUnknown(*processing, "processing.", {"gravity_m_per_s2", "compensate_handles"});
-    // Optional keys: absent keeps the default, a bad value is already an issue.
-    (void)r.Vector<3>(*processing, "gravity_m_per_s2", "processing.", &d.gravity_world);
-    (void)r.Flag(*processing, "compensate_handles", "processing.", &d.compensate_handles);
-  }
+  ReadMotionAndProcessing(root, r, &d);
   issues.ThrowIfAny();
   return d;
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace wb {
 namespace {
@@ -142,24 +143,15 @@ Candidates EnumerateCandidates(const FeasibleSet& fs, const V2& c) {
   return cand;
 }
 
-}  // namespace
-
-Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
-  Beam2dOutput out;
+/// The feasible set of x = f_M,1 [Donner2018 eq. 19–20], f_M,2 = f_o − x [eq. 18]: the two
+/// disks and the two torque strips, with the tolerance of `force_scale`.
+FeasibleSet MakeFeasibleSet(const Beam2dInput& in, const V2& f_o, double force_scale) {
   const V2& r1 = in.r[0];
   const V2& r2 = in.r[1];
   const V2& f1 = in.f[0];
   const V2& f2 = in.f[1];
-  const double t1 = in.t[0];
-  const double t2 = in.t[1];
-  const V2 f_o = f1 + f2;
   const double tf1 = Cross(r1, f1);  // [Donner2018 eq. 3]
   const double tf2 = Cross(r2, f2);
-  const double t_o = tf1 + tf2 + t1 + t2;
-  const double force_scale = f1.norm() + f2.norm();
-  const double torque_scale = std::abs(tf1) + std::abs(tf2) + std::abs(t1) + std::abs(t2);
-
-  // Feasible set of x = f_M,1 [Donner2018 eq. 19–20], f_M,2 = f_o − x [eq. 18].
   FeasibleSet fs;
   fs.tol = kRelTol * force_scale + std::numeric_limits<double>::min();
   fs.disk[0] = {0.5 * f1, 0.5 * f1.norm()};
@@ -171,10 +163,13 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
   fs.strip[1] = {Perp(r2), r2_fo - std::max(0.0, tf2), r2_fo - std::min(0.0, tf2),
                  r2.norm() > 1e-14 * lever_scale};
   for (Strip& s : fs.strip) s.slack = fs.tol * s.g.norm();
+  return fs;
+}
 
-  // Stage 1: range [T_lo, T_hi] of T_f(x) = d × x + r_2 × f_o over F.
-  const V2 d = r1 - r2;
-  const V2 c = Perp(d);
+/// Stage 1: the range [T_lo, T_hi] of T_f(x) = c · x + r_2 × f_o over F (c = perp(r_1 − r_2)),
+/// from the feasible candidates; x = f_1 when round-off leaves none.
+std::pair<double, double> ForceTorqueRange(const FeasibleSet& fs, const V2& c, const V2& f1,
+                                           double r2_fo) {
   double best_hi = -std::numeric_limits<double>::infinity();
   double best_lo = std::numeric_limits<double>::infinity();
   const Candidates cand = EnumerateCandidates(fs, c);
@@ -191,26 +186,23 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
   if (!(best_hi >= best_lo)) {  // round-off only: x = f_1 is always feasible
     best_hi = best_lo = c.dot(f1);
   }
-  const double t_lo = best_lo + r2_fo;
-  const double t_hi = best_hi + r2_fo;
-  const double pos = std::max(t1, 0.0) + std::max(t2, 0.0);  // P
-  const double neg = std::min(t1, 0.0) + std::min(t2, 0.0);  // N
-  double lo = std::max(t_lo, t_o - pos);
-  double hi = std::min(t_hi, t_o - neg);
-  if (lo > hi) lo = hi = 0.5 * (lo + hi);
-  const double t_f_star = std::clamp(t_o, lo, hi);
-  const double rem = t_o - t_f_star;  // R = t_M,1 + t_M,2 [Donner2018 eq. 18]
+  return {best_lo + r2_fo, best_hi + r2_fo};
+}
 
-  // Torque split [Donner2018 eq. 21]: both of the sign of R; equal θ when not unique.
-  const double t_tol = kRelTol * torque_scale;
-  Beam2dCases& cases = out.cases;
+/// Torque split [Donner2018 eq. 21] of the remainder R = t_M,1 + t_M,2 [eq. 18]: both of the
+/// sign of R, in proportion to the applied torques of that sign (P, N their sums).
+void SplitTorques(const Beam2dInput& in, double rem, double pos, double neg, double t_tol,
+                  Beam2dOutput* out) {
+  const double t1 = in.t[0];
+  const double t2 = in.t[1];
+  Beam2dCases& cases = out->cases;
   if (std::abs(rem) <= t_tol) {
     cases.torque = Beam2dTorqueCase::kThroughForces;
   }
   if (rem > 0.0) {
     const double share = std::min(1.0, rem / pos);
-    out.t_M[0] = share * std::max(t1, 0.0);
-    out.t_M[1] = share * std::max(t2, 0.0);
+    out->t_M[0] = share * std::max(t1, 0.0);
+    out->t_M[1] = share * std::max(t2, 0.0);
     if (std::abs(rem) > t_tol) {
       cases.torque = (t1 > t_tol && t2 > t_tol && rem < pos - t_tol)
                          ? Beam2dTorqueCase::kSharedTorques
@@ -218,18 +210,23 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
     }
   } else if (rem < 0.0) {
     const double share = std::min(1.0, rem / neg);
-    out.t_M[0] = share * std::min(t1, 0.0);
-    out.t_M[1] = share * std::min(t2, 0.0);
+    out->t_M[0] = share * std::min(t1, 0.0);
+    out->t_M[1] = share * std::min(t2, 0.0);
     if (std::abs(rem) > t_tol) {
       cases.torque = (t1 < -t_tol && t2 < -t_tol && rem > neg + t_tol)
                          ? Beam2dTorqueCase::kSharedTorques
                          : Beam2dTorqueCase::kAppliedTorques;
     }
   }
-  // Donner2018's labels (classification only).
+}
+
+/// Donner2018's labels (classification only): no internal torque, and eq. 24's case.
+void SetDonnerLabels(const Beam2dInput& in, double tf1, double tf2, Beam2dCases* cases) {
+  const double t1 = in.t[0];
+  const double t2 = in.t[1];
   const double s_f1 = Sign(tf1);
   const double s_f2 = Sign(tf2);
-  cases.donner_no_torque_internal =
+  cases->donner_no_torque_internal =
       s_f1 != 0.0 && s_f1 == s_f2 && Sign(t1) == s_f1 && Sign(t2) == s_f1;
   const double tfi_max = s_f1 * std::min(std::abs(tf1), std::abs(tf2));
   for (int k = 0; k < 2; ++k) {
@@ -237,11 +234,16 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
     const double t_j = in.t[1 - k];
     if (s_f1 != 0.0 && s_f1 == s_f2 && Sign(t_k) == s_f1 && Sign(t_j) == -s_f1 &&
         std::abs(2.0 * tfi_max + t_k) > std::abs(t_j)) {
-      cases.donner_eq24 = true;  // [Donner2018 eq. 24]
+      cases->donner_eq24 = true;  // [Donner2018 eq. 24]
     }
   }
+}
 
-  // Stage 2: minimise ‖x‖ + ‖f_o − x‖ on L ∩ F, L = {x : c·x = T_f* − r_2 × f_o}.
+/// Stage 2: minimise ‖x‖ + ‖f_o − x‖ on L ∩ F, L = {x : c·x = T_f* − r_2 × f_o}, d = r_1 − r_2,
+/// c = perp(d): the segment of L inside F, then the reflection principle for the foci 0 and f_o.
+void MinimiseForces(const FeasibleSet& fs, const V2& d, const V2& c, const V2& f_o, double t_f_star,
+                    double r2_fo, Beam2dOutput* out) {
+  Beam2dCases& cases = out->cases;
   const double d_norm = d.norm();
   const V2 u = d / d_norm;
   const V2 n_hat = c / d_norm;
@@ -292,8 +294,45 @@ Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
     cases.force = Beam2dForceCase::kReflected;
   }
   const V2 x = p0 + s * u;
-  out.f_M[0] = x;
-  out.f_M[1] = f_o - x;
+  out->f_M[0] = x;
+  out->f_M[1] = f_o - x;
+}
+
+}  // namespace
+
+Beam2dOutput SolveBeam2d(const Beam2dInput& in) {
+  Beam2dOutput out;
+  const V2& r1 = in.r[0];
+  const V2& r2 = in.r[1];
+  const V2& f1 = in.f[0];
+  const V2& f2 = in.f[1];
+  const double t1 = in.t[0];
+  const double t2 = in.t[1];
+  const V2 f_o = f1 + f2;
+  const double tf1 = Cross(r1, f1);  // [Donner2018 eq. 3]
+  const double tf2 = Cross(r2, f2);
+  const double t_o = tf1 + tf2 + t1 + t2;
+  const double force_scale = f1.norm() + f2.norm();
+  const double torque_scale = std::abs(tf1) + std::abs(tf2) + std::abs(t1) + std::abs(t2);
+  const FeasibleSet fs = MakeFeasibleSet(in, f_o, force_scale);
+  const double r2_fo = Cross(r2, f_o);
+
+  // Stage 1: T_f* = t_o clamped to what F and the applied torques' signs allow.
+  const V2 d = r1 - r2;
+  const V2 c = Perp(d);
+  const auto [t_lo, t_hi] = ForceTorqueRange(fs, c, f1, r2_fo);
+  const double pos = std::max(t1, 0.0) + std::max(t2, 0.0);  // P
+  const double neg = std::min(t1, 0.0) + std::min(t2, 0.0);  // N
+  double lo = std::max(t_lo, t_o - pos);
+  double hi = std::min(t_hi, t_o - neg);
+  if (lo > hi) lo = hi = 0.5 * (lo + hi);
+  const double t_f_star = std::clamp(t_o, lo, hi);
+  const double rem = t_o - t_f_star;  // R = t_M,1 + t_M,2 [Donner2018 eq. 18]
+
+  // Torque split [Donner2018 eq. 21]: both of the sign of R; equal θ when not unique.
+  SplitTorques(in, rem, pos, neg, kRelTol * torque_scale, &out);
+  SetDonnerLabels(in, tf1, tf2, &out.cases);
+  MinimiseForces(fs, d, c, f_o, t_f_star, r2_fo, &out);
   return out;
 }
 
