@@ -36,6 +36,74 @@ int CsvTable::Find(const std::string& name) const {
   return -1;
 }
 
+void CsvTable::ParseHeader(const char* q, const char* eol, std::int64_t line,
+                           IssueCollector* issues) {
+  while (true) {
+    const char* comma = static_cast<const char*>(std::memchr(q, ',', static_cast<size_t>(eol - q)));
+    const char* cell_end = comma == nullptr ? eol : comma;
+    columns_.push_back(Trimmed(q, cell_end));
+    if (columns_.back().empty()) {
+      issues->Add(InputIssue{source_,
+                             static_cast<int>(line),
+                             static_cast<int>(columns_.size()),
+                             {},
+                             "empty column name in header",
+                             {}});
+    }
+    if (comma == nullptr) break;
+    q = comma + 1;
+  }
+}
+
+void CsvTable::ParseRow(const char* q, const char* eol, std::int64_t line, IssueCollector* issues) {
+  const size_t ncol = columns_.size();
+  size_t col = 0;
+  const size_t base = values_.size();
+  values_.resize(base + ncol, 0.0);
+  present_.resize(base + ncol, 0);
+  lines_.push_back(line);
+  bool row_ok = true;
+  while (true) {
+    const char* comma = static_cast<const char*>(std::memchr(q, ',', static_cast<size_t>(eol - q)));
+    const char* cell_end = comma == nullptr ? eol : comma;
+    if (col < ncol) {
+      const char* b = q;
+      const char* e = cell_end;
+      while (b < e && (*b == ' ' || *b == '\t')) ++b;
+      while (e > b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
+      if (b != e) {
+        if (*b == '+') ++b;  // from_chars rejects a leading '+'
+        double v = 0.0;
+        const auto [ptr, ec] = std::from_chars(b, e, v);
+        if (ec != std::errc() || ptr != e || !std::isfinite(v)) {
+          if (issues->issues().size() < kMaxReportedIssues) {
+            issues->Add(InputIssue{source_, static_cast<int>(line), static_cast<int>(col + 1),
+                                   columns_[col],
+                                   "'" + std::string(b, e) + "' is not a finite number",
+                                   "leave the cell empty where nothing was sampled"});
+          }
+          row_ok = false;
+        } else {
+          values_[base + col] = v;
+          present_[base + col] = 1;
+        }
+      }
+    }
+    ++col;
+    if (comma == nullptr) break;
+    q = comma + 1;
+  }
+  if (col != ncol && row_ok && issues->issues().size() < kMaxReportedIssues) {
+    issues->Add(
+        InputIssue{source_,
+                   static_cast<int>(line),
+                   0,
+                   {},
+                   "row has " + std::to_string(col) + " cells, header has " + std::to_string(ncol),
+                   {}});
+  }
+}
+
 CsvTable CsvTable::Parse(const std::string& text, const std::string& source) {
   CsvTable t;
   t.source_ = source;
@@ -56,70 +124,9 @@ CsvTable CsvTable::Parse(const std::string& text, const std::string& source) {
     if (first == eol || *first == '#') continue;
     if (header) {
       header = false;
-      while (true) {
-        const char* comma =
-            static_cast<const char*>(std::memchr(q, ',', static_cast<size_t>(eol - q)));
-        const char* cell_end = comma == nullptr ? eol : comma;
-        t.columns_.push_back(Trimmed(q, cell_end));
-        if (t.columns_.back().empty()) {
-          issues.Add(InputIssue{source,
-                                static_cast<int>(line),
-                                static_cast<int>(t.columns_.size()),
-                                {},
-                                "empty column name in header",
-                                {}});
-        }
-        if (comma == nullptr) break;
-        q = comma + 1;
-      }
-      continue;
-    }
-    const size_t ncol = t.columns_.size();
-    size_t col = 0;
-    const size_t base = t.values_.size();
-    t.values_.resize(base + ncol, 0.0);
-    t.present_.resize(base + ncol, 0);
-    t.lines_.push_back(line);
-    bool row_ok = true;
-    while (true) {
-      const char* comma =
-          static_cast<const char*>(std::memchr(q, ',', static_cast<size_t>(eol - q)));
-      const char* cell_end = comma == nullptr ? eol : comma;
-      if (col < ncol) {
-        const char* b = q;
-        const char* e = cell_end;
-        while (b < e && (*b == ' ' || *b == '\t')) ++b;
-        while (e > b && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r')) --e;
-        if (b != e) {
-          if (*b == '+') ++b;  // from_chars rejects a leading '+'
-          double v = 0.0;
-          const auto [ptr, ec] = std::from_chars(b, e, v);
-          if (ec != std::errc() || ptr != e || !std::isfinite(v)) {
-            if (issues.issues().size() < kMaxReportedIssues) {
-              issues.Add(InputIssue{source, static_cast<int>(line), static_cast<int>(col + 1),
-                                    t.columns_[col],
-                                    "'" + std::string(b, e) + "' is not a finite number",
-                                    "leave the cell empty where nothing was sampled"});
-            }
-            row_ok = false;
-          } else {
-            t.values_[base + col] = v;
-            t.present_[base + col] = 1;
-          }
-        }
-      }
-      ++col;
-      if (comma == nullptr) break;
-      q = comma + 1;
-    }
-    if (col != ncol && row_ok && issues.issues().size() < kMaxReportedIssues) {
-      issues.Add(InputIssue{
-          source,
-          static_cast<int>(line),
-          0,
-          {},
-          "row has " + std::to_string(col) + " cells, header has " + std::to_string(ncol),
-          {}});
+      t.ParseHeader(q, eol, line, &issues);
+    } else {
+      t.ParseRow(q, eol, line, &issues);
     }
   }
   if (header) issues.Add(InputIssue{source, 0, 0, {}, "recording has no header row", {}});

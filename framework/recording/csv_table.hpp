@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/error.hpp"
+
 namespace wb {
 
 /// A parsed numeric CSV table.
@@ -39,6 +41,12 @@ class CsvTable {
   const std::string& source() const { return source_; }
 
  private:
+  /// Reads the header line [q, eol) (line number `line`) into columns_.
+  void ParseHeader(const char* q, const char* eol, std::int64_t line, IssueCollector* issues);
+  /// Reads one data line [q, eol) into a new row; cells that are not finite numbers and a
+  /// wrong cell count are issues.
+  void ParseRow(const char* q, const char* eol, std::int64_t line, IssueCollector* issues);
+
   std::string source_;
   std::vector<std::string> columns_;
   std::vector<double> values_;

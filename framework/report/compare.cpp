@@ -227,6 +227,131 @@ const std::vector<std::string>& DefaultCompareMetrics() {
   return metrics;
 }
 
+namespace {
+
+using AggregateMap = std::map<long long, std::map<std::string, double>>;
+
+/// The stored code versions, newest first, as "VERSION  N cells  TIME" lines.
+std::vector<std::string> VersionLines(
+    const std::map<std::string, std::pair<int, std::string>>& versions) {
+  std::vector<std::pair<std::string, std::string>> by_time;  // newest, line
+  for (const auto& [version, info] : versions) {
+    by_time.emplace_back(info.second,
+                         version + "  " + std::to_string(info.first) + " cells  " + info.second);
+  }
+  std::sort(by_time.rbegin(), by_time.rend());
+  std::vector<std::string> lines;
+  for (auto& [t, line] : by_time) lines.push_back(line);
+  return lines;
+}
+
+/// The newest code version stored for the contender's cells other than `current`; an
+/// InputError when there is none.
+std::string NewestOtherVersion(const std::map<std::string, std::pair<int, std::string>>& versions,
+                               const std::string& current, const CompareSide& cont) {
+  std::string newest_time, newest;
+  for (const auto& [version, info] : versions) {
+    if (version != current && info.second > newest_time) {
+      newest_time = info.second;
+      newest = version;
+    }
+  }
+  if (newest.empty()) {
+    throw InputError("only one code version (" + current + ") of experiment '" + cont.experiment +
+                         "' is stored in " + cont.db,
+                     "--baseline-code-version",
+                     "compare with another database (--baseline-db) or experiment "
+                     "(--baseline-experiment)");
+  }
+  return newest;
+}
+
+/// Both sides must hold cells, and not the same ones.
+void CheckSides(const Side& side_b, const Side& side_c, bool same_db) {
+  if (side_b.cells.empty()) {
+    throw InputError("no stored cells for the baseline " + side_b.name, "--baseline-code-version",
+                     "list the stored versions with --list-versions");
+  }
+  if (side_c.cells.empty()) {
+    throw InputError("no stored cells for the contender " + side_c.name, "--code-version",
+                     "list the stored versions with --list-versions");
+  }
+  if (side_b.cells == side_c.cells && same_db) {
+    throw InputError("baseline and contender are the same cells (" + side_c.name + ")", "",
+                     "choose another --baseline-code-version, --baseline-db or "
+                     "--baseline-experiment");
+  }
+}
+
+/// One side's timing samples of a row: the repetitions' solve_ns_median when both sides have
+/// at least two repetitions, else the per-sample solve times stored in the series.
+struct TimingSamples {
+  std::vector<double> baseline, contender;
+  std::string kind;  ///< "repetitions" or "samples"
+};
+
+TimingSamples RowTimingSamples(const std::vector<long long>& ids_b,
+                               const std::vector<long long>& ids_c, const AggregateMap& agg_b,
+                               const AggregateMap& agg_c, ResultsDb& db_b, ResultsDb& db_c) {
+  TimingSamples t;
+  if (ids_b.size() >= 2 && ids_c.size() >= 2) {
+    t.kind = "repetitions";
+    for (auto id : ids_b) t.baseline.push_back(MeanOf({id}, agg_b, "solve_ns_median"));
+    for (auto id : ids_c) t.contender.push_back(MeanOf({id}, agg_c, "solve_ns_median"));
+    std::erase_if(t.baseline, [](double v) { return std::isnan(v); });
+    std::erase_if(t.contender, [](double v) { return std::isnan(v); });
+  } else {
+    t.kind = "samples";
+    for (auto id : ids_b) {
+      const auto times = ReadOkSolveTimes(db_b, id);
+      t.baseline.insert(t.baseline.end(), times.begin(), times.end());
+    }
+    for (auto id : ids_c) {
+      const auto times = ReadOkSolveTimes(db_c, id);
+      t.contender.insert(t.contender.end(), times.begin(), times.end());
+    }
+  }
+  return t;
+}
+
+/// The rows of one matched cell, one per metric; a timing metric with at least two samples on
+/// each side carries the Mann–Whitney test and its verdict.
+void AddCellRows(const RowKey& key, const std::vector<long long>& ids_b,
+                 const std::vector<long long>& ids_c, const AggregateMap& agg_b,
+                 const AggregateMap& agg_c, const TimingSamples& times,
+                 const std::vector<std::string>& metrics, const CompareOptions& options,
+                 Comparison* result) {
+  bool tested = false;
+  MannWhitneyResult test;
+  for (const auto& metric : metrics) {
+    CompareRow row;
+    row.entry = key.entry;
+    row.scenario = key.scenario;
+    row.run = key.run;
+    row.method = key.method;
+    row.metric = metric;
+    row.baseline = MeanOf(ids_b, agg_b, metric);
+    row.contender = MeanOf(ids_c, agg_c, metric);
+    row.timing = metric.rfind("solve_ns", 0) == 0;
+    if (row.timing && times.baseline.size() >= 2 && times.contender.size() >= 2) {
+      if (!tested) test = MannWhitneyU(times.baseline, times.contender);
+      tested = true;
+      row.samples = times.kind;
+      row.n_baseline = times.baseline.size();
+      row.n_contender = times.contender.size();
+      row.p_value = test.p_value;
+      const bool significant = test.p_value < options.alpha;
+      const double rel = (row.contender - row.baseline) / std::abs(row.baseline);
+      row.regression = significant && rel > options.threshold;
+      row.improvement = significant && rel < -options.threshold;
+      if (row.regression) ++result->regressions;
+    }
+    result->rows.push_back(std::move(row));
+  }
+}
+
+}  // namespace
+
 Comparison Compare(const CompareOptions& options) {
   CompareSide base = options.baseline;
   CompareSide cont = options.contender;
@@ -249,53 +374,21 @@ Comparison Compare(const CompareOptions& options) {
   Comparison result;
   const auto versions = StoredVersions(members_c, identity_c);
   if (options.list_versions) {
-    std::vector<std::pair<std::string, std::string>> by_time;  // newest, line
-    for (const auto& [version, info] : versions) {
-      by_time.emplace_back(info.second,
-                           version + "  " + std::to_string(info.first) + " cells  " + info.second);
-    }
-    std::sort(by_time.rbegin(), by_time.rend());
-    for (auto& [t, line] : by_time) result.versions.push_back(line);
+    result.versions = VersionLines(versions);
     return result;
   }
-
   const bool same_cells = same_db && base.experiment == cont.experiment;
   if (same_cells && base.code_version.empty()) {
     // The baseline is the newest other code version stored for the contender's cells.
     std::string current = cont.code_version;
     if (current.empty() && !members_c.empty()) current = members_c.front().code_version;
-    std::string newest_time;
-    for (const auto& [version, info] : versions) {
-      if (version != current && info.second > newest_time) {
-        newest_time = info.second;
-        base.code_version = version;
-      }
-    }
-    if (base.code_version.empty()) {
-      throw InputError("only one code version (" + current + ") of experiment '" + cont.experiment +
-                           "' is stored in " + cont.db,
-                       "--baseline-code-version",
-                       "compare with another database (--baseline-db) or experiment "
-                       "(--baseline-experiment)");
-    }
+    base.code_version = NewestOtherVersion(versions, current, cont);
   }
   const Side side_b = LoadSide(base, members_b, identity_b);
   const Side side_c = LoadSide(cont, members_c, identity_c);
   result.baseline_name = side_b.name;
   result.contender_name = side_c.name;
-  if (side_b.cells.empty()) {
-    throw InputError("no stored cells for the baseline " + side_b.name, "--baseline-code-version",
-                     "list the stored versions with --list-versions");
-  }
-  if (side_c.cells.empty()) {
-    throw InputError("no stored cells for the contender " + side_c.name, "--code-version",
-                     "list the stored versions with --list-versions");
-  }
-  if (side_b.cells == side_c.cells && same_db) {
-    throw InputError("baseline and contender are the same cells (" + side_c.name + ")", "",
-                     "choose another --baseline-code-version, --baseline-db or "
-                     "--baseline-experiment");
-  }
+  CheckSides(side_b, side_c, same_db);
 
   const auto agg_b = Aggregates(db_b, side_b);
   const auto agg_c = Aggregates(db_c, side_c);
@@ -309,54 +402,8 @@ Comparison Compare(const CompareOptions& options) {
       result.only_contender.push_back(key.Label());
       continue;
     }
-    const auto& ids_b = it->second;
-    // Timing samples: repetitions where both sides have them, else per-sample solve times.
-    std::vector<double> times_b, times_c;
-    std::string kind;
-    if (ids_b.size() >= 2 && ids_c.size() >= 2) {
-      kind = "repetitions";
-      for (auto id : ids_b) times_b.push_back(MeanOf({id}, agg_b, "solve_ns_median"));
-      for (auto id : ids_c) times_c.push_back(MeanOf({id}, agg_c, "solve_ns_median"));
-      std::erase_if(times_b, [](double v) { return std::isnan(v); });
-      std::erase_if(times_c, [](double v) { return std::isnan(v); });
-    } else {
-      kind = "samples";
-      for (auto id : ids_b) {
-        const auto t = ReadOkSolveTimes(db_b, id);
-        times_b.insert(times_b.end(), t.begin(), t.end());
-      }
-      for (auto id : ids_c) {
-        const auto t = ReadOkSolveTimes(db_c, id);
-        times_c.insert(times_c.end(), t.begin(), t.end());
-      }
-    }
-    bool tested = false;
-    MannWhitneyResult test;
-    for (const auto& metric : metrics) {
-      CompareRow row;
-      row.entry = key.entry;
-      row.scenario = key.scenario;
-      row.run = key.run;
-      row.method = key.method;
-      row.metric = metric;
-      row.baseline = MeanOf(ids_b, agg_b, metric);
-      row.contender = MeanOf(ids_c, agg_c, metric);
-      row.timing = metric.rfind("solve_ns", 0) == 0;
-      if (row.timing && times_b.size() >= 2 && times_c.size() >= 2) {
-        if (!tested) test = MannWhitneyU(times_b, times_c);
-        tested = true;
-        row.samples = kind;
-        row.n_baseline = times_b.size();
-        row.n_contender = times_c.size();
-        row.p_value = test.p_value;
-        const bool significant = test.p_value < options.alpha;
-        const double rel = (row.contender - row.baseline) / std::abs(row.baseline);
-        row.regression = significant && rel > options.threshold;
-        row.improvement = significant && rel < -options.threshold;
-        if (row.regression) ++result.regressions;
-      }
-      result.rows.push_back(std::move(row));
-    }
+    const TimingSamples times = RowTimingSamples(it->second, ids_c, agg_b, agg_c, db_b, db_c);
+    AddCellRows(key, it->second, ids_c, agg_b, agg_c, times, metrics, options, &result);
   }
   return result;
 }
