@@ -176,57 +176,9 @@ VirtualLinkageMethod::TensionFit VirtualLinkageMethod::FitTensions(const Positio
     tension_.setZero();
     fit.residual = f_null_.norm();
   } else if (n < kGramRouteEffectors) {
-    links_.setZero();
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        links_.block<3, 1>(3 * i, k) = e;
-        links_.block<3, 1>(3 * j, k) = -e;
-      }
-    }
-    cod_.compute(links_);
-    fit.link_rank = cod_.rank();
-    tension_ = cod_.solve(f_null_);
-    fit.residual = (links_ * tension_ - f_null_).norm();
+    FitTensionsByLinks(n, link, &fit);
   } else {
-    // Many links: E⁺ = Eᵀ (E Eᵀ)⁺, so τ = Eᵀ y with y the minimum-norm least-squares solution of
-    // (E Eᵀ) y = f_null. E Eᵀ (3n × 3n) is assembled link by link without forming E, O(n²),
-    // and factorised in O(n³) instead of O(n⁴) for E. Its pivots are squares of E's singular
-    // values, so the 1e-10 threshold resolves those down to 1e-5 of the largest — the
-    // resolution of K's test above (also a square of lengths).
-    gram_.setZero();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j) {
-        const Vector3d e = link(i, j);
-        const Matrix3d ee = e * e.transpose();
-        gram_.block<3, 3>(3 * i, 3 * i) += ee;
-        gram_.block<3, 3>(3 * j, 3 * j) += ee;
-        gram_.block<3, 3>(3 * i, 3 * j) -= ee;
-        gram_.block<3, 3>(3 * j, 3 * i) -= ee;
-      }
-    }
-    cod_.compute(gram_);
-    fit.link_rank = cod_.rank();
-    y_ = cod_.solve(f_null_);
-    Eigen::VectorXd& reproduced = y_;  // reused for E τ once τ is known
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        tension_(k) = e.dot(y_.segment<3>(3 * i) - y_.segment<3>(3 * j));
-      }
-    }
-    reproduced = -f_null_;
-    k = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
-        const Vector3d e = link(i, j);
-        reproduced.segment<3>(3 * i) += tension_(k) * e;
-        reproduced.segment<3>(3 * j) -= tension_(k) * e;
-      }
-    }
-    fit.residual = reproduced.norm();
+    FitTensionsByGram(n, link, &fit);
   }
   // The forces f_τ,i = Σ_j τ_ij e_ij of the link tensions.
   tension_force_.setZero();
@@ -241,6 +193,64 @@ VirtualLinkageMethod::TensionFit VirtualLinkageMethod::FitTensions(const Positio
     }
   }
   return fit;
+}
+
+template <class Link>
+void VirtualLinkageMethod::FitTensionsByLinks(Eigen::Index n, const Link& link, TensionFit* fit) {
+  links_.setZero();
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+      const Vector3d e = link(i, j);
+      links_.block<3, 1>(3 * i, k) = e;
+      links_.block<3, 1>(3 * j, k) = -e;
+    }
+  }
+  cod_.compute(links_);
+  fit->link_rank = cod_.rank();
+  tension_ = cod_.solve(f_null_);
+  fit->residual = (links_ * tension_ - f_null_).norm();
+}
+
+template <class Link>
+void VirtualLinkageMethod::FitTensionsByGram(Eigen::Index n, const Link& link, TensionFit* fit) {
+  // Many links: E⁺ = Eᵀ (E Eᵀ)⁺, so τ = Eᵀ y with y the minimum-norm least-squares solution of
+  // (E Eᵀ) y = f_null. E Eᵀ (3n × 3n) is assembled link by link without forming E, O(n²),
+  // and factorised in O(n³) instead of O(n⁴) for E. Its pivots are squares of E's singular
+  // values, so the 1e-10 threshold resolves those down to 1e-5 of the largest — the
+  // resolution of K's test above (also a square of lengths).
+  gram_.setZero();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j) {
+      const Vector3d e = link(i, j);
+      const Matrix3d ee = e * e.transpose();
+      gram_.block<3, 3>(3 * i, 3 * i) += ee;
+      gram_.block<3, 3>(3 * j, 3 * j) += ee;
+      gram_.block<3, 3>(3 * i, 3 * j) -= ee;
+      gram_.block<3, 3>(3 * j, 3 * i) -= ee;
+    }
+  }
+  cod_.compute(gram_);
+  fit->link_rank = cod_.rank();
+  y_ = cod_.solve(f_null_);
+  Eigen::VectorXd& reproduced = y_;  // reused for E τ once τ is known
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+      const Vector3d e = link(i, j);
+      tension_(k) = e.dot(y_.segment<3>(3 * i) - y_.segment<3>(3 * j));
+    }
+  }
+  reproduced = -f_null_;
+  k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = i + 1; j < n; ++j, ++k) {
+      const Vector3d e = link(i, j);
+      reproduced.segment<3>(3 * i) += tension_(k) * e;
+      reproduced.segment<3>(3 * j) -= tension_(k) * e;
+    }
+  }
+  fit->residual = reproduced.norm();
 }
 
 void VirtualLinkageMethod::DoDecompose(const Problem& p, Decomposition* out) {

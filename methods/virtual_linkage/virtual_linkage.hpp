@@ -102,6 +102,13 @@ class VirtualLinkageMethod final : public Method {
   };
   /// Step 3: the link tensions τ = E⁺ f_null (tension_) and their forces E τ (tension_force_).
   TensionFit FitTensions(const Positions& r);
+  /// τ = E⁺ f_null with E assembled (fewer than 8 effectors); `link(i, j)` is
+  /// the unit direction of link (i, j).
+  template <class Link>
+  void FitTensionsByLinks(Eigen::Index n, const Link& link, TensionFit* fit);
+  /// τ = Eᵀ (E Eᵀ)⁺ f_null with E Eᵀ assembled link by link (many effectors).
+  template <class Link>
+  void FitTensionsByGram(Eigen::Index n, const Link& link, TensionFit* fit);
 
   Eigen::MatrixXd links_;          // E, 3n × n(n−1)/2 (fewer than 8 effectors)
   Eigen::MatrixXd gram_;           // E Eᵀ, 3n × 3n (8 or more effectors)
