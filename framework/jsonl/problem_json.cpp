@@ -328,8 +328,8 @@ std::string ReadManipulation(const json& doc, Eigen::Index n, bool non_finite_li
                              Decomposition* d) {
   if (!doc.contains("manipulation")) return "an ok answer needs 'manipulation'";
   const json& man = doc["manipulation"];
-  const std::string shape = "'manipulation' must hold n = " + std::to_string(n) +
-                            " arrays [fx, fy, fz, tx, ty, tz], one per effector";
+  std::string shape = "'manipulation' must hold n = " + std::to_string(n) +
+                      " arrays [fx, fy, fz, tx, ty, tz], one per effector";
   if (!man.is_array()) return shape;
   if (static_cast<Eigen::Index>(man.size()) != n) {
     return shape + ", got " + std::to_string(man.size());

@@ -235,12 +235,14 @@ using AggregateMap = std::map<long long, std::map<std::string, double>>;
 std::vector<std::string> VersionLines(
     const std::map<std::string, std::pair<int, std::string>>& versions) {
   std::vector<std::pair<std::string, std::string>> by_time;  // newest, line
+  by_time.reserve(versions.size());
   for (const auto& [version, info] : versions) {
     by_time.emplace_back(info.second,
                          version + "  " + std::to_string(info.first) + " cells  " + info.second);
   }
   std::sort(by_time.rbegin(), by_time.rend());
   std::vector<std::string> lines;
+  lines.reserve(by_time.size());
   for (auto& [t, line] : by_time) lines.push_back(line);
   return lines;
 }

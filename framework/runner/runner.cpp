@@ -549,6 +549,7 @@ void RunWorkers(const ExperimentPlan& plan, const MethodCatalog& methods,
     return options.stop != nullptr && options.stop->load(std::memory_order_relaxed);
   };
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(workers));
   running = workers;
   for (int w = 0; w < workers; ++w) {
     threads.emplace_back([&] {

@@ -203,7 +203,7 @@ class WalkerSimulation {
     const Vector3d a_o(a_x, w * v, 0.0);  // centripetal part carried by the wheel
     const Vector3d omega(0.0, 0.0, w), alpha_v(0.0, 0.0, alpha);
     const Vector3d a1 = a_o + alpha_v.cross(r1_) + omega.cross(omega.cross(r1_));
-    const Vector3d a2 = a_o;
+    const Vector3d& a2 = a_o;
 
     // Each effector feeds its own inertia forward so that it transmits its share.
     const Matrix3d& R = st.rotation;
