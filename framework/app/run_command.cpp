@@ -37,6 +37,27 @@ extern "C" void OnStopSignal(int) {
   std::signal(SIGTERM, SIG_DFL);
 }
 
+// Ctrl-C and SIGTERM stop the run cleanly from the moment `bench run` starts until it returns:
+// a signal during planning stops the run before its first cell (exit 130), one after the run
+// lets the summary finish (exit 0). Before, the handlers covered RunExperiment only, and a
+// Ctrl-C in the moments before or after it killed the process by the signal.
+class StopSignalScope {
+ public:
+  StopSignalScope()
+      : previous_int_(std::signal(SIGINT, OnStopSignal)),
+        previous_term_(std::signal(SIGTERM, OnStopSignal)) {}
+  ~StopSignalScope() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  StopSignalScope(const StopSignalScope&) = delete;
+  StopSignalScope& operator=(const StopSignalScope&) = delete;
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
 struct RunCommandOptions {
   std::string file;
   std::vector<std::string> sets;
@@ -69,6 +90,8 @@ DryRunState ReadDryRunState(const ExperimentPlan& plan, const std::string& path)
 }
 
 int RunRun(const RunCommandOptions& opt) {
+  g_stop = false;
+  const StopSignalScope signals;
   std::vector<std::string> overrides = opt.sets;
   if (!opt.db.empty()) overrides.push_back("database=" + opt.db);
   const ExperimentSpec spec = LoadExperiment(opt.file, overrides);
@@ -189,19 +212,8 @@ int RunRun(const RunCommandOptions& opt) {
   for (const auto& a : opt.argv) {
     options.command_line += (options.command_line.empty() ? "" : " ") + a;
   }
-  g_stop = false;
-  auto previous_int = std::signal(SIGINT, OnStopSignal);
-  auto previous_term = std::signal(SIGTERM, OnStopSignal);
-  RunResult result;
-  try {
-    result = RunExperiment(plan, BuiltinMethods(), BuiltinScenes(), spec.database, options);
-  } catch (...) {
-    std::signal(SIGINT, previous_int);
-    std::signal(SIGTERM, previous_term);
-    throw;
-  }
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
+  const RunResult result =
+      RunExperiment(plan, BuiltinMethods(), BuiltinScenes(), spec.database, options);
 
   const auto& o = result.outcome;
   std::cerr << "computed " << o.cells_computed << " cell" << (o.cells_computed == 1 ? "" : "s")
