@@ -56,6 +56,7 @@ TEST(IpoptThreads, ConcurrentSolvesGiveTheAnswersOfALoneThread) {
   // Fixed seed (printed on failure through the problem index): n = 3..6, random wrenches.
   std::mt19937_64 rng(20261218);
   std::vector<Problem> problems;
+  problems.reserve(8);
   for (int k = 0; k < 8; ++k) problems.push_back(testing::RandomProblem(rng, 3 + k % 4));
   for (const std::string id : {"opt", "schmidts"}) {
     const std::vector<Answer> alone = Solve(id, problems);
