@@ -273,9 +273,11 @@ TEST(ArchitectureMap, EveryCitedSectionExists) {
       if (!entry.is_regular_file() || (ext != ".hpp" && ext != ".cpp")) continue;
       std::string text = ReadFile(entry.path());
       // A citation may wrap onto the next comment line.
-      for (std::size_t at; (at = text.find("\n/// ")) != std::string::npos;) text.replace(at, 5, " ");
+      for (std::size_t at; (at = text.find("\n/// ")) != std::string::npos;)
+        text.replace(at, 5, " ");
       const std::string mark = "ARCHITECTURE.md \"";
-      for (std::size_t at = text.find(mark); at != std::string::npos; at = text.find(mark, at + 1)) {
+      for (std::size_t at = text.find(mark); at != std::string::npos;
+           at = text.find(mark, at + 1)) {
         const std::size_t begin = at + mark.size();
         const std::string heading = text.substr(begin, text.find('"', begin) - begin);
         ++citations;

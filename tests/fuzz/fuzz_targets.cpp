@@ -16,8 +16,8 @@
 #include "framework/core/grasp.hpp"
 #include "framework/core/measures.hpp"
 #include "framework/experiment/experiment.hpp"
-#include "framework/params.hpp"
 #include "framework/jsonl/problem_json.hpp"
+#include "framework/params.hpp"
 #include "framework/recording/csv_table.hpp"
 #include "framework/recording/recording.hpp"
 #include "framework/scene.hpp"
@@ -69,14 +69,13 @@ const RecordingDescription& FixedDescription() {
   return d;
 }
 
-
 // The experiment files shipped in experiments/, read once: the bases that ExperimentPlanning
 // perturbs with `--set` overrides.
 const std::vector<std::string>& ShippedExperiments() {
   static const std::vector<std::string> texts = [] {
     std::vector<std::string> out;
-    for (const char* name : {"smoke.toml", "beam.toml", "grasp.toml", "walker.toml",
-                             "scaling.toml", "cooperative_arms.toml"}) {
+    for (const char* name : {"smoke.toml", "beam.toml", "grasp.toml", "walker.toml", "scaling.toml",
+                             "cooperative_arms.toml"}) {
       std::ifstream in(std::string(WB_EXPERIMENTS_DIR) + "/" + name, std::ios::binary);
       if (!in) Fail(std::string("cannot read experiments/") + name);
       out.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -166,8 +165,8 @@ int ExperimentPlanning(const std::uint8_t* data, std::size_t size) {
   // creates every scene run, so inputs of more than a few thousand cells are only slow and the
   // target stops there.
   const GridCount count = CountExperiment(spec, BuiltinMethods(), BuiltinScenes());
-  const bool over_limit = count.runs > spec.max_scene_runs ||
-                          std::max(count.cells, count.methods) > spec.max_cells;
+  const bool over_limit =
+      count.runs > spec.max_scene_runs || std::max(count.cells, count.methods) > spec.max_cells;
   if (!over_limit && (count.runs > 1024 || count.cells > 4096)) return 0;
   ExperimentPlan plan;
   try {
@@ -211,8 +210,8 @@ int AnalyzeRecording(const std::uint8_t* data, std::size_t size) {
   RecordingDescription description;
   try {
     description = ParseRecordingDescription(text.substr(0, split), "fuzz.toml");
-    const CsvTable table =
-        CsvTable::Parse(text.substr(split + std::string_view(kAnalyzeSeparator).size()), "fuzz.csv");
+    const CsvTable table = CsvTable::Parse(
+        text.substr(split + std::string_view(kAnalyzeSeparator).size()), "fuzz.csv");
     r = ProcessRecording(table, description);
   } catch (const InputError& e) {
     if (e.issues().empty()) Fail("recording rejected without an issue");
