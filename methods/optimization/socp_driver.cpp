@@ -242,7 +242,7 @@ bool DualResidualDrifted(double last_dres, double step, double dres,
   }
 }
 
-WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bool refine_always) {
+WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, const RunMode& mode) {
   BestIterate best;
   best.result.status = SocpStatus::kNumericalError;
   best.result.primal_residual = best.result.dual_residual = best.result.duality_gap =
@@ -252,7 +252,8 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bo
   // Refinement of the corrector solve: always with `refine_always`, from the first iteration
   // whose dual residual did not contract with the step (see DualResidualDrifted) and once the
   // gap is small.
-  bool refine_all = refine_always;
+  bool refine_all = mode.refine_always;
+  first_step_short_ = false;
   double last_dres = 0.0, last_step = 0.0;
   for (int it = 0;; ++it) {
     double pres, dres, gap, pcost, dcost;
@@ -304,6 +305,12 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, bo
     if (!(step > 1e-14)) {
       res.status = SocpStatus::kNumericalError;
       return Finish(res, settings, &best);
+    }
+    if (it == 0 && step < mode.first_step_floor) {
+      first_step_short_ = true;
+      res.iterations = 1;
+      res.status = SocpStatus::kMaxIterations;
+      return res;
     }
     last_step = step;
     TakeStep(step, dy);

@@ -93,6 +93,27 @@ void Solver::WriteSolution(const Wrenches& h, bool trivial, Wrenches* h_M) const
   memory_.have_previous = true;
 }
 
+SocpResult Solver::RunWarm(const SocpIpmSettings& settings) {
+  StartFromPrevious(settings, 0.0);
+  // Large multipliers: refine from the start and probe the first step (SocpIpmSettings::
+  // warm_refine_multiplier, warm_probe_step). With multipliers of order 1 a short first step
+  // is soon made up for, and a restart would only lose it.
+  const bool large = warm_.largest_multiplier > settings.warm_refine_multiplier;
+  SocpResult res = Run(settings, RunMode{large, large ? settings.warm_probe_step : 0.0});
+  if (first_step_short_) {
+    // The start was off the central path: once more, deeper into the cones. The probe's
+    // iteration counts.
+    const double margin = std::min(settings.warm_retry_margin_max,
+                                   std::max(100.0 * warm_.margin, 3.0 * warm_.centring_margin));
+    StartFromPrevious(settings, margin);
+    const int probe_iterations = res.iterations;
+    res = Run(settings, RunMode{true, 0.0});
+    res.iterations += probe_iterations;
+  }
+  res.warm_started = true;
+  return res;
+}
+
 WB_LANES_MULTIVERSION SocpResult Solver::Solve(const Positions& r, const Wrenches& h,
                                                const SocpIpmSettings& settings, bool warm,
                                                Wrenches* h_M) {
@@ -128,11 +149,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Solve(const Positions& r, const Wrenche
     have_cold_start = true;
   }
   int iterations = 0;
-  if (use_warm) {
-    StartFromPrevious(settings);
-    res = Run(settings, false);
-    res.warm_started = true;
-  }
+  if (use_warm) res = RunWarm(settings);
   if (!use_warm || res.status != SocpStatus::kOptimal) {
     iterations = use_warm ? res.iterations : 0;  // the failed warm run's share
     if (!have_cold_start) ColdStartPoint();
@@ -141,7 +158,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Solve(const Positions& r, const Wrenche
     // ill-conditioned from the start).
     for (const bool refine_always : {false, true}) {
       StartFromColdPoint();
-      res = Run(settings, refine_always);
+      res = Run(settings, RunMode{refine_always, 0.0});
       res.warm_started = false;
       iterations += res.iterations;
       if (res.status == SocpStatus::kOptimal) break;

@@ -70,6 +70,23 @@ struct SocpIpmSettings {
   double warm_margin = 1e-5;
   /// Depth per unit relative change of the applied wrenches (max_i ‖Δh_i‖ / σ).
   double warm_margin_per_change = 0.1;
+  /// A warm run refines its corrector from its first iteration (drift_refinement_steps
+  /// passes) when a multiplier z₀ of the previous solution exceeds this. An unrefined solve's
+  /// rounding error in the dual residual grows with the multipliers, and a warm run, which
+  /// starts close to the optimum, drifts before it can detect it (nearly parallel applied
+  /// forces: multipliers of 1e4–1e6 in cooperative_arms g2/g3 and the beam squeeze).
+  double warm_refine_multiplier = 1e2;
+  /// A warm run from a solution with a multiplier above warm_refine_multiplier whose first step
+  /// is shorter than this fraction of the Newton step started off the central path: the data
+  /// change pushed a slack out of its cone by more than its margin τ / z₀, which is tiny when
+  /// the multiplier z₀ is large, and the run would creep along the boundary. It is restarted
+  /// once from the previous solution with a deeper margin (see warm_retry_margin_max); 0 turns
+  /// this off.
+  double warm_probe_step = 0.5;
+  /// The restart's margin: 100 τ, or three times the largest product ε_k max(1, z_k,0) over the
+  /// cones k whose slack the data change pushed a distance ε_k out of the cone (the margin
+  /// that centres that pair), whichever is larger, but at most this (a cold start's μ is ≈ 1).
+  double warm_retry_margin_max = 3e-2;
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
   /// accepted if its residuals and gap are within these. The gap target is far below them
   /// because at a non-strictly complementary optimum (an active ball whose multiplier is zero,

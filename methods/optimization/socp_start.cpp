@@ -101,7 +101,57 @@ void Solver::StartFromColdPoint() {
   }
 }
 
-WB_LANES_MULTIVERSION void Solver::StartFromPrevious(const SocpIpmSettings& settings) {
+[[gnu::always_inline]] inline void Solver::WarmSlacks(double theta, const Pack* eq) {
+  const Pack zero = Splat(0.0), one = Splat(1.0);
+  Cones gx{};  // zeroed: ConeProducts writes only the present slots
+  Pack largest = zero, centring = zero;
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int c = 0; c < 3; ++c) ln.iter.x.v[c] += ColumnTimes(ln.data.a, c, eq);
+    ConeProducts(ln.data, ln.iter.x, &gx);
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+      Pack* s = ln.iter.s.c[k];
+      Pack* z = ln.iter.z.c[k];
+#pragma GCC unroll 16
+      for (int c = 0; c < 4; ++c) {
+        s[c] = ln.data.h_cone[k][c] - gx.c[k][c];
+        z[c] = ln.memory.prev_z.c[k][c];
+        if (theta > 0.0) z[c] = (1.0 - theta) * z[c] + theta * ln.memory.z0.c[k][c];
+      }
+      // A slack pushed ε out of its cone by the data change is centred with its multiplier
+      // z₀ at sᵀz ≈ ε z₀: the margin a restart needs (see SocpIpmSettings).
+      largest = lanes::Max(largest, ln.data.present[k] * z[0]);
+      centring = lanes::Max(
+          centring, ln.data.present[k] * lanes::Max(zero, ConeShift(s)) * lanes::Max(one, z[0]));
+    }
+  }
+  warm_.largest_multiplier = lanes::Largest(largest);
+  warm_.centring_margin = lanes::Largest(centring);
+}
+
+[[gnu::always_inline]] inline void Solver::MoveIntoCones(double tau) {
+  const Pack zero = Splat(0.0), one = Splat(1.0);
+  const Pack tau_p = Splat(tau);
+  for (Lanes& ln : lanes_) {
+#pragma GCC unroll 16
+    for (int k = 0; k < kSlots; ++k) {
+      if (!ln.data.any[k]) continue;
+      Pack* s = ln.iter.s.c[k];
+      Pack* z = ln.iter.z.c[k];
+      // Balanced margins: s moves τ / max(1, z₀) and z moves τ / max(1, s₀) into the cone,
+      // so every pair restarts at sᵀz ≈ 2τ however large its multiplier.
+      const Pack tau_s = tau_p / lanes::Max(one, z[0]);
+      const Pack tau_z = tau_p / lanes::Max(one, s[0]);
+      s[0] += ln.data.present[k] * lanes::Max(zero, tau_s + ConeShift(s));
+      z[0] += ln.data.present[k] * lanes::Max(zero, tau_z + ConeShift(z));
+    }
+  }
+}
+
+WB_LANES_MULTIVERSION void Solver::StartFromPrevious(const SocpIpmSettings& settings,
+                                                     double margin) {
   // Previous solution (rescaled to this σ) blended with this problem's cold start point;
   // the slacks are recomputed from the new data (s = h − G x, so the cone rows of the
   // primal residual vanish) and s and z are moved a margin τ into their cones along e. The
@@ -118,7 +168,9 @@ WB_LANES_MULTIVERSION void Solver::StartFromPrevious(const SocpIpmSettings& sett
     change = std::max(change, (data_.effectors[i].h_in - memory_.prev_h[i]).norm());
   }
   const double tau =
-      std::max(settings.warm_margin, settings.warm_margin_per_change * change / data_.scale);
+      margin > 0.0
+          ? margin
+          : std::max(settings.warm_margin, settings.warm_margin_per_change * change / data_.scale);
   const double rescale = memory_.prev_scale / data_.scale;
   y_ = data_.untransform * memory_.prev_y;
   if (theta > 0.0) y_ = (1.0 - theta) * y_ + theta * memory_.y0;
@@ -139,32 +191,9 @@ WB_LANES_MULTIVERSION void Solver::StartFromPrevious(const SocpIpmSettings& sett
 #pragma GCC unroll 16
   for (int rw = 0; rw < 6; ++rw)
     eq[rw] = Splat((data_.b(rw) - lanes::Sum(ax[rw])) * (1.0 - data_.row_mask(rw)));
-  const Pack tau_p = Splat(tau);
-  Cones gx{};  // zeroed: ConeProducts writes only the present slots
-  for (Lanes& ln : lanes_) {
-#pragma GCC unroll 16
-    for (int c = 0; c < 3; ++c) ln.iter.x.v[c] += ColumnTimes(ln.data.a, c, eq);
-    ConeProducts(ln.data, ln.iter.x, &gx);
-#pragma GCC unroll 16
-    for (int k = 0; k < kSlots; ++k) {
-      if (!ln.data.any[k]) continue;
-      Pack* s = ln.iter.s.c[k];
-      Pack* z = ln.iter.z.c[k];
-#pragma GCC unroll 16
-      for (int c = 0; c < 4; ++c) {
-        s[c] = ln.data.h_cone[k][c] - gx.c[k][c];
-        z[c] = ln.memory.prev_z.c[k][c];
-        if (theta > 0.0) z[c] = (1.0 - theta) * z[c] + theta * ln.memory.z0.c[k][c];
-      }
-      // Balanced margins: s moves τ / max(1, z₀) and z moves τ / max(1, s₀) into the cone,
-      // so every pair restarts at sᵀz ≈ 2τ however large its multiplier.
-      const Pack one = Splat(1.0);
-      const Pack tau_s = tau_p / lanes::Max(one, z[0]);
-      const Pack tau_z = tau_p / lanes::Max(one, s[0]);
-      s[0] += ln.data.present[k] * lanes::Max(zero, tau_s + ConeShift(s));
-      z[0] += ln.data.present[k] * lanes::Max(zero, tau_z + ConeShift(z));
-    }
-  }
+  WarmSlacks(theta, eq);
+  warm_.margin = tau;
+  MoveIntoCones(tau);
 }
 
 }  // namespace wb::socp

@@ -72,13 +72,28 @@ class Solver {
   // Sets the iterate to the cold start point.
   void StartFromColdPoint();
   // Sets the iterate to the previous solution, blended with the cold start point and moved
-  // into the cones (see its comment).
-  void StartFromPrevious(const SocpIpmSettings& settings);
+  // into the cones (see its comment), with the margin τ of the settings or, when
+  // `margin` > 0, that margin. Sets warm_.
+  void StartFromPrevious(const SocpIpmSettings& settings, double margin);
+  // Its slacks s = h − G x (after the equality correction `eq` of x) and multipliers, with
+  // warm_'s largest multiplier and centring margin. Always inlined into StartFromPrevious.
+  [[gnu::always_inline]] inline void WarmSlacks(double theta, const Pack* eq);
+  // Its balanced margins τ / max(1, z₀) and τ / max(1, s₀). Always inlined into it.
+  [[gnu::always_inline]] inline void MoveIntoCones(double tau);
 
   // --- Iteration (socp_driver.cpp) ---
-  // One interior-point run from the current iterate; the corrector is refined in every
-  // iteration with `refine_always`, else once the relative gap is below 1e-6.
-  SocpResult Run(const SocpIpmSettings& settings, bool refine_always);
+  // How Run starts: whether the corrector is refined in every iteration (else once the
+  // relative gap is below 1e-6 or the dual residual drifted), and the shortest acceptable
+  // first step (a shorter one ends the run at once with first_step_short set; 0: any).
+  struct RunMode {
+    bool refine_always = false;
+    double first_step_floor = 0.0;
+  };
+  // One interior-point run from the current iterate.
+  SocpResult Run(const SocpIpmSettings& settings, const RunMode& mode);
+  // The warm run, restarted once with a deeper margin when its first step was short (see
+  // SocpIpmSettings::warm_probe_step).
+  SocpResult RunWarm(const SocpIpmSettings& settings);
   void Residuals(double* pres, double* dres, double* gap, double* pcost, double* dcost);
   // Sets ds of every cone from the direction (dx, dz) and returns the largest step ≤ cap that
   // keeps s + step ds and z + step dz in their cones (with the J-norms of s and z stored by
@@ -115,6 +130,15 @@ class Solver {
   SmallCholesky<6> schur_llt_;
   Vector6d r_y_ = Vector6d::Zero();  // work: residual of the grasp equalities
   Memory memory_;
+  // What StartFromPrevious found: its margin τ, the largest multiplier z₀ of the previous
+  // solution, and the margin that would centre the cone pushed out farthest (see
+  // SocpIpmSettings::warm_retry_margin_max).
+  struct WarmStart {
+    double margin = 0.0;
+    double largest_multiplier = 0.0;
+    double centring_margin = 0.0;
+  } warm_;
+  bool first_step_short_ = false;  // the last Run ended on a first step below its floor
 };
 
 }  // namespace wb::socp
