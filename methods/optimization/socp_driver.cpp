@@ -115,14 +115,24 @@ bool DualResidualDrifted(double last_dres, double step, double dres,
     best->acceptable = acceptable;
     best->merit = merit;
     best->result = res;
-    memory_.best_y = y_;
-    for (Lanes& ln : lanes_) {
-      ln.memory.best_x = ln.iter.x;
-      ln.memory.best_s = ln.iter.s;
-      ln.memory.best_z = ln.iter.z;
-    }
+    best->is_current = true;  // copied only when a step leaves it (see SaveBestIfLeaving)
   }
   return merit;
+}
+
+[[gnu::always_inline]] inline void Solver::SaveBestIfLeaving(BestIterate* best) {
+  // Only an acceptable best iterate is ever restored (Finish), and only once a step has left
+  // it: it is copied then, not at every improvement (a copy of x, s, z per iteration costs
+  // 5–7 % of a solve at n = 100).
+  if (!best->is_current) return;
+  best->is_current = false;
+  if (!best->acceptable) return;
+  memory_.best_y = y_;
+  for (Lanes& ln : lanes_) {
+    ln.memory.best_x = ln.iter.x;
+    ln.memory.best_s = ln.iter.s;
+    ln.memory.best_z = ln.iter.z;
+  }
 }
 
 [[gnu::always_inline]] inline SocpResult Solver::Finish(const SocpResult& res,
@@ -133,11 +143,13 @@ bool DualResidualDrifted(double last_dres, double step, double dres,
   if (b.primal_residual <= settings.acceptable_feasibility &&
       b.dual_residual <= settings.acceptable_feasibility &&
       b.duality_gap <= settings.acceptable_gap) {
-    y_ = memory_.best_y;
-    for (Lanes& ln : lanes_) {
-      ln.iter.x = ln.memory.best_x;
-      ln.iter.s = ln.memory.best_s;
-      ln.iter.z = ln.memory.best_z;
+    if (!best->is_current) {
+      y_ = memory_.best_y;
+      for (Lanes& ln : lanes_) {
+        ln.iter.x = ln.memory.best_x;
+        ln.iter.s = ln.memory.best_s;
+        ln.iter.z = ln.memory.best_z;
+      }
     }
     b.iterations = res.iterations;
     b.status = SocpStatus::kOptimal;
@@ -313,6 +325,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, co
       return res;
     }
     last_step = step;
+    SaveBestIfLeaving(&best);
     TakeStep(step, dy);
   }
 }

@@ -31,6 +31,7 @@ class Solver {
     SocpResult result;
     double merit = 0.0;
     bool acceptable = false;
+    bool is_current = false;  // the best iterate is the current one (not yet copied)
   };
 
   // --- Setup (socp_setup.cpp) ---
@@ -105,6 +106,9 @@ class Solver {
   [[gnu::always_inline]] inline double TrackBest(const SocpResult& res,
                                                  const SocpIpmSettings& settings,
                                                  BestIterate* best);
+  // Copies the best iterate when it is acceptable and the current one, which the next step
+  // leaves. Always inlined into Run.
+  [[gnu::always_inline]] inline void SaveBestIfLeaving(BestIterate* best);
   // On a stall, the best iterate (restored) when it is acceptable, else `res`.
   [[gnu::always_inline]] inline SocpResult Finish(const SocpResult& res,
                                                   const SocpIpmSettings& settings,
