@@ -300,7 +300,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, co
     }
     const double mu = gap / data_.degree;
     Vector6d dy;
-    const double sigma = std::max(Predictor(gap, &dy), mode.centring_floor);
+    const double sigma = Predictor(gap, &dy);
     // Rounding error in the direction matters near the optimum, where the scaled KKT system
     // grows ill-conditioned, and wherever it has made the dual residual drift; elsewhere the
     // next iteration absorbs it.

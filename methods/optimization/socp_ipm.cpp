@@ -99,8 +99,7 @@ SocpResult Solver::RunWarm(const SocpIpmSettings& settings) {
   // warm_refine_multiplier, warm_probe_step). With multipliers of order 1 a short first step
   // is soon made up for, and a restart would only lose it.
   const bool large = warm_.largest_multiplier > settings.warm_refine_multiplier;
-  SocpResult res = Run(settings, RunMode{large, large ? settings.warm_probe_step : 0.0,
-                                         large ? 0.0 : settings.centring_floor});
+  SocpResult res = Run(settings, RunMode{large, large ? settings.warm_probe_step : 0.0});
   if (first_step_short_) {
     // The start was off the central path: once more, deeper into the cones. The probe's
     // iteration counts.
@@ -108,7 +107,7 @@ SocpResult Solver::RunWarm(const SocpIpmSettings& settings) {
                                    std::max(100.0 * warm_.margin, 3.0 * warm_.centring_margin));
     StartFromPrevious(settings, margin);
     const int probe_iterations = res.iterations;
-    res = Run(settings, RunMode{true, 0.0, 0.0});
+    res = Run(settings, RunMode{true, 0.0});
     res.iterations += probe_iterations;
   }
   res.warm_started = true;
@@ -159,7 +158,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Solve(const Positions& r, const Wrenche
     // ill-conditioned from the start).
     for (const bool refine_always : {false, true}) {
       StartFromColdPoint();
-      res = Run(settings, RunMode{refine_always, 0.0, settings.centring_floor});
+      res = Run(settings, RunMode{refine_always, 0.0});
       res.warm_started = false;
       iterations += res.iterations;
       if (res.status == SocpStatus::kOptimal) break;

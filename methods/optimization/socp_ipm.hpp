@@ -87,13 +87,6 @@ struct SocpIpmSettings {
   /// cones k whose slack the data change pushed a distance ε_k out of the cone (the margin
   /// that centres that pair), whichever is larger, but at most this (a cold start's μ is ≈ 1).
   double warm_retry_margin_max = 3e-2;
-  /// Least centring parameter σ of the corrector: Mehrotra's σ = (gap of the affine step /
-  /// gap)³ falls to 1e-5–1e-8 after a nearly full affine step, and a corrector aimed that close
-  /// to μ = 0 lands near the cones' boundaries, so that the next step is short. Not applied in a
-  /// warm run with large multipliers (warm_refine_multiplier), which starts deep in the cones
-  /// on purpose and converges faster without it. Measured on the regression's 1856 instances:
-  /// 3.7 % fewer warm and 0.4 % fewer cold iterations; cooperative_arms g1 series 13.2 → 11.3.
-  double centring_floor = 1e-3;
   /// When progress stalls (round-off) before the tolerances are met, the best iterate is
   /// accepted if its residuals and gap are within these. The gap target is far below them
   /// because at a non-strictly complementary optimum (an active ball whose multiplier is zero,

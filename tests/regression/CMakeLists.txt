@@ -43,16 +43,7 @@ target_link_libraries(opt_scene_sweep PRIVATE wb_method_optimization)
 # average (max 27); now about 10.7 (max 19). The bounds leave room for other CPUs' rounding,
 # which moves single counts. Release only, like opt_ipm_regression (the sanitizer build's
 # baseline kernels round differently); about 2 s.
-# The same for g1 (G*_1, no internal wrench; multipliers of order 1): before the centring floor
-# (SocpIpmSettings::centring_floor) its warm runs took 13.2 iterations on average, now 11.3.
 if(NOT WB_SANITIZE)
-  add_test(NAME opt_warm_series_arms_g1
-           COMMAND sh -c "'$<TARGET_FILE:opt_scene_export>' cooperative_arms --set scenario=g1 \
---every 1 --label arms_g1 > arms_g1_series.txt && \
-'$<TARGET_FILE:opt_scene_sweep>' arms_g1_series.txt --expect-warm-mean 12.2 --expect-warm-max 22"
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(opt_warm_series_arms_g1 PROPERTIES LABELS regression
-                       TIMEOUT ${WB_TEST_TIMEOUT_S})
   add_test(NAME opt_warm_series_arms_g3
            COMMAND sh -c "'$<TARGET_FILE:opt_scene_export>' cooperative_arms --set scenario=g3 \
 --every 1 --label arms_g3 > arms_g3_series.txt && \

@@ -89,7 +89,6 @@ class Solver {
   struct RunMode {
     bool refine_always = false;
     double first_step_floor = 0.0;
-    double centring_floor = 0.0;  // least σ (SocpIpmSettings::centring_floor)
   };
   // One interior-point run from the current iterate.
   SocpResult Run(const SocpIpmSettings& settings, const RunMode& mode);
