@@ -68,7 +68,7 @@ RecordingDescription ParseRecordingDescription(const std::string& text, const st
 struct ProcessedRecording {
   std::vector<Sample> samples;             ///< time-ordered, at the sensor rate
   std::int64_t dropped_rows = 0;           ///< sensor rows outside the motion-capture span
-  double sensor_rate_hz = 0.0;             ///< median sensor rate
+  double sensor_rate_hz = 0.0;             ///< median sensor rate (NaN for one sensor row)
   double motion_rate_hz = 0.0;             ///< median motion-capture rate
   double newton_euler_residual_rms = 0.0;  ///< step 5 [N], NaN without object mass
 };

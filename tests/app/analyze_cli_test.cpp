@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -121,6 +122,57 @@ TEST_F(AnalyzeCliTest, BadRecordingIsReportedWithItsLine) {
             std::string::npos)
       << out;
   EXPECT_FALSE(std::filesystem::exists(db_)) << "nothing is written for invalid input";
+}
+
+// The first 80 rows of the shipped recording with the sensor columns of all rows but the first
+// emptied: one sensor row, motion capture on every 120 Hz row. The summary on stderr used to
+// print "1 samples at nan Hz" (no sensor period exists); it now says there is no sensor rate.
+TEST_F(AnalyzeCliTest, OneSensorRowHasNoRate) {
+  const std::string data = std::string(WB_SOURCE_DIR) + "/experiments/data/";
+  FILE* in = fopen((data + "beam_noisy.csv").c_str(), "r");
+  ASSERT_NE(in, nullptr);
+  const auto csv = dir_ / "one_sensor.csv";
+  FILE* out_file = fopen(csv.c_str(), "w");
+  char line[8192];
+  int row = 0;
+  bool sensor_kept = false;
+  while (fgets(line, sizeof line, in) && row < 82) {
+    std::string text(line);
+    if (row++ >= 2) {  // after the comment and the header
+      // Fields: time_s, 12 sensor columns, then the motion columns.
+      std::vector<std::string> fields(1);
+      for (const char ch : text.substr(0, text.find_last_not_of("\r\n") + 1)) {
+        if (ch == ',') {
+          fields.emplace_back();
+        } else {
+          fields.back() += ch;
+        }
+      }
+      const bool sensor = !fields[1].empty();
+      const bool motion = fields.size() > 13 && !fields[13].empty();
+      if (sensor && sensor_kept) {
+        if (!motion) continue;
+        for (int c = 1; c <= 12; ++c) fields[static_cast<size_t>(c)].clear();
+      }
+      sensor_kept = sensor_kept || sensor;
+      text.clear();
+      for (size_t c = 0; c < fields.size(); ++c) text += (c ? "," : "") + fields[c];
+      text += "\n";
+    }
+    fputs(text.c_str(), out_file);
+  }
+  fclose(in);
+  fclose(out_file);
+  int code = 0;
+  const std::string out =
+      RunBench("analyze " + csv.string() + " --grasp " + data +
+                   "beam_noisy.toml --methods pinv --db " + db_ + " --progress none --format none",
+               &code);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("1 sample (a single sensor row, so no sensor rate), motion capture at 120 Hz"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("nan"), std::string::npos) << out;
 }
 
 }  // namespace
