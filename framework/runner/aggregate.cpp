@@ -114,10 +114,13 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   cost_sum_ += m.cost_manipulation;
   plaus_max_ = std::max(plaus_max_, m.plausibility_violation);
   plaus_sum_ += m.plausibility_violation;
-  iterations_sum_ += d.iterations;
-  iterations_max_ = std::max(iterations_max_, d.iterations);
-  // A fallback solver's time is not the method's: kept apart so solve_ns_* time one solver.
+  // A fallback solver's time and iterations are not the method's: kept apart so that
+  // solve_ns_* time one solver and iterations_* count one solver's iterations.
   (d.fallback ? fallback_solve_ns_ : solve_ns_).push_back(solve_ns);
+  if (!d.fallback) {
+    iterations_sum_ += d.iterations;
+    iterations_max_ = std::max(iterations_max_, d.iterations);
+  }
 
   if (has_F_truth) {
     const double e = m.F_I - sample.F_I_truth;
@@ -208,8 +211,9 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"solve_ns_fallback_max",
        fallback_sorted.empty() ? kNaN : static_cast<double>(fallback_sorted.back())},
       {"solve_ns_setup", static_cast<double>(setup_ns_)},
-      {"iterations_mean", iterations_sum_ / ok_or_nan},
-      {"iterations_max", ok_ > 0 ? static_cast<double>(iterations_max_) : kNaN},
+      {"iterations_mean",
+       sorted.empty() ? kNaN : iterations_sum_ / static_cast<double>(sorted.size())},
+      {"iterations_max", sorted.empty() ? kNaN : static_cast<double>(iterations_max_)},
   };
   return out;
 }

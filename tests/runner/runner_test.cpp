@@ -452,7 +452,9 @@ namespace wb {
 namespace {
 
 // A sample a fallback solver answered is counted in `fallbacks` and timed in
-// solve_ns_fallback_*, not in solve_ns_*: a cell's solve time then describes one solver.
+// solve_ns_fallback_*, not in solve_ns_*: a cell's solve time then describes one solver. Its
+// iterations (opt: the ipm's that stalled plus Ipopt's, another solver's count) are likewise
+// kept out of iterations_mean/_max, which averaged 406.6 here before.
 TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   CellAccumulator acc{MeasureSpec{}};
   Sample sample;
@@ -464,6 +466,7 @@ TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   for (int k = 0; k < 5; ++k) {
     d.fallback = k >= 3;
     d.backend = d.fallback ? "ipopt" : "ipm";
+    d.iterations = d.fallback ? 1000 : 10 + k;
     acc.Add(sample, d, m, times[k]);
   }
   std::map<std::string, double> metrics;
@@ -475,6 +478,8 @@ TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   EXPECT_EQ(metrics.at("solve_ns_mean"), 200);
   EXPECT_EQ(metrics.at("solve_ns_fallback_median"), 50000);
   EXPECT_EQ(metrics.at("solve_ns_fallback_max"), 70000);
+  EXPECT_EQ(metrics.at("iterations_mean"), 11);
+  EXPECT_EQ(metrics.at("iterations_max"), 12);
   // Every metric Finish returns is a listed name.
   for (const auto& name : AggregateMetricNames()) EXPECT_EQ(metrics.count(name), 1U) << name;
 }
