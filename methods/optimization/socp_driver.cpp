@@ -311,9 +311,12 @@ WB_LANES_MULTIVERSION SocpResult Solver::Run(const SocpIpmSettings& settings, co
                            ? std::max(settings.refinement_steps, settings.drift_refinement_steps)
                            : settings.refinement_steps;
     Corrector(sigma * mu, refine ? passes : 0, &dy);
-    // Step length: 0.99 of the way to the boundary of the cones, at most a full step.
-    double step = SlackStepAndMaxStep(1.0 / 0.99);
-    step *= 0.99;
+    // Step length: 0.99 of the way to the boundary of the cones, at most a full step; with
+    // cautious steps, 0.95 after a short step, up to 0.99 after a full one.
+    const double fraction =
+        mode.cautious_steps && it > 0 ? 0.95 + 0.04 * std::min(1.0, last_step / 0.99) : 0.99;
+    double step = SlackStepAndMaxStep(1.0 / fraction);
+    step *= fraction;
     if (!(step > 1e-14)) {
       res.status = SocpStatus::kNumericalError;
       return Finish(res, settings, &best);

@@ -95,11 +95,15 @@ void Solver::WriteSolution(const Wrenches& h, bool trivial, Wrenches* h_M) const
 
 SocpResult Solver::RunWarm(const SocpIpmSettings& settings) {
   StartFromPrevious(settings, 0.0);
-  // Large multipliers: refine from the start and probe the first step (SocpIpmSettings::
-  // warm_refine_multiplier, warm_probe_step). With multipliers of order 1 a short first step
-  // is soon made up for, and a restart would only lose it.
+  // Large multipliers: refine from the start, probe the first step (SocpIpmSettings::
+  // warm_refine_multiplier, warm_probe_step) and step cautiously (RunMode::cautious_steps:
+  // an iterate left 1 % from the boundary of a ball whose multiplier is 1e4–1e6 is soon off
+  // the central path; measured with scripts/opt_studies.sh, 0.1–0.4 fewer iterations per
+  // sample in cooperative_arms g2/g3, beam squeeze and ur5_plate g2/g3, the other cells
+  // unchanged). With multipliers of order 1 a short first step is soon made up for, and a
+  // restart would only lose it.
   const bool large = warm_.largest_multiplier > settings.warm_refine_multiplier;
-  SocpResult res = Run(settings, RunMode{large, large ? settings.warm_probe_step : 0.0});
+  SocpResult res = Run(settings, RunMode{large, large ? settings.warm_probe_step : 0.0, large});
   if (first_step_short_) {
     // The start was off the central path: once more, deeper into the cones. The probe's
     // iteration counts.
@@ -107,7 +111,7 @@ SocpResult Solver::RunWarm(const SocpIpmSettings& settings) {
                                    std::max(100.0 * warm_.margin, 3.0 * warm_.centring_margin));
     StartFromPrevious(settings, margin);
     const int probe_iterations = res.iterations;
-    res = Run(settings, RunMode{true, 0.0});
+    res = Run(settings, RunMode{true, 0.0, true});
     res.iterations += probe_iterations;
   }
   res.warm_started = true;

@@ -84,11 +84,14 @@ class Solver {
 
   // --- Iteration (socp_driver.cpp) ---
   // How Run starts: whether the corrector is refined in every iteration (else once the
-  // relative gap is below 1e-6 or the dual residual drifted), and the shortest acceptable
-  // first step (a shorter one ends the run at once with first_step_short set; 0: any).
+  // relative gap is below 1e-6 or the dual residual drifted), the shortest acceptable first
+  // step (a shorter one ends the run at once with first_step_short set; 0: any), and whether
+  // the step goes 0.95 + 0.04 α_last of the way to the boundary after a step α_last (SDPT3's
+  // rule) rather than 0.99 (see RunWarm).
   struct RunMode {
     bool refine_always = false;
     double first_step_floor = 0.0;
+    bool cautious_steps = false;
   };
   // One interior-point run from the current iterate.
   SocpResult Run(const SocpIpmSettings& settings, const RunMode& mode);
