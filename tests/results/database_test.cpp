@@ -182,6 +182,11 @@ TEST_F(DatabaseTest, OpeningANewFileWaitsForAnotherConnectionsWriteLock) {
   const std::string path = Db("new.db");
   sqlite3* other = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &other), SQLITE_OK);
+  // Like any writer (bench sets one), the other connection waits for locks: its COMMIT needs
+  // the exclusive lock, and the opener holds a shared one for the moment of each attempt to
+  // switch to WAL. Without a busy timeout that COMMIT failed with SQLITE_BUSY when it fell in
+  // such a moment (seen once in a loaded Release suite: the opener then waited its full 60 s).
+  sqlite3_busy_timeout(other, 30000);
   ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
   std::atomic<bool> opened{false};
   std::string error;
