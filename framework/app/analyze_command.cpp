@@ -112,12 +112,12 @@ std::shared_ptr<const ProcessedRecording> LoadRecording(const AnalyzeOptions& op
   const RecordingDescription description = ParseRecordingDescription(grasp_text, opt.grasp);
   auto recording = std::make_shared<const ProcessedRecording>(
       ProcessRecording(CsvTable::Parse(csv_text, opt.recording), description));
-  std::cerr << "recording " << opt.recording << ": ";
+  std::cerr << "recording " << opt.recording << ": " << recording->samples.size();
   if (std::isfinite(recording->sensor_rate_hz)) {
-    std::cerr << recording->samples.size() << " samples at " << recording->sensor_rate_hz << " Hz";
+    std::cerr << " samples at " << recording->sensor_rate_hz << " Hz";
   } else {
     // One sensor row: no sensor period to take the median of.
-    std::cerr << recording->samples.size() << " sample (a single sensor row, so no sensor rate)";
+    std::cerr << " sample (a single sensor row, so no sensor rate)";
   }
   std::cerr << ", motion capture at " << recording->motion_rate_hz << " Hz";
   if (recording->dropped_rows > 0) {

@@ -74,7 +74,9 @@ struct SocpIpmSettings {
   /// passes) when a multiplier z₀ of the previous solution exceeds this. An unrefined solve's
   /// rounding error in the dual residual grows with the multipliers, and a warm run, which
   /// starts close to the optimum, drifts before it can detect it (nearly parallel applied
-  /// forces: multipliers of 1e4–1e6 in cooperative_arms g2/g3 and the beam squeeze).
+  /// forces: multipliers of 1e4–1e6 in cooperative_arms g2/g3 and the beam squeeze). Such a
+  /// run also probes its first step (warm_probe_step) and steps 0.95–0.99 of the way to the
+  /// cones' boundary instead of 0.99.
   double warm_refine_multiplier = 1e2;
   /// A warm run from a solution with a multiplier above warm_refine_multiplier whose first step
   /// is shorter than this fraction of the Newton step started off the central path: the data

@@ -38,11 +38,11 @@ add_executable(opt_scene_sweep opt_scene_sweep.cpp)
 target_link_libraries(opt_scene_sweep PRIVATE wb_method_optimization)
 # The warm start along a real series: all 2000 samples of cooperative_arms g3 (four arms pushing
 # nearly the same force, ball multipliers of 1e4–1e6), warm-started from the previous sample as
-# `bench run` does. Before the warm runs refined and probed their first step
-# (SocpIpmSettings::warm_refine_multiplier, warm_probe_step) they took 18.5 iterations on
-# average (max 27); now about 10.7 (max 19). The bounds leave room for other CPUs' rounding,
-# which moves single counts. Release only, like opt_ipm_regression (the sanitizer build's
-# baseline kernels round differently); about 2 s.
+# `bench run` does. Before the warm runs with large multipliers refined, probed their first
+# step and stepped cautiously (SocpIpmSettings::warm_refine_multiplier, warm_probe_step) they
+# took 18.5 iterations on average (max 26); now about 10.5 (max 17). The bounds leave room for
+# other CPUs' rounding, which moves single counts. Release only, like opt_ipm_regression (the
+# sanitizer build's baseline kernels round differently); about 1 s.
 if(NOT WB_SANITIZE)
   add_test(NAME opt_warm_series_arms_g3
            COMMAND sh -c "'$<TARGET_FILE:opt_scene_export>' cooperative_arms --set scenario=g3 \
