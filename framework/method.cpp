@@ -30,6 +30,7 @@ Status Method::Decompose(const Problem& p, Decomposition* out) {
   out->has_own_disagreement = false;
   out->backend = "";
   out->fallback = false;
+  out->warm_started = false;
 
   const Capabilities& caps = info_.capabilities;
   if (n < 1 || p.h.cols() != n) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every shipped study (experiments/*.toml but smoke) and `bench analyze` of the shipped
 # recording with one job each, into a temporary folder, and prints opt's table per cell:
-# iterations mean / max, solve time median / p95 / max (µs), fallbacks and failures, plus the
+# iterations mean / max, the largest count of a cold-started sample, the warm-started samples'
+# mean / max, solve time median / p95 / max (µs), fallbacks and failures, plus the
 # wall time of each study. This is how the README's "opt on the shipped studies" row is
 # measured; compare two builds by running it with each (--bench PATH).
 #   scripts/opt_studies.sh [--bench PATH] [--studies "walker beam …"] [--keep DIR]
@@ -30,6 +31,9 @@ mkdir -p "$dir"
 query="SELECT experiment || ' ' || entry || ' ' || scenario || ' ' || replace(run, 'seed=1', '') AS cell,
   printf('%.2f / %d', MAX(CASE WHEN metric='iterations_mean' THEN value END),
                       MAX(CASE WHEN metric='iterations_max' THEN value END)) AS iterations,
+  printf('%d', MAX(CASE WHEN metric='iterations_cold_max' THEN value END)) AS cold_max,
+  printf('%.2f / %d', MAX(CASE WHEN metric='iterations_warm_mean' THEN value END),
+                      MAX(CASE WHEN metric='iterations_warm_max' THEN value END)) AS warm,
   printf('%.1f / %.1f / %.1f', MAX(CASE WHEN metric='solve_ns_median' THEN value END) / 1e3,
          MAX(CASE WHEN metric='solve_ns_p95' THEN value END) / 1e3,
          MAX(CASE WHEN metric='solve_ns_max' THEN value END) / 1e3) AS solve_us,

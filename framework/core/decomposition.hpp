@@ -37,6 +37,10 @@ struct Decomposition {
   /// True when the method's configured solver failed and a fallback solver produced the result
   /// (opt: the ipm stalled and Ipopt answered). Such samples are counted and timed apart.
   bool fallback = false;
+  /// True when the method's solver started from the previous sample's solution (a warm start;
+  /// opt's ipm along a time series), whichever run answered: a failed warm run's cold restart
+  /// counts in `iterations` too. Cold starts and closed-form methods leave it false.
+  bool warm_started = false;
 
   /// Method-specific extra outputs (e.g. virtual-linkage tensions); meaning in MethodInfo.
   Eigen::VectorXd auxiliary;

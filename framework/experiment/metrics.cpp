@@ -46,7 +46,10 @@ const std::vector<std::string>& AggregateMetricNames() {
                                                  "solve_ns_fallback_max",
                                                  "solve_ns_setup",
                                                  "iterations_mean",
-                                                 "iterations_max"};
+                                                 "iterations_max",
+                                                 "iterations_cold_max",
+                                                 "iterations_warm_mean",
+                                                 "iterations_warm_max"};
   return names;
 }
 

@@ -59,7 +59,8 @@ std::string EntryTitle(const std::string& entry, const std::string& scene) {
 
 bool IsCount(const std::string& metric) {
   return metric == "samples" || metric == "failures" || metric == "not_applicable" ||
-         metric == "iterations_max" || metric == "runs";
+         metric == "iterations_max" || metric == "iterations_cold_max" ||
+         metric == "iterations_warm_max" || metric == "runs";
 }
 
 double MeanFinite(const std::vector<double>& values) {

@@ -119,6 +119,9 @@ MetricHeading HeadingOf(const std::string& metric) {
       {"solve_ns_mean", {"solve mean", "ns"}},
       {"iterations_mean", {"iter mean", ""}},
       {"iterations_max", {"iter max", ""}},
+      {"iterations_cold_max", {"iter cold max", ""}},
+      {"iterations_warm_mean", {"iter warm mean", ""}},
+      {"iterations_warm_max", {"iter warm max", ""}},
   };
   const auto it = kHeadings.find(metric);
   return it == kHeadings.end() ? MetricHeading{metric, ""} : it->second;

@@ -120,6 +120,15 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   if (!d.fallback) {
     iterations_sum_ += d.iterations;
     iterations_max_ = std::max(iterations_max_, d.iterations);
+    // Cold and warm-started solves take different numbers of iterations: kept apart too.
+    if (d.warm_started) {
+      warm_iterations_sum_ += d.iterations;
+      ++warm_count_;
+      warm_iterations_max_ = std::max(warm_iterations_max_, d.iterations);
+    } else {
+      ++cold_count_;
+      cold_iterations_max_ = std::max(cold_iterations_max_, d.iterations);
+    }
   }
 
   if (has_F_truth) {
@@ -214,6 +223,9 @@ std::vector<std::pair<std::string, double>> CellAccumulator::Finish() const {
       {"iterations_mean",
        sorted.empty() ? kNaN : iterations_sum_ / static_cast<double>(sorted.size())},
       {"iterations_max", sorted.empty() ? kNaN : static_cast<double>(iterations_max_)},
+      {"iterations_cold_max", cold_count_ > 0 ? static_cast<double>(cold_iterations_max_) : kNaN},
+      {"iterations_warm_mean", Ratio(warm_iterations_sum_, static_cast<double>(warm_count_))},
+      {"iterations_warm_max", warm_count_ > 0 ? static_cast<double>(warm_iterations_max_) : kNaN},
   };
   return out;
 }

@@ -101,6 +101,10 @@ class CellAccumulator {
   double plaus_max_ = 0, plaus_sum_ = 0;
   double iterations_sum_ = 0;
   int iterations_max_ = 0;
+  // The same split by Decomposition::warm_started (fallback samples excluded).
+  std::int64_t cold_count_ = 0, warm_count_ = 0;
+  int cold_iterations_max_ = 0, warm_iterations_max_ = 0;
+  double warm_iterations_sum_ = 0;
   std::vector<std::int64_t> solve_ns_;
   ReferenceAccumulator reference_;
   // Ok samples answered by a fallback solver (Decomposition::fallback): their solve times.

@@ -141,6 +141,7 @@ bool OptMethod::SolveWithIpm(const Problem& p, Decomposition* out) {
   const SocpResult res = ipm_.Solve(p.r, p.h, settings, warm_, &out->h_M);
   out->backend = "ipm";
   out->iterations = res.iterations;
+  out->warm_started = res.warm_tried;
   out->primal_residual = res.primal_residual;
   out->dual_residual = res.dual_residual;
   out->duality_gap = res.duality_gap;

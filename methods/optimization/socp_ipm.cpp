@@ -169,6 +169,7 @@ WB_LANES_MULTIVERSION SocpResult Solver::Solve(const Positions& r, const Wrenche
     }
     res.iterations = iterations;
   }
+  res.warm_tried = use_warm;
   WriteSolution(h, false, h_M);
   if (res.status == SocpStatus::kOptimal) {
     RememberSolution();

@@ -114,6 +114,9 @@ struct SocpResult {
   double cost = 0.0;           ///< cᵀx in scaled units
   bool warm_started = false;   ///< the accepted run started from the previous solution
   bool trivial = false;        ///< the feasible set was a single point (no iterations)
+  /// A warm run was tried: the solve started from the previous solution, whichever run
+  /// answered (`iterations` then includes a failed warm run's).
+  bool warm_tried = false;
 };
 
 /// The structured interior-point solver for Donner2018 eq. 17–21.

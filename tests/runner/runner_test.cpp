@@ -484,5 +484,44 @@ TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   for (const auto& name : AggregateMetricNames()) EXPECT_EQ(metrics.count(name), 1U) << name;
 }
 
+// Point targets differ for a solve that starts cold and one warm-started from the previous
+// sample (opt: at most 30 and 15 iterations), and iterations_max mixed the two: a cell's first,
+// cold sample set it. iterations_cold_max, iterations_warm_mean and iterations_warm_max keep
+// them apart (a warm-started sample's count includes a cold restart when its warm run failed);
+// fallback samples are in neither. Without warm-started samples the warm metrics are NaN.
+TEST(CellAccumulator, ColdAndWarmStartedIterationsAreKeptApart) {
+  CellAccumulator acc{MeasureSpec{}};
+  Sample sample;
+  sample.problem.Resize(2);
+  Decomposition d;
+  d.Resize(2);
+  SampleMeasures m;
+  const int iterations[] = {24, 9, 13, 7, 30};
+  const bool warm[] = {false, true, true, true, true};
+  for (int k = 0; k < 5; ++k) {
+    d.warm_started = warm[k];
+    d.fallback = k == 4;  // another solver answered: counted in neither
+    d.iterations = iterations[k];
+    acc.Add(sample, d, m, 100);
+  }
+  std::map<std::string, double> metrics;
+  for (const auto& [name, value] : acc.Finish()) metrics[name] = value;
+  EXPECT_EQ(metrics.at("iterations_max"), 24);
+  EXPECT_EQ(metrics.at("iterations_cold_max"), 24);
+  EXPECT_EQ(metrics.at("iterations_warm_mean"), 29.0 / 3.0);
+  EXPECT_EQ(metrics.at("iterations_warm_max"), 13);
+
+  CellAccumulator cold_only{MeasureSpec{}};
+  d.warm_started = false;
+  d.fallback = false;
+  d.iterations = 5;
+  cold_only.Add(sample, d, m, 100);
+  metrics.clear();
+  for (const auto& [name, value] : cold_only.Finish()) metrics[name] = value;
+  EXPECT_EQ(metrics.at("iterations_cold_max"), 5);
+  EXPECT_TRUE(std::isnan(metrics.at("iterations_warm_mean")));
+  EXPECT_TRUE(std::isnan(metrics.at("iterations_warm_max")));
+}
+
 }  // namespace
 }  // namespace wb

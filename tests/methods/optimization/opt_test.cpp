@@ -512,6 +512,10 @@ TEST(Opt, WarmStartAlongSeries) {
       EXPECT_NEAR(ja, jb, 1e-8 * std::max(1.0, ja));
       cold_it += a.iterations;
       warm_it += b.iterations;
+      // Every sample after the first starts from the previous solution (the runner's
+      // iterations_warm_* count it as warm); the cold method's never do.
+      EXPECT_FALSE(a.warm_started) << "n=" << n << " k=" << k;
+      EXPECT_EQ(b.warm_started, k > 0) << "n=" << n << " k=" << k;
     }
     std::printf("n=%d: mean iterations cold %.2f warm %.2f\n", n, cold_it / 200.0, warm_it / 200.0);
     // The purpose of warm starts: fewer iterations along a smooth series than cold starts.
