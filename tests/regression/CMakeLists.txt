@@ -1,4 +1,4 @@
-# The regression driver of opt's ipm (opt_regression.cpp): 1856 seeded instances and 200 scene
+# The regression driver of opt's ipm (opt_regression.cpp): 1856 seeded instances and 297 scene
 # samples (scene_problems.txt), cold and warm, checked against the stored baseline. It takes about a second and runs in the Release stage of the
 # suite; `ctest -L regression` runs it alone. After an intended change of the solver's answers,
 # regenerate the baseline with
