@@ -302,8 +302,8 @@ int main(int argc, char** argv) {
           ++fixed;
         } else if (b.ok && o.ok && o.cost - b.cost > 1e-9 * scale) {
           ++regressions;
-          std::printf("instance %zu %s: J %.17g, baseline %.17g (+%.3g relative)\n", k, which,
-                      o.cost, b.cost, (o.cost - b.cost) / scale);
+          std::printf("instance %zu %s: J %.17g, baseline %.17g (+%.3g relative; gap %.2g)\n", k,
+                      which, o.cost, b.cost, (o.cost - b.cost) / scale, o.gap);
         }
       }
     }
