@@ -84,7 +84,8 @@ def decompose_series(method, r, h=None, *, warm_start=True, cost_s=0, cost_w=0.5
     shared by all samples. ``r`` may instead be a dict from :func:`run_scene`, whose arrays are
     then used. Returns a dict of arrays: ``h_M``, ``h_I`` (T x n x 6, NaN where a sample did not
     decompose), ``F_I``, ``T_I``, ``F_I_nullspace``, ``T_I_nullspace``, ``gamma``, ``cost``,
-    ``plausibility_violation``, ``iterations``, ``solve_ns``, ``status`` (strings),
+    ``plausibility_violation``, ``iterations``, ``warm_started`` (bool: the solver started
+    from the previous sample's solution), ``solve_ns``, ``status`` (strings),
     ``status_code`` (0 ok, 1 not_applicable, 2 failed) and ``messages`` ({sample: text})."""
     inputs = {"mass": mass, "rotational_inertia": rotational_inertia,
               "commanded_acceleration": commanded_acceleration,

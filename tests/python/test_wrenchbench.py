@@ -298,6 +298,18 @@ def test_series_equals_single_decompositions():
     np.testing.assert_allclose(g @ out["h_I"][T // 2].reshape(-1), 0, atol=1e-9)
 
 
+def test_series_reports_which_samples_were_warm_started():
+    # opt starts every sample after the first from the previous solution (bench run's
+    # iterations_warm_* count those); without the warm start, and for closed-form methods, none.
+    run = wb.run_scene("beam", duration_s=0.2, squeeze_N=2.0)
+    warm = wb.decompose_series("opt", run)["warm_started"]
+    assert warm.dtype == np.bool_ and warm.shape == run["time_s"].shape
+    assert not warm[0] and warm[1:].all()
+    assert not wb.decompose_series("opt", run, warm_start=False)["warm_started"].any()
+    assert not wb.decompose_series("pinv", run)["warm_started"].any()
+    assert wb.decompose("opt", run["r"][0], run["h"][0]).certificate["warm_started"] is False
+
+
 def test_scene_errors():
     with pytest.raises(wb.InputError, match="did you mean 'beam'"):
         wb.run_scene("bem")
