@@ -117,19 +117,7 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
   // A fallback solver's time and iterations are not the method's: kept apart so that
   // solve_ns_* time one solver and iterations_* count one solver's iterations.
   (d.fallback ? fallback_solve_ns_ : solve_ns_).push_back(solve_ns);
-  if (!d.fallback) {
-    iterations_sum_ += d.iterations;
-    iterations_max_ = std::max(iterations_max_, d.iterations);
-    // Cold and warm-started solves take different numbers of iterations: kept apart too.
-    if (d.warm_started) {
-      warm_iterations_sum_ += d.iterations;
-      ++warm_count_;
-      warm_iterations_max_ = std::max(warm_iterations_max_, d.iterations);
-    } else {
-      ++cold_count_;
-      cold_iterations_max_ = std::max(cold_iterations_max_, d.iterations);
-    }
-  }
+  if (!d.fallback) AddIterations(d);
 
   if (has_F_truth) {
     const double e = m.F_I - sample.F_I_truth;
@@ -157,6 +145,20 @@ void CellAccumulator::Add(const Sample& sample, const Decomposition& d, const Sa
       ++truth_zero_;
       if ((zero_F && m.F_I > tol_F) || (zero_T && m.T_I > tol_T)) ++false_disagreement_;
     }
+  }
+}
+
+void CellAccumulator::AddIterations(const Decomposition& d) {
+  iterations_sum_ += d.iterations;
+  iterations_max_ = std::max(iterations_max_, d.iterations);
+  // Cold and warm-started solves take different numbers of iterations: kept apart too.
+  if (d.warm_started) {
+    warm_iterations_sum_ += d.iterations;
+    ++warm_count_;
+    warm_iterations_max_ = std::max(warm_iterations_max_, d.iterations);
+  } else {
+    ++cold_count_;
+    cold_iterations_max_ = std::max(cold_iterations_max_, d.iterations);
   }
 }
 

@@ -81,6 +81,9 @@ class CellAccumulator {
   std::int64_t failed() const { return failed_; }
 
  private:
+  // The iteration counts of an ok sample its own solver answered (not a fallback).
+  void AddIterations(const Decomposition& d);
+
   MeasureSpec spec_;
   std::int64_t samples_ = 0, ok_ = 0, failed_ = 0, not_applicable_ = 0;
   double F_sum_ = 0, T_sum_ = 0, F_max_ = 0, T_max_ = 0;
