@@ -451,26 +451,38 @@ bias_N = 0.5
 namespace wb {
 namespace {
 
+// One ok sample of a two-effector cell and the decomposition the accumulator is handed.
+struct CellFixture {
+  CellFixture() {
+    sample.problem.Resize(2);
+    d.Resize(2);
+  }
+  Sample sample;
+  Decomposition d;
+  SampleMeasures m;
+};
+
+std::map<std::string, double> Metrics(const CellAccumulator& acc) {
+  std::map<std::string, double> metrics;
+  for (const auto& [name, value] : acc.Finish()) metrics[name] = value;
+  return metrics;
+}
+
 // A sample a fallback solver answered is counted in `fallbacks` and timed in
 // solve_ns_fallback_*, not in solve_ns_*: a cell's solve time then describes one solver. Its
 // iterations (opt: the ipm's that stalled plus Ipopt's, another solver's count) are likewise
 // kept out of iterations_mean/_max, which averaged 406.6 here before.
 TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   CellAccumulator acc{MeasureSpec{}};
-  Sample sample;
-  sample.problem.Resize(2);
-  Decomposition d;
-  d.Resize(2);
-  SampleMeasures m;
+  CellFixture f;
   const std::int64_t times[] = {100, 200, 300, 50000, 70000};
   for (int k = 0; k < 5; ++k) {
-    d.fallback = k >= 3;
-    d.backend = d.fallback ? "ipopt" : "ipm";
-    d.iterations = d.fallback ? 1000 : 10 + k;
-    acc.Add(sample, d, m, times[k]);
+    f.d.fallback = k >= 3;
+    f.d.backend = f.d.fallback ? "ipopt" : "ipm";
+    f.d.iterations = f.d.fallback ? 1000 : 10 + k;
+    acc.Add(f.sample, f.d, f.m, times[k]);
   }
-  std::map<std::string, double> metrics;
-  for (const auto& [name, value] : acc.Finish()) metrics[name] = value;
+  const auto metrics = Metrics(acc);
   EXPECT_EQ(metrics.at("samples"), 5);
   EXPECT_EQ(metrics.at("fallbacks"), 2);
   EXPECT_EQ(metrics.at("solve_ns_median"), 200);
@@ -484,40 +496,34 @@ TEST(CellAccumulator, FallbackSamplesAreCountedAndTimedApart) {
   for (const auto& name : AggregateMetricNames()) EXPECT_EQ(metrics.count(name), 1U) << name;
 }
 
-// Point targets differ for a solve that starts cold and one warm-started from the previous
-// sample (opt: at most 30 and 15 iterations), and iterations_max mixed the two: a cell's first,
-// cold sample set it. iterations_cold_max, iterations_warm_mean and iterations_warm_max keep
-// them apart (a warm-started sample's count includes a cold restart when its warm run failed);
-// fallback samples are in neither. Without warm-started samples the warm metrics are NaN.
+// A solve that starts cold and one warm-started from the previous sample take different
+// numbers of iterations, and iterations_max mixed the two: a cell's first, cold sample set it.
+// iterations_cold_max, iterations_warm_mean and iterations_warm_max keep them apart (a
+// warm-started sample's count includes a cold restart when its warm run failed); fallback
+// samples are in neither. Without warm-started samples the warm metrics are NaN.
 TEST(CellAccumulator, ColdAndWarmStartedIterationsAreKeptApart) {
   CellAccumulator acc{MeasureSpec{}};
-  Sample sample;
-  sample.problem.Resize(2);
-  Decomposition d;
-  d.Resize(2);
-  SampleMeasures m;
+  CellFixture f;
   const int iterations[] = {24, 9, 13, 7, 30};
   const bool warm[] = {false, true, true, true, true};
   for (int k = 0; k < 5; ++k) {
-    d.warm_started = warm[k];
-    d.fallback = k == 4;  // another solver answered: counted in neither
-    d.iterations = iterations[k];
-    acc.Add(sample, d, m, 100);
+    f.d.warm_started = warm[k];
+    f.d.fallback = k == 4;  // another solver answered: counted in neither
+    f.d.iterations = iterations[k];
+    acc.Add(f.sample, f.d, f.m, 100);
   }
-  std::map<std::string, double> metrics;
-  for (const auto& [name, value] : acc.Finish()) metrics[name] = value;
+  auto metrics = Metrics(acc);
   EXPECT_EQ(metrics.at("iterations_max"), 24);
   EXPECT_EQ(metrics.at("iterations_cold_max"), 24);
   EXPECT_EQ(metrics.at("iterations_warm_mean"), 29.0 / 3.0);
   EXPECT_EQ(metrics.at("iterations_warm_max"), 13);
 
   CellAccumulator cold_only{MeasureSpec{}};
-  d.warm_started = false;
-  d.fallback = false;
-  d.iterations = 5;
-  cold_only.Add(sample, d, m, 100);
-  metrics.clear();
-  for (const auto& [name, value] : cold_only.Finish()) metrics[name] = value;
+  f.d.warm_started = false;
+  f.d.fallback = false;
+  f.d.iterations = 5;
+  cold_only.Add(f.sample, f.d, f.m, 100);
+  metrics = Metrics(cold_only);
   EXPECT_EQ(metrics.at("iterations_cold_max"), 5);
   EXPECT_TRUE(std::isnan(metrics.at("iterations_warm_mean")));
   EXPECT_TRUE(std::isnan(metrics.at("iterations_warm_max")));
