@@ -36,19 +36,30 @@ endif()
 # opt's ipm over every sample of an exported scene (cold, and warm along the series).
 add_executable(opt_scene_sweep opt_scene_sweep.cpp)
 target_link_libraries(opt_scene_sweep PRIVATE wb_method_optimization)
-# The warm start along a real series: all 2000 samples of cooperative_arms g3 (four arms pushing
-# nearly the same force, ball multipliers of 1e4–1e6), warm-started from the previous sample as
-# `bench run` does. Before the warm runs with large multipliers refined, probed their first
-# step and stepped cautiously (SocpIpmSettings::warm_refine_multiplier, warm_probe_step) they
-# took 18.5 iterations on average (max 26); now about 10.5 (max 17). The bounds leave room for
-# other CPUs' rounding, which moves single counts. Release only, like opt_ipm_regression (the
-# sanitizer build's baseline kernels round differently); about 1 s.
-if(NOT WB_SANITIZE)
-  add_test(NAME opt_warm_series_arms_g3
-           COMMAND sh -c "'$<TARGET_FILE:opt_scene_export>' cooperative_arms --set scenario=g3 \
---every 1 --label arms_g3 > arms_g3_series.txt && \
-'$<TARGET_FILE:opt_scene_sweep>' arms_g3_series.txt --expect-warm-mean 12 --expect-warm-max 24"
+# The warm start along real series: every sample of a scene, warm-started from the previous
+# one as `bench run` does (opt_scene_sweep fails on a failed solve or on a warm mean or maximum
+# above the bounds, which leave room for other CPUs' rounding, which moves single counts).
+# Release only, like opt_ipm_regression (the sanitizer build's baseline kernels round
+# differently); about 1–3 s each.
+function(wb_warm_series_test name label mean max)
+  string(REPLACE ";" " " scene_args "${ARGN}")
+  add_test(NAME ${name}
+           COMMAND sh -c "'$<TARGET_FILE:opt_scene_export>' ${scene_args} --every 1 \
+--label ${label} > ${label}_series.txt && '$<TARGET_FILE:opt_scene_sweep>' ${label}_series.txt \
+--expect-warm-mean ${mean} --expect-warm-max ${max}"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(opt_warm_series_arms_g3 PROPERTIES LABELS regression
-                       TIMEOUT ${WB_TEST_TIMEOUT_S})
+  set_tests_properties(${name} PROPERTIES LABELS regression TIMEOUT ${WB_TEST_TIMEOUT_S})
+endfunction()
+if(NOT WB_SANITIZE)
+  # cooperative_arms g3: four arms pushing nearly the same force, ball multipliers of 1e4–1e6.
+  # Before the warm runs with large multipliers refined, probed their first step and stepped
+  # cautiously (SocpIpmSettings::warm_refine_multiplier, warm_probe_step) they took 18.5
+  # iterations on average (max 26); now about 10.5 (max 17).
+  wb_warm_series_test(opt_warm_series_arms_g3 arms_g3 12 24 cooperative_arms --set scenario=g3)
+  # cooperative_arms g1 and ur5_plate K_v1 g3: forces nearly perpendicular to the lever arms,
+  # so each effector's balls (19) and (20) nearly coincide; today 13.2 (max 19) and 11.6
+  # (max 26) warm iterations.
+  wb_warm_series_test(opt_warm_series_arms_g1 arms_g1 14 21 cooperative_arms --set scenario=g1)
+  wb_warm_series_test(opt_warm_series_ur5_kv1_g3 ur5_kv1_g3 12.5 28
+                      ur5_plate --set kv_scale_per_s=7.0 --set scenario=g3)
 endif()
