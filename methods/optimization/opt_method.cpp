@@ -38,8 +38,8 @@ void OptMethod::Params::Visit(ParamVisitor& v) {
   v.Real("ipopt_tolerance", &ipopt_tolerance, "ipopt: tol, constr_viol_tol, dual/compl tolerance",
          "", 1e-15, 1e-3);
   v.Real("certificate_tolerance", &certificate_tolerance,
-         "largest violation of (18)-(21), relative to the largest applied norm, reported as ok",
-         "", 1e-15, 1e-3);
+         "largest violation of (18)-(21), relative to the largest applied norm, reported as ok", "",
+         1e-15, 1e-3);
 }
 
 MethodInfo OptMethod::StaticInfo() { return InfoFor(Params{}); }
