@@ -508,7 +508,9 @@ class PyMethod {
         T_I_ns(count, kNaN), gamma(count, kNaN), cost(count, kNaN), violation(count, kNaN);
     std::vector<std::int64_t> iterations(count, 0), solve_ns(count, 0);
     std::vector<std::int8_t> status(count, 0);
-    std::vector<bool> warm_started_flags(count, false);
+    // Filled while the GIL is released: the buffer is taken before, and only written then.
+    py::array_t<bool> warm_started(static_cast<py::ssize_t>(count));
+    bool* warm = warm_started.mutable_data();
     std::vector<std::pair<std::size_t, std::string>> messages;
     {
       py::gil_scoped_release release;
@@ -525,7 +527,7 @@ class PyMethod {
         const auto stop = std::chrono::steady_clock::now();
         solve_ns[t] = std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count();
         iterations[t] = d.iterations;
-        warm_started_flags[t] = d.warm_started;
+        warm[t] = d.warm_started;
         status[t] = static_cast<std::int8_t>(d.status);
         if (!d.message.empty()) messages.emplace_back(t, d.message);
         if (d.status != Status::kOk) continue;
@@ -555,9 +557,6 @@ class PyMethod {
     out["cost"] = Owned(std::move(cost), {T});
     out["plausibility_violation"] = Owned(std::move(violation), {T});
     out["iterations"] = Owned(std::move(iterations), {T});
-    py::array_t<bool> warm_started(T);
-    for (py::ssize_t t = 0; t < T; ++t)
-      warm_started.mutable_at(t) = warm_started_flags[static_cast<std::size_t>(t)];
     out["warm_started"] = warm_started;
     out["solve_ns"] = Owned(std::move(solve_ns), {T});
     out["status_code"] = Owned(std::move(status), {T});
