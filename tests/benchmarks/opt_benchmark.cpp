@@ -1,7 +1,10 @@
 /// \file
 /// Google Benchmark of `opt` [Donner2018 eq. 17–21] per solve: ipm cold, ipm warm along a smooth
 /// 1 kHz series, and the ipopt backend, for n = 2, 3, 4, 10, 32, 100 in the same run.
-/// Counters: iterations per solve and time per iteration.
+/// Counters: iterations per solve and time per iteration. BM_PackedFmaPeak measures the core's
+/// peak rate of the solver's packed arithmetic in the same run, against which the ipm's
+/// floating-point rate (scripts/opt_instruction_mix.py counts its operations per iteration)
+/// reads as a fraction.
 
 #include <benchmark/benchmark.h>
 
@@ -9,8 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "methods/optimization/detail/lane_pack.hpp"
 #include "methods/optimization/opt_method.hpp"
 #include "tests/support/canonical_problems.hpp"
+
+// The pack helpers take and return packs by value; they are always inlined, so the note that a
+// 32-byte vector argument's ABI depends on AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace wb {
 namespace {
@@ -51,17 +59,67 @@ void Run(benchmark::State& state, const char* backend, bool warm) {
   }
   state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
   state.counters["failures"] = static_cast<double>(failures);
-  state.counters["s_per_iteration"] = benchmark::Counter(
-      iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_iteration"] =
+      benchmark::Counter(iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// Independent chains of BM_PackedFmaPeak: enough to cover the fused multiply-add latency.
+constexpr int kFmaChains = 12;
+
+// `rounds` rounds of kFmaChains independent chains a ← a m + c of packed fused multiply-adds
+// (lanes::Pack, compiled for each x86-64 level like the solver's kernels): the core's peak packed
+// floating-point rate (2 operations per lane and fused multiply-add). Returns a lane sum.
+WB_LANES_MULTIVERSION double PackedFmaChains(long rounds, double m0) {
+  lanes::Pack a[kFmaChains];
+  for (int i = 0; i < kFmaChains; ++i) a[i] = lanes::Splat(1e-3 * i);
+  const lanes::Pack m = lanes::Splat(m0), c = lanes::Splat(1e-9);
+  for (long r = 0; r < rounds; ++r) {
+#pragma GCC unroll 12
+    for (int i = 0; i < kFmaChains; ++i) a[i] = a[i] * m + c;
+  }
+  double sum = 0.0;
+  for (const lanes::Pack& x : a) sum += lanes::Sum(x);
+  return sum;
+}
+
+void BM_PackedFmaPeak(benchmark::State& state) {
+  constexpr long kRounds = 10000;
+  double flops = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(PackedFmaChains(kRounds, 0.999999));
+    flops += 2.0 * lanes::kWidth * kFmaChains * kRounds;
+  }
+  state.counters["flops"] = benchmark::Counter(flops, benchmark::Counter::kIsRate);
 }
 
 void BM_OptIpmCold(benchmark::State& s) { Run(s, "ipm", false); }
 void BM_OptIpmWarm(benchmark::State& s) { Run(s, "ipm", true); }
 void BM_OptIpopt(benchmark::State& s) { Run(s, "ipopt", false); }
 
-BENCHMARK(BM_OptIpmCold)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(32)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_OptIpmWarm)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Arg(32)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_OptIpopt)->Arg(2)->Arg(3)->Arg(4)->Arg(10)->Unit(benchmark::kMicrosecond)->Iterations(20);
+BENCHMARK(BM_OptIpmCold)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(10)
+    ->Arg(32)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OptIpmWarm)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(10)
+    ->Arg(32)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PackedFmaPeak)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OptIpopt)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(10)
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(20);
 
 }  // namespace
 }  // namespace wb
