@@ -96,30 +96,18 @@ void BM_OptIpmCold(benchmark::State& s) { Run(s, "ipm", false); }
 void BM_OptIpmWarm(benchmark::State& s) { Run(s, "ipm", true); }
 void BM_OptIpopt(benchmark::State& s) { Run(s, "ipopt", false); }
 
-BENCHMARK(BM_OptIpmCold)
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
-    ->Arg(10)
-    ->Arg(32)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_OptIpmWarm)
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
-    ->Arg(10)
-    ->Arg(32)
-    ->Arg(100)
-    ->Unit(benchmark::kMicrosecond);
+// The effector counts of the ipm benchmarks, and of the slower ipopt backend.
+void IpmSizes(benchmark::internal::Benchmark* b) {
+  for (const int n : {2, 3, 4, 10, 32, 100}) b->Arg(n);
+}
+void IpoptSizes(benchmark::internal::Benchmark* b) {
+  for (const int n : {2, 3, 4, 10}) b->Arg(n);
+}
+
+BENCHMARK(BM_OptIpmCold)->Apply(IpmSizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_OptIpmWarm)->Apply(IpmSizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PackedFmaPeak)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_OptIpopt)
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
-    ->Arg(10)
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations(20);
+BENCHMARK(BM_OptIpopt)->Apply(IpoptSizes)->Unit(benchmark::kMicrosecond)->Iterations(20);
 
 }  // namespace
 }  // namespace wb
