@@ -21,22 +21,35 @@ class SmallCholesky {
   /// Factors `a`; returns false when a pivot is not positive and finite (A not numerically
   /// positive definite). Does not allocate.
   bool Compute(const Matrix& a) {
+    // Left-looking. The last term of pivot d_j, L_{j,j−1}², is taken as s² / d_{j−1}, with s the
+    // entry of column j − 1 before its division by L_{j−1,j−1}: a pivot then waits on the
+    // previous one through a multiply-add and a division only, and the square root
+    // 1 / L_jj = √(1 / d_j) is off that chain. (At n = 2 the ipm's iteration is bound by such
+    // chains, not by its arithmetic.)
+    double rd_prev = 0.0;
+    Vector s_prev = Vector::Zero();
 #pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
       double d = a(j, j);
 #pragma GCC unroll 8
-      for (int k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
+      for (int k = 0; k + 1 < j; ++k) d -= l_(j, k) * l_(j, k);
+      if (j > 0) d -= s_prev(j) * s_prev(j) * rd_prev;
       if (!(d > 0.0) || !std::isfinite(d)) return false;
-      const double ljj = std::sqrt(d);
-      inv_diag_(j) = 1.0 / ljj;
-      l_(j, j) = ljj;
+      const double rd = 1.0 / d;
+      const double inv = std::sqrt(rd);
+      inv_diag_(j) = inv;
+      l_(j, j) = d * inv;
+      Vector s_col = Vector::Zero();
 #pragma GCC unroll 8
       for (int i = j + 1; i < N; ++i) {
-        double s = a(i, j);
+        double si = a(i, j);
 #pragma GCC unroll 8
-        for (int k = 0; k < j; ++k) s -= l_(i, k) * l_(j, k);
-        l_(i, j) = s * inv_diag_(j);
+        for (int k = 0; k < j; ++k) si -= l_(i, k) * l_(j, k);
+        s_col(i) = si;
+        l_(i, j) = si * inv;
       }
+      s_prev = s_col;
+      rd_prev = rd;
     }
     return true;
   }
@@ -58,13 +71,15 @@ class SmallCholesky {
   /// Solves Lᵀ y = b in place (back substitution) for every column of `x` (N × m).
   template <typename Derived>
   void BackwardInPlace(Eigen::MatrixBase<Derived>& x) const {
+    // Column by column of Lᵀ from the last: each unknown, once known, is taken out of every
+    // earlier row at once, so the chain from one unknown to the next is one multiply-add
+    // (summing each row's terms in order would put a row's whole sum on it).
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
 #pragma GCC unroll 8
       for (int i = N - 1; i >= 0; --i) {
-        double s = x(i, c);
+        x(i, c) *= inv_diag_(i);
 #pragma GCC unroll 8
-        for (int k = i + 1; k < N; ++k) s -= l_(k, i) * x(k, c);
-        x(i, c) = s * inv_diag_(i);
+        for (int r = 0; r < i; ++r) x(r, c) -= l_(i, r) * x(i, c);
       }
     }
   }
