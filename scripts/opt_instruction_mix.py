@@ -50,7 +50,6 @@ def parse_callgrind(path, binary_name):
     addr = 0
     skip_next = False  # the line after calls= carries the call's inclusive cost
     scaling_calls = 0
-    pending_calls = 0
     callee = ""
     with open(path) as f:
         for line in f:
@@ -67,12 +66,12 @@ def parse_callgrind(path, binary_name):
                     callee = name
                 continue
             if line.startswith("calls="):
-                pending_calls = int(line.split("=")[1].split()[0])
+                calls = int(line.split("=")[1].split()[0])
                 # Calls from the binary's own code only: the dynamic linker also calls the
                 # multiversioned function's resolver, under the same name, once at load time.
                 if (callee.startswith(SCALING) and obj
                         and os.path.basename(obj) == binary_name):
-                    scaling_calls += pending_calls
+                    scaling_calls += calls
                 skip_next = True
                 continue
             if not line or line[0] not in "+-*0123456789":

@@ -57,8 +57,8 @@ if(NOT WB_SANITIZE)
   # iterations on average (max 26); now about 10.5 (max 17).
   wb_warm_series_test(opt_warm_series_arms_g3 arms_g3 12 24 cooperative_arms --set scenario=g3)
   # cooperative_arms g1 and ur5_plate K_v1 g3: forces nearly perpendicular to the lever arms,
-  # so each effector's balls (19) and (20) nearly coincide; today 13.2 (max 19) and 11.6
-  # (max 26) warm iterations.
+  # so each effector's balls (19) and (20) nearly coincide; today 13.2 (max 19) and 11.7
+  # (max 21) warm iterations.
   wb_warm_series_test(opt_warm_series_arms_g1 arms_g1 14 21 cooperative_arms --set scenario=g1)
   wb_warm_series_test(opt_warm_series_ur5_kv1_g3 ur5_kv1_g3 12.5 28
                       ur5_plate --set kv_scale_per_s=7.0 --set scenario=g3)

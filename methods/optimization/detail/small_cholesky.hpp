@@ -27,28 +27,28 @@ class SmallCholesky {
     // 1 / L_jj = √(1 / d_j) is off that chain. (At n = 2 the ipm's iteration is bound by such
     // chains, not by its arithmetic.)
     double rd_prev = 0.0;
-    Vector s_prev = Vector::Zero();
+    // s(i): entry i of the last column before its division by the pivot (only entry j of
+    // column j − 1 is read, before column j overwrites the entries below it).
+    Vector s = Vector::Zero();
 #pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
       double d = a(j, j);
 #pragma GCC unroll 8
       for (int k = 0; k + 1 < j; ++k) d -= l_(j, k) * l_(j, k);
-      if (j > 0) d -= s_prev(j) * s_prev(j) * rd_prev;
+      if (j > 0) d -= s(j) * s(j) * rd_prev;
       if (!(d > 0.0) || !std::isfinite(d)) return false;
       const double rd = 1.0 / d;
       const double inv = std::sqrt(rd);
       inv_diag_(j) = inv;
       l_(j, j) = d * inv;
-      Vector s_col = Vector::Zero();
 #pragma GCC unroll 8
       for (int i = j + 1; i < N; ++i) {
         double si = a(i, j);
 #pragma GCC unroll 8
         for (int k = 0; k < j; ++k) si -= l_(i, k) * l_(j, k);
-        s_col(i) = si;
+        s(i) = si;
         l_(i, j) = si * inv;
       }
-      s_prev = s_col;
       rd_prev = rd;
     }
     return true;
